@@ -1,0 +1,7 @@
+# colloco::mujoco_bridge — MJCF export, replay, metrics, offscreen render, video.
+file(GLOB_RECURSE BRIDGE_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/*.cpp)
+add_library(colloco_mujoco_bridge ${BRIDGE_SOURCES})
+add_library(colloco::mujoco_bridge ALIAS colloco_mujoco_bridge)
+target_include_directories(colloco_mujoco_bridge PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+# OSMesa before MuJoCo so that gl* calls resolve to OSMesa (see shared toolchain notes).
+target_link_libraries(colloco_mujoco_bridge PUBLIC colloco::optimizer PkgConfig::OSMESA mujoco::mujoco)

@@ -1,0 +1,17 @@
+# colloco::optimizer — dynamics, muscles, OCP, collocation, Ipopt, shooting. No MuJoCo here.
+file(GLOB_RECURSE OPTIMIZER_SOURCES CONFIGURE_DEPENDS
+  ${CMAKE_CURRENT_SOURCE_DIR}/model/*.cpp
+  ${CMAKE_CURRENT_SOURCE_DIR}/dynamics/*.cpp
+  ${CMAKE_CURRENT_SOURCE_DIR}/muscle/*.cpp
+  ${CMAKE_CURRENT_SOURCE_DIR}/ocp/*.cpp
+  ${CMAKE_CURRENT_SOURCE_DIR}/collocation/*.cpp
+  ${CMAKE_CURRENT_SOURCE_DIR}/nlp/*.cpp
+  ${CMAKE_CURRENT_SOURCE_DIR}/shooting/*.cpp
+  ${CMAKE_CURRENT_SOURCE_DIR}/trajectory/*.cpp
+  ${CMAKE_CURRENT_SOURCE_DIR}/scenario/*.cpp)
+add_library(colloco_optimizer ${OPTIMIZER_SOURCES})
+add_library(colloco::optimizer ALIAS colloco_optimizer)
+target_include_directories(colloco_optimizer PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+target_link_libraries(colloco_optimizer
+  PUBLIC Eigen3::Eigen nlohmann_json::nlohmann_json
+  PRIVATE urdfdom::urdfdom_model console_bridge::console_bridge yaml-cpp PkgConfig::IPOPT)

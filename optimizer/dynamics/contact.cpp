@@ -1,0 +1,65 @@
+#include "colloco/dynamics/contact.hpp"
+
+#include <Eigen/Cholesky>
+
+#include "colloco/dynamics/crba.hpp"
+#include "colloco/dynamics/kinematics.hpp"
+#include "colloco/dynamics/rnea.hpp"
+
+namespace colloco {
+
+ContactData::ContactData(const Model& model, std::vector<int> contactFrames)
+    : frames(std::move(contactFrames)) {
+  const int k = static_cast<int>(frames.size());
+  for (int f : frames) {
+    if (f < 0 || f >= static_cast<int>(model.frames.size())) {
+      throw ContactError("contact frame index " + std::to_string(f) + " is out of range");
+    }
+    if (model.frames[f].body < 0) {
+      throw ContactError("contact frame '" + model.frames[f].name +
+                         "' is fixed to the world and cannot be a contact");
+    }
+  }
+  J = MatX::Zero(3 * k, model.nv);
+  gamma = VecX::Zero(3 * k);
+  MinvJt = MatX::Zero(model.nv, 3 * k);
+  A = MatX::Zero(3 * k, 3 * k);
+  force = VecX::Zero(3 * k);
+  rhs = VecX::Zero(3 * k);
+  zero = VecX::Zero(model.nv);
+}
+
+void contactDynamics(const Model& model, Data& data, ContactData& cdata,
+                     const Eigen::Ref<const VecX>& q, const Eigen::Ref<const VecX>& v,
+                     const Eigen::Ref<const VecX>& tau) {
+  const int k = static_cast<int>(cdata.frames.size());
+  // unconstrained accelerations q̈₀ = M⁻¹ (τ − nle)
+  crba(model, data, q);
+  choleskyFactor(model, data);
+  forwardKinematics(model, data, q, v, cdata.zero);  // data.a: accelerations at q̈ = 0
+  nonLinearEffects(model, data, q, v);
+  data.qdd = tau - data.nle;
+  choleskySolve(model, data, data.qdd);
+  if (k == 0) return;
+  // contact Jacobian and J̇ v
+  for (int c = 0; c < k; ++c) {
+    const int frame = cdata.frames[c];
+    framePointJacobian(model, data, frame, cdata.J.middleRows(3 * c, 3));
+    cdata.gamma.segment<3>(3 * c) = frameClassicalAcceleration(model, data, frame).tail<3>();
+  }
+  // A = J M⁻¹ Jᵀ, f = −A⁻¹ (J q̈₀ + J̇ v), q̈ = q̈₀ + M⁻¹ Jᵀ f
+  cdata.MinvJt = cdata.J.transpose();
+  choleskySolveColumns(model, data, cdata.MinvJt);
+  cdata.A.noalias() = cdata.J * cdata.MinvJt;
+  Eigen::LLT<Eigen::Ref<MatX>> llt(cdata.A);
+  if (llt.info() != Eigen::Success) {
+    throw ContactError("contact constraints are not independent (J M⁻¹ Jᵀ is singular)");
+  }
+  cdata.rhs = -cdata.gamma;
+  cdata.rhs.noalias() -= cdata.J * data.qdd;
+  llt.solveInPlace(cdata.rhs);
+  cdata.force = cdata.rhs;
+  data.qdd.noalias() += cdata.MinvJt * cdata.force;
+}
+
+}  // namespace colloco

@@ -1,0 +1,53 @@
+// Workspace and results of the dynamics algorithms for one Model.
+//
+// Data is created from a Model once; every algorithm call afterwards writes into it without any
+// heap allocation. All per-body quantities are expressed in the body's own frame unless the name
+// starts with `o` (world frame).
+#pragma once
+
+#include <vector>
+
+#include "colloco/dynamics/spatial.hpp"
+#include "colloco/model/model.hpp"
+
+namespace colloco {
+
+struct Data {
+  explicit Data(const Model& model);
+
+  // Kinematics (forwardKinematics, updateFramePlacements).
+  std::vector<Vec6> S;    ///< joint motion subspace of body i in its frame (constant)
+  std::vector<SE3> liMi;  ///< pose of body i in its parent's frame
+  std::vector<SE3> oMi;   ///< pose of body i in the world
+  std::vector<SE3> oMf;   ///< pose of each frame in the world
+  std::vector<Vec6> v;    ///< spatial velocity of body i, body frame
+  std::vector<Vec6> a;    ///< spatial acceleration of body i, body frame, without gravity
+  std::vector<Vec6> f;    ///< RNEA: spatial force transmitted by joint i, body frame
+
+  // ABA workspace.
+  std::vector<Mat6> IA;      ///< articulated-body inertia, body frame
+  std::vector<Vec6> pA;      ///< articulated bias force, body frame
+  std::vector<Vec6> U;       ///< IA S
+  std::vector<Vec6> c;       ///< velocity-product acceleration v × S q̇
+  std::vector<double> Dinv;  ///< 1 / (Sᵀ IA S)
+  std::vector<double> u;     ///< τ − Sᵀ pA
+  std::vector<Vec6> ag;      ///< acceleration including the gravity offset (ABA, RNEA)
+
+  // CRBA workspace.
+  std::vector<Inertia> Ycrb;  ///< composite rigid-body inertia of subtree i, body frame
+
+  // Results.
+  VecX tau;   ///< rnea: generalized forces, dim nv
+  VecX qdd;   ///< aba / contactDynamics: generalized accelerations, dim nv
+  VecX nle;   ///< nonLinearEffects: bias forces C(q, v) q̇ + g(q), dim nv
+  MatX M;     ///< crba: joint-space mass matrix, nv × nv, symmetric (both triangles filled)
+  MatX Mfac;  ///< choleskyFactor: tree-sparse LᵀDL factor of M (see crba.hpp)
+  VecX tmp;   ///< scratch, dim nv
+
+  Vec3 com = Vec3::Zero();        ///< centerOfMass: whole-model centre of mass, world frame
+  double mass = 0.0;              ///< centerOfMass: total mass
+  std::vector<Vec3> ocomSubtree;  ///< scratch: mass-weighted subtree centre of mass, world
+  std::vector<double> massSubtree;
+};
+
+}  // namespace colloco

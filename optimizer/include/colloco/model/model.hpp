@@ -1,0 +1,91 @@
+// The constant description of a kinematic tree, built once from a URDF.
+//
+// Every movable body carries exactly one one-degree-of-freedom joint (revolute or prismatic), so
+// nq = nv = number of bodies, and body i is moved by coordinate i. Bodies are numbered in the
+// URDF's depth-first order: a parent always comes before its children. URDF fixed joints are
+// merged: the child's inertia is added to its parent body and the child becomes a frame.
+// A floating base is six virtual one-dof bodies above the root link: translations along world
+// x, y, z, then rotations about z, y, x (yaw, pitch, roll), the last carrying the root link.
+#pragma once
+
+#include <limits>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include "colloco/dynamics/spatial.hpp"
+
+namespace colloco {
+
+/// A model file that cannot be used: the message names the file, the element and the reason.
+class ModelError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+enum class JointType { Revolute, Prismatic };
+
+/// A named frame rigidly attached to a body (body −1 is the world).
+struct Frame {
+  std::string name;
+  int body = -1;       ///< body the frame is attached to, −1 for the world
+  SE3 placement;       ///< pose of the frame in the body's frame
+  bool isLink = true;  ///< a URDF link (true) or a point added later, e.g. a contact (false)
+};
+
+struct Model {
+  int nbodies = 0;  ///< number of movable bodies = number of coordinates
+  int nq = 0;       ///< configuration dimension (= nbodies)
+  int nv = 0;       ///< velocity dimension (= nq)
+
+  // Per body i, 0 <= i < nbodies, in depth-first order.
+  std::vector<int> parent;           ///< parent body, −1 for the world
+  std::vector<JointType> jointType;  ///< kind of the joint that moves body i
+  std::vector<Vec3> axis;            ///< unit joint axis in body i's frame
+  std::vector<SE3> jointPlacement;   ///< pose of body i's joint frame in its parent's frame (q = 0)
+  std::vector<Inertia> inertia;      ///< inertia of body i (with merged fixed links), own frame
+  std::vector<std::string> jointName;  ///< joint names, the names files and reports use
+  std::vector<std::string> bodyName;   ///< URDF link that body i is (virtual name for the base)
+  std::vector<double> lowerLimit;      ///< position limits [rad or m]; −inf/+inf when none
+  std::vector<double> upperLimit;
+  std::vector<double> velocityLimit;  ///< +inf when none
+  std::vector<double> effortLimit;    ///< +inf when none [N·m or N]
+  std::vector<bool> actuated;         ///< false for the six floating-base coordinates
+  std::vector<std::vector<int>> children;
+  std::vector<int> subtreeEnd;  ///< bodies i..subtreeEnd[i]-1 form the subtree of i
+
+  std::vector<Frame> frames;  ///< every URDF link, then added frames
+  Vec3 gravity = Vec3(0.0, 0.0, -9.81);
+  bool floatingBase = false;
+  std::string name;        ///< the URDF robot name
+  std::string sourceFile;  ///< path the model was read from (empty if from a string)
+  std::string rootLink;    ///< the URDF's root link
+  Inertia rootInertia;     ///< inertia of the root link when it is fixed to the world
+
+  /// Index of the joint named `name`, or −1.
+  int jointIndex(const std::string& name) const;
+  /// Index of the frame named `name`, or −1.
+  int frameIndex(const std::string& name) const;
+  /// Adds a frame attached to the body that carries frame `attachedTo`, at `placement` relative
+  /// to that frame; returns its index. Throws ModelError on an unknown or duplicate name.
+  int addFrame(const std::string& name, const std::string& attachedTo, const SE3& placement);
+  /// Total mass of the movable bodies (plus the root link when floating).
+  double totalMass() const;
+  /// True when body `ancestor` is body `i` or one of its ancestors.
+  bool isAncestor(int ancestor, int i) const { return ancestor <= i && i < subtreeEnd[ancestor]; }
+};
+
+struct UrdfOptions {
+  bool floatingBase = false;
+};
+
+/// Reads a URDF file into a Model. Throws ModelError naming the file, element and reason.
+Model loadUrdf(const std::string& path, const UrdfOptions& options = {});
+/// Same from a URDF document in memory; `sourceName` is used in messages.
+Model loadUrdfString(const std::string& xml, const UrdfOptions& options = {},
+                     const std::string& sourceName = "<string>");
+
+/// Names of the six floating-base coordinates, in order.
+extern const char* const kFloatingBaseJointNames[6];
+
+}  // namespace colloco

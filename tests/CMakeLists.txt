@@ -1,0 +1,33 @@
+find_package(GTest REQUIRED)
+include(GoogleTest)
+
+# One test executable per module folder; data paths come from compile definitions.
+set(COLLOCO_TEST_DEFS
+  COLLOCO_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+  COLLOCO_TEST_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data"
+  COLLOCO_MODELS_DIR="${PROJECT_SOURCE_DIR}/models"
+  COLLOCO_BINARY="$<TARGET_FILE:colloco>")
+
+function(colloco_test_folder folder)
+  file(GLOB sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${folder}/*_test.cpp)
+  if(NOT sources)
+    return()
+  endif()
+  file(GLOB support CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/support/*.cpp)
+  set(target ${folder}_tests)
+  add_executable(${target} ${sources} ${support})
+  target_include_directories(${target} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+  target_link_libraries(${target} PRIVATE colloco::optimizer colloco::mujoco_bridge GTest::gtest_main
+    urdfdom::urdfdom_model yaml-cpp)
+  target_compile_definitions(${target} PRIVATE ${COLLOCO_TEST_DEFS})
+  add_dependencies(${target} colloco)
+  gtest_discover_tests(${target} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
+endfunction()
+
+foreach(folder model dynamics muscle collocation cli mujoco scenarios)
+  colloco_test_folder(${folder})
+endforeach()
+
+if(COLLOCO_BUILD_BENCHMARKS)
+  add_subdirectory(benchmarks)
+endif()

@@ -1,0 +1,8 @@
+find_package(benchmark REQUIRED)
+file(GLOB sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*_bench.cpp)
+foreach(src ${sources})
+  get_filename_component(name ${src} NAME_WE)
+  add_executable(${name} ${src})
+  target_link_libraries(${name} PRIVATE colloco::optimizer colloco::mujoco_bridge benchmark::benchmark)
+  target_compile_definitions(${name} PRIVATE ${COLLOCO_TEST_DEFS} COLLOCO_BUILD_TYPE="${CMAKE_BUILD_TYPE}")
+endforeach()
