@@ -1,0 +1,763 @@
+#include "colloco/collocation/transcription.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <stdexcept>
+
+namespace colloco {
+
+PhaseGrids uniformGrids(const OptimalControlProblem& problem) {
+  PhaseGrids grids;
+  for (const auto& ph : problem.phases) {
+    std::vector<double> g(ph.gridPoints);
+    for (int j = 0; j < ph.gridPoints; ++j) g[j] = static_cast<double>(j) / (ph.gridPoints - 1);
+    g.back() = 1.0;
+    grids.push_back(std::move(g));
+  }
+  return grids;
+}
+
+namespace {
+
+// A dense Jacobian block: its first row and, for every entry in column-major order, the slot in
+// the triplet arrays (-1 when the column is a fixed variable).
+struct Block {
+  int row0 = 0;
+  int rows = 0;
+  std::vector<int> cols;  // full variable indices
+  std::vector<int> slot;  // rows * cols.size()
+};
+
+// A constraint evaluated at one point with its Jacobian workspace [Gx Gu (Gt) Gp].
+struct ConstraintWork {
+  PointConstraint* c = nullptr;
+  bool usesT = false;
+  Eigen::MatrixXd G;
+  Eigen::VectorXd Gt;
+  std::vector<Block> blocks;  // one per node it applies to
+};
+
+struct PhaseWork {
+  int nx = 0, nu = 0, N = 0, offset = 0, stride = 0, tIndex = 0;
+  bool timeDependent = false;
+  const std::vector<double>* tau = nullptr;
+  int defectRow = 0;
+  // dynamics at nodes and midpoints
+  Eigen::MatrixXd F, Fm, Xm, Um, Ft, Ftm;
+  std::vector<Eigen::MatrixXd> Jx, Ju, Jp, Jxm, Jum, Jpm;
+  Eigen::MatrixXd B, AJ;
+  std::vector<Block> defectBlocks;
+  std::vector<ConstraintWork> path, initial, final;
+  // cost workspace
+  Eigen::VectorXd Lx, Lu, Lp, Lxm, Lum, Lpm, a, dx, dp, tmp;
+};
+
+struct LinkWork {
+  int row0 = 0;
+  std::vector<int> toCol, fromCol, toSlot, fromSlot;
+};
+
+}  // namespace
+
+struct Transcription::Impl {
+  OptimalControlProblem& prob;
+  CollocationScheme scheme;
+  PhaseGrids grids;
+  int np = 0, pOffset = 0, nFull = 0, n = 0, m = 0, nnz = 0;
+  Eigen::VectorXd lbFull, ubFull, guessFull, z, gradFull;
+  std::vector<int> fullToReduced, reducedToFull;
+  std::vector<double> gl, gu;
+  std::vector<int> jacRows, jacCols;
+  std::vector<PhaseWork> phases;
+  std::vector<LinkWork> links;
+  bool valuesReady = false, jacobiansReady = false, havePoint = false;
+
+  Impl(OptimalControlProblem& p, CollocationScheme s, PhaseGrids g)
+      : prob(p), scheme(s), grids(std::move(g)) {}
+
+  auto xSeg(const PhaseWork& w, int j) { return z.segment(w.offset + j * w.stride, w.nx); }
+  auto uSeg(const PhaseWork& w, int j) { return z.segment(w.offset + j * w.stride + w.nx, w.nu); }
+  auto pSeg() { return z.segment(pOffset, np); }
+  double T(const PhaseWork& w) const { return z[w.tIndex]; }
+
+  void build();
+  Block makeBlock(int row0, int rows, std::vector<int> cols);
+  void setPoint(const double* x, bool newX);
+  void computeValues();
+  void computeJacobians();
+  void fillDefectBlock(PhaseWork& w, int j);
+};
+
+Block Transcription::Impl::makeBlock(int row0, int rows, std::vector<int> cols) {
+  Block b;
+  b.row0 = row0;
+  b.rows = rows;
+  b.cols = std::move(cols);
+  b.slot.assign(static_cast<size_t>(rows) * b.cols.size(), -1);
+  for (size_t c = 0; c < b.cols.size(); ++c) {
+    const int red = fullToReduced[b.cols[c]];
+    if (red < 0) continue;
+    for (int r = 0; r < rows; ++r) {
+      b.slot[c * rows + r] = static_cast<int>(jacRows.size());
+      jacRows.push_back(row0 + r);
+      jacCols.push_back(red);
+    }
+  }
+  return b;
+}
+
+void Transcription::Impl::build() {
+  prob.validate();
+  if (grids.empty()) grids = uniformGrids(prob);
+  if (grids.size() != prob.phases.size())
+    throw std::invalid_argument("transcription: one grid per phase is needed");
+  for (size_t k = 0; k < grids.size(); ++k) {
+    const auto& g = grids[k];
+    bool ok = g.size() >= 2 && g.front() == 0.0 && g.back() == 1.0;
+    for (size_t j = 1; ok && j < g.size(); ++j) ok = g[j] > g[j - 1];
+    if (!ok)
+      throw std::invalid_argument("transcription: grid of phase " + std::to_string(k) +
+                                  " must increase from 0 to 1 with >= 2 points");
+  }
+  np = prob.np();
+
+  // variable layout
+  int offset = 0;
+  phases.resize(prob.phases.size());
+  for (size_t k = 0; k < prob.phases.size(); ++k) {
+    const Phase& ph = prob.phases[k];
+    PhaseWork& w = phases[k];
+    w.nx = ph.nx();
+    w.nu = ph.nu();
+    w.N = static_cast<int>(grids[k].size());
+    w.tau = &grids[k];
+    w.stride = w.nx + w.nu;
+    w.offset = offset;
+    w.tIndex = offset + w.N * w.stride;
+    w.timeDependent = ph.dynamics->timeDependent();
+    offset = w.tIndex + 1;
+  }
+  pOffset = offset;
+  nFull = offset + np;
+
+  // bounds and guess in full space
+  lbFull.resize(nFull);
+  ubFull.resize(nFull);
+  for (size_t k = 0; k < prob.phases.size(); ++k) {
+    const Phase& ph = prob.phases[k];
+    const PhaseWork& w = phases[k];
+    for (int j = 0; j < w.N; ++j) {
+      Eigen::VectorXd lo = ph.stateLower, hi = ph.stateUpper;
+      if (j == 0) {
+        lo = lo.cwiseMax(ph.initialLower);
+        hi = hi.cwiseMin(ph.initialUpper);
+      }
+      if (j == w.N - 1) {
+        lo = lo.cwiseMax(ph.finalLower);
+        hi = hi.cwiseMin(ph.finalUpper);
+      }
+      lbFull.segment(w.offset + j * w.stride, w.nx) = lo;
+      ubFull.segment(w.offset + j * w.stride, w.nx) = hi;
+      lbFull.segment(w.offset + j * w.stride + w.nx, w.nu) = ph.controlLower;
+      ubFull.segment(w.offset + j * w.stride + w.nx, w.nu) = ph.controlUpper;
+    }
+    lbFull[w.tIndex] = ph.durationLower;
+    ubFull[w.tIndex] = ph.durationUpper;
+  }
+  lbFull.segment(pOffset, np) = prob.parameterLower;
+  ubFull.segment(pOffset, np) = prob.parameterUpper;
+
+  // fixed variables are removed
+  fullToReduced.assign(nFull, -1);
+  for (int i = 0; i < nFull; ++i)
+    if (lbFull[i] != ubFull[i]) {
+      fullToReduced[i] = static_cast<int>(reducedToFull.size());
+      reducedToFull.push_back(i);
+    }
+  n = static_cast<int>(reducedToFull.size());
+  z = lbFull;  // fixed values; free ones are overwritten at each point
+  gradFull.setZero(nFull);
+
+  // constraint rows and Jacobian blocks
+  int row = 0;
+  auto addRows = [&](int count, const Eigen::VectorXd& lo, const Eigen::VectorXd& hi) {
+    for (int i = 0; i < count; ++i) {
+      gl.push_back(lo[i]);
+      gu.push_back(hi[i]);
+    }
+    row += count;
+  };
+  for (size_t k = 0; k < prob.phases.size(); ++k) {
+    Phase& ph = prob.phases[k];
+    PhaseWork& w = phases[k];
+    const int nx = w.nx, nu = w.nu, N = w.N;
+    w.defectRow = row;
+    const Eigen::VectorXd zeros = Eigen::VectorXd::Zero(nx);
+    for (int j = 0; j + 1 < N; ++j) {
+      std::vector<int> cols;
+      for (int c = 0; c < 2 * w.stride; ++c) cols.push_back(w.offset + j * w.stride + c);
+      cols.push_back(w.tIndex);
+      for (int i = 0; i < np; ++i) cols.push_back(pOffset + i);
+      w.defectBlocks.push_back(makeBlock(row, nx, std::move(cols)));
+      addRows(nx, zeros, zeros);
+    }
+    auto addConstraints = [&](std::vector<std::shared_ptr<PointConstraint>>& list,
+                              std::vector<ConstraintWork>& work, int first, int last,
+                              bool atStart) {
+      for (auto& c : list) {
+        ConstraintWork cw;
+        cw.c = c.get();
+        cw.usesT = !atStart && c->timeDependent();
+        const int ng = c->size();
+        cw.G.setZero(ng, w.stride + (cw.usesT ? 1 : 0) + np);
+        cw.Gt.setZero(ng);
+        for (int j = first; j <= last; ++j) {
+          std::vector<int> cols;
+          for (int i = 0; i < w.stride; ++i) cols.push_back(w.offset + j * w.stride + i);
+          if (cw.usesT) cols.push_back(w.tIndex);
+          for (int i = 0; i < np; ++i) cols.push_back(pOffset + i);
+          cw.blocks.push_back(makeBlock(row, ng, std::move(cols)));
+          addRows(ng, c->lower, c->upper);
+        }
+        work.push_back(std::move(cw));
+      }
+    };
+    addConstraints(ph.pathConstraints, w.path, 0, N - 1, false);
+    addConstraints(ph.initialConstraints, w.initial, 0, 0, true);
+    addConstraints(ph.finalConstraints, w.final, N - 1, N - 1, false);
+
+    // workspace
+    w.F.setZero(nx, N);
+    w.Ft.setZero(nx, N);
+    w.Fm.setZero(nx, N - 1);
+    w.Ftm.setZero(nx, N - 1);
+    w.Xm.setZero(nx, N - 1);
+    w.Um.setZero(nu, N - 1);
+    w.Jx.assign(N, Eigen::MatrixXd::Zero(nx, nx));
+    w.Ju.assign(N, Eigen::MatrixXd::Zero(nx, nu));
+    w.Jp.assign(N, Eigen::MatrixXd::Zero(nx, np));
+    w.Jxm.assign(N - 1, Eigen::MatrixXd::Zero(nx, nx));
+    w.Jum.assign(N - 1, Eigen::MatrixXd::Zero(nx, nu));
+    w.Jpm.assign(N - 1, Eigen::MatrixXd::Zero(nx, np));
+    w.B.setZero(nx, 2 * w.stride + 1 + np);
+    w.AJ.setZero(nx, std::max(nx, std::max(nu, np)));
+    for (auto* v : {&w.Lx, &w.Lxm, &w.a, &w.dx, &w.tmp}) v->setZero(nx);
+    for (auto* v : {&w.Lu, &w.Lum}) v->setZero(nu);
+    for (auto* v : {&w.Lp, &w.Lpm, &w.dp}) v->setZero(np);
+  }
+  for (const auto& l : prob.linkages) {
+    LinkWork lw;
+    lw.row0 = row;
+    const PhaseWork& from = phases[l.from];
+    const PhaseWork& to = phases[l.to];
+    for (int r = 0; r < l.size(); ++r) {
+      lw.toCol.push_back(to.offset + l.target[r]);
+      lw.fromCol.push_back(from.offset + (from.N - 1) * from.stride + l.source[r]);
+      auto slotOf = [&](int col) {
+        const int red = fullToReduced[col];
+        if (red < 0) return -1;
+        jacRows.push_back(row + r);
+        jacCols.push_back(red);
+        return static_cast<int>(jacRows.size()) - 1;
+      };
+      lw.toSlot.push_back(slotOf(lw.toCol.back()));
+      lw.fromSlot.push_back(slotOf(lw.fromCol.back()));
+    }
+    const Eigen::VectorXd zeros = Eigen::VectorXd::Zero(l.size());
+    addRows(l.size(), zeros, zeros);
+    links.push_back(std::move(lw));
+  }
+  m = row;
+  nnz = static_cast<int>(jacRows.size());
+}
+
+void Transcription::Impl::setPoint(const double* x, bool newX) {
+  if (!newX && havePoint) return;
+  for (int i = 0; i < n; ++i) z[reducedToFull[i]] = x[i];
+  havePoint = true;
+  valuesReady = jacobiansReady = false;
+}
+
+void Transcription::Impl::computeValues() {
+  if (valuesReady) return;
+  for (size_t k = 0; k < phases.size(); ++k) {
+    PhaseWork& w = phases[k];
+    Dynamics& dyn = *prob.phases[k].dynamics;
+    const double Tk = T(w);
+    const auto& tau = *w.tau;
+    for (int j = 0; j < w.N; ++j) dyn.eval(Tk * tau[j], xSeg(w, j), uSeg(w, j), pSeg(), w.F.col(j));
+    if (scheme != CollocationScheme::HermiteSimpson) continue;
+    for (int j = 0; j + 1 < w.N; ++j) {
+      const double h = Tk * (tau[j + 1] - tau[j]);
+      w.Xm.col(j) = 0.5 * (xSeg(w, j) + xSeg(w, j + 1)) + (h / 8) * (w.F.col(j) - w.F.col(j + 1));
+      w.Um.col(j) = 0.5 * (uSeg(w, j) + uSeg(w, j + 1));
+      dyn.eval(Tk * 0.5 * (tau[j] + tau[j + 1]), w.Xm.col(j), w.Um.col(j), pSeg(), w.Fm.col(j));
+    }
+  }
+  valuesReady = true;
+}
+
+void Transcription::Impl::computeJacobians() {
+  if (jacobiansReady) return;
+  for (size_t k = 0; k < phases.size(); ++k) {
+    PhaseWork& w = phases[k];
+    Dynamics& dyn = *prob.phases[k].dynamics;
+    const double Tk = T(w);
+    const auto& tau = *w.tau;
+    for (int j = 0; j < w.N; ++j) {
+      dyn.jacobian(Tk * tau[j], xSeg(w, j), uSeg(w, j), pSeg(), w.F.col(j), w.Jx[j], w.Ju[j],
+                   w.Jp[j]);
+      if (w.timeDependent)
+        dyn.timeDerivative(Tk * tau[j], xSeg(w, j), uSeg(w, j), pSeg(), w.Ft.col(j));
+    }
+    if (scheme != CollocationScheme::HermiteSimpson) continue;
+    for (int j = 0; j + 1 < w.N; ++j) {
+      const double h = Tk * (tau[j + 1] - tau[j]);
+      const double tm = Tk * 0.5 * (tau[j] + tau[j + 1]);
+      w.Xm.col(j) = 0.5 * (xSeg(w, j) + xSeg(w, j + 1)) + (h / 8) * (w.F.col(j) - w.F.col(j + 1));
+      w.Um.col(j) = 0.5 * (uSeg(w, j) + uSeg(w, j + 1));
+      dyn.jacobian(tm, w.Xm.col(j), w.Um.col(j), pSeg(), w.Fm.col(j), w.Jxm[j], w.Jum[j], w.Jpm[j]);
+      if (w.timeDependent) dyn.timeDerivative(tm, w.Xm.col(j), w.Um.col(j), pSeg(), w.Ftm.col(j));
+    }
+  }
+  valuesReady = jacobiansReady = true;
+}
+
+// B = d(defect_j)/d[x_j u_j x_{j+1} u_{j+1} T p]
+void Transcription::Impl::fillDefectBlock(PhaseWork& w, int j) {
+  const int nx = w.nx, nu = w.nu, s = w.stride, np_ = np;
+  const auto& tau = *w.tau;
+  const double dtau = tau[j + 1] - tau[j], h = T(w) * dtau;
+  auto& B = w.B;
+  auto Bx0 = B.block(0, 0, nx, nx);
+  auto Bu0 = B.block(0, nx, nx, nu);
+  auto Bx1 = B.block(0, s, nx, nx);
+  auto Bu1 = B.block(0, s + nx, nx, nu);
+  auto BT = B.col(2 * s);
+  auto Bp = B.block(0, 2 * s + 1, nx, np_);
+  if (scheme == CollocationScheme::Trapezoidal) {
+    Bx0 = -(h / 2) * w.Jx[j];
+    Bx0.diagonal().array() -= 1.0;
+    Bu0 = -(h / 2) * w.Ju[j];
+    Bx1 = -(h / 2) * w.Jx[j + 1];
+    Bx1.diagonal().array() += 1.0;
+    Bu1 = -(h / 2) * w.Ju[j + 1];
+    Bp = -(h / 2) * (w.Jp[j] + w.Jp[j + 1]);
+    BT = -(dtau / 2) * (w.F.col(j) + w.F.col(j + 1));
+    if (w.timeDependent) BT -= (h / 2) * (tau[j] * w.Ft.col(j) + tau[j + 1] * w.Ft.col(j + 1));
+    return;
+  }
+  const auto& A = w.Jxm[j];
+  const double c1 = h / 6, c2 = h / 3, c3 = h * h / 12;
+  auto AJx = w.AJ.leftCols(nx);
+  AJx.noalias() = A * w.Jx[j];
+  Bx0 = -c1 * w.Jx[j] - c2 * A - c3 * AJx;
+  Bx0.diagonal().array() -= 1.0;
+  AJx.noalias() = A * w.Jx[j + 1];
+  Bx1 = -c1 * w.Jx[j + 1] - c2 * A + c3 * AJx;
+  Bx1.diagonal().array() += 1.0;
+  auto AJu = w.AJ.leftCols(nu);
+  AJu.noalias() = A * w.Ju[j];
+  Bu0 = -c1 * w.Ju[j] - c3 * AJu - c2 * w.Jum[j];
+  AJu.noalias() = A * w.Ju[j + 1];
+  Bu1 = -c1 * w.Ju[j + 1] + c3 * AJu - c2 * w.Jum[j];
+  if (np_ > 0) {
+    auto AJp = w.AJ.leftCols(np_);
+    AJp.noalias() = A * (w.Jp[j] - w.Jp[j + 1]);
+    Bp = -c1 * (w.Jp[j] + w.Jp[j + 1]) - (2 * h / 3) * w.Jpm[j] - c3 * AJp;
+  }
+  w.tmp = w.F.col(j) - w.F.col(j + 1);
+  BT.noalias() = -(h * dtau / 12) * (A * w.tmp);
+  BT -= (dtau / 6) * (w.F.col(j) + 4 * w.Fm.col(j) + w.F.col(j + 1));
+  if (w.timeDependent) {
+    const double tm = 0.5 * (tau[j] + tau[j + 1]);
+    w.tmp = tau[j] * w.Ft.col(j) - tau[j + 1] * w.Ft.col(j + 1);
+    BT.noalias() -= (h * h / 12) * (A * w.tmp);
+    BT -= c1 * (tau[j] * w.Ft.col(j) + tau[j + 1] * w.Ft.col(j + 1) + 4 * tm * w.Ftm.col(j));
+  }
+}
+
+Transcription::Transcription(OptimalControlProblem& problem, CollocationScheme scheme,
+                             PhaseGrids grids)
+    : impl_(std::make_unique<Impl>(problem, scheme, std::move(grids))) {
+  impl_->build();
+  setGuessFromProblem();
+}
+
+Transcription::~Transcription() = default;
+
+int Transcription::numVariables() const {
+  return impl_->n;
+}
+int Transcription::numConstraints() const {
+  return impl_->m;
+}
+int Transcription::jacobianNonZeros() const {
+  return impl_->nnz;
+}
+const PhaseGrids& Transcription::grids() const {
+  return impl_->grids;
+}
+CollocationScheme Transcription::scheme() const {
+  return impl_->scheme;
+}
+
+int Transcription::stateIndex(int k, int j, int i) const {
+  const auto& w = impl_->phases.at(k);
+  return w.offset + j * w.stride + i;
+}
+int Transcription::controlIndex(int k, int j, int i) const {
+  const auto& w = impl_->phases.at(k);
+  return w.offset + j * w.stride + w.nx + i;
+}
+int Transcription::durationIndex(int k) const {
+  return impl_->phases.at(k).tIndex;
+}
+int Transcription::reducedIndex(int full) const {
+  return impl_->fullToReduced.at(full);
+}
+
+void Transcription::bounds(double* xl, double* xu, double* gl, double* gu) const {
+  for (int i = 0; i < impl_->n; ++i) {
+    xl[i] = impl_->lbFull[impl_->reducedToFull[i]];
+    xu[i] = impl_->ubFull[impl_->reducedToFull[i]];
+  }
+  std::copy(impl_->gl.begin(), impl_->gl.end(), gl);
+  std::copy(impl_->gu.begin(), impl_->gu.end(), gu);
+}
+
+void Transcription::initialPoint(double* x) const {
+  for (int i = 0; i < impl_->n; ++i) x[i] = impl_->guessFull[impl_->reducedToFull[i]];
+}
+
+void Transcription::setGuessFromProblem() {
+  auto& d = *impl_;
+  d.guessFull = d.lbFull;
+  for (size_t k = 0; k < d.phases.size(); ++k) {
+    const Phase& ph = d.prob.phases[k];
+    const PhaseWork& w = d.phases[k];
+    for (int j = 0; j < w.N; ++j) {
+      const double s = (*w.tau)[j];
+      d.guessFull.segment(w.offset + j * w.stride, w.nx) =
+          (1 - s) * ph.guessInitial + s * ph.guessFinal;
+      d.guessFull.segment(w.offset + j * w.stride + w.nx, w.nu) = ph.guessControl;
+    }
+    d.guessFull[w.tIndex] = ph.guessDuration;
+  }
+  d.guessFull.segment(d.pOffset, d.np) = d.prob.parameterGuess;
+  // fixed variables keep their fixed value
+  for (int i = 0; i < d.nFull; ++i)
+    if (d.fullToReduced[i] < 0) d.guessFull[i] = d.lbFull[i];
+}
+
+void Transcription::setGuess(const Trajectory& guess) {
+  setGuessFromProblem();
+  auto& d = *impl_;
+  for (size_t k = 0; k < d.phases.size() && k < guess.phases.size(); ++k) {
+    const auto& gp = guess.phases[k];
+    const PhaseWork& w = d.phases[k];
+    if (gp.nx() != w.nx || gp.nu() != w.nu || gp.gridPoints() < 2) continue;
+    Eigen::VectorXd x(w.nx), u(w.nu);
+    for (int j = 0; j < w.N; ++j) {
+      const double t = gp.times.front() + (*w.tau)[j] * gp.duration();
+      gp.state(t, x);
+      gp.control(t, u);
+      d.guessFull.segment(w.offset + j * w.stride, w.nx) = x;
+      d.guessFull.segment(w.offset + j * w.stride + w.nx, w.nu) = u;
+    }
+    d.guessFull[w.tIndex] = gp.duration();
+  }
+  if (guess.parameters.size() == d.np) d.guessFull.segment(d.pOffset, d.np) = guess.parameters;
+  for (int i = 0; i < d.nFull; ++i)
+    if (d.fullToReduced[i] < 0) d.guessFull[i] = d.lbFull[i];
+}
+
+bool Transcription::objective(const double* x, bool newX, double& f) {
+  auto& d = *impl_;
+  d.setPoint(x, newX);
+  f = 0.0;
+  bool needValues = false;
+  for (const auto& ph : d.prob.phases) needValues = needValues || !ph.lagrangeCosts.empty();
+  if (needValues && d.scheme == CollocationScheme::HermiteSimpson) d.computeValues();
+  for (size_t k = 0; k < d.phases.size(); ++k) {
+    Phase& ph = d.prob.phases[k];
+    PhaseWork& w = d.phases[k];
+    const double Tk = d.T(w);
+    for (auto& c : ph.mayerCosts) f += c->eval(Tk, d.xSeg(w, w.N - 1), d.pSeg());
+    const auto& tau = *w.tau;
+    for (auto& c : ph.lagrangeCosts) {
+      for (int j = 0; j + 1 < w.N; ++j) {
+        const double h = Tk * (tau[j + 1] - tau[j]);
+        const double L0 = c->eval(Tk * tau[j], d.xSeg(w, j), d.uSeg(w, j), d.pSeg());
+        const double L1 = c->eval(Tk * tau[j + 1], d.xSeg(w, j + 1), d.uSeg(w, j + 1), d.pSeg());
+        if (d.scheme == CollocationScheme::Trapezoidal) {
+          f += h / 2 * (L0 + L1);
+        } else {
+          const double Lm =
+              c->eval(Tk * 0.5 * (tau[j] + tau[j + 1]), w.Xm.col(j), w.Um.col(j), d.pSeg());
+          f += h / 6 * (L0 + 4 * Lm + L1);
+        }
+      }
+    }
+  }
+  return std::isfinite(f);
+}
+
+bool Transcription::gradient(const double* x, bool newX, double* grad) {
+  auto& d = *impl_;
+  d.setPoint(x, newX);
+  bool needJac = false;
+  for (const auto& ph : d.prob.phases) needJac = needJac || !ph.lagrangeCosts.empty();
+  if (needJac && d.scheme == CollocationScheme::HermiteSimpson) d.computeJacobians();
+  auto& gf = d.gradFull;
+  gf.setZero();
+  auto gp = gf.segment(d.pOffset, d.np);
+  for (size_t k = 0; k < d.phases.size(); ++k) {
+    Phase& ph = d.prob.phases[k];
+    PhaseWork& w = d.phases[k];
+    const double Tk = d.T(w);
+    const auto& tau = *w.tau;
+    auto gx = [&](int j) { return gf.segment(w.offset + j * w.stride, w.nx); };
+    auto gu = [&](int j) { return gf.segment(w.offset + j * w.stride + w.nx, w.nu); };
+    for (auto& c : ph.mayerCosts) {
+      double dT = 0;
+      c->gradient(Tk, d.xSeg(w, w.N - 1), d.pSeg(), dT, w.dx, w.dp);
+      gf[w.tIndex] += dT;
+      gx(w.N - 1) += w.dx;
+      gp += w.dp;
+    }
+    for (auto& c : ph.lagrangeCosts) {
+      for (int j = 0; j + 1 < w.N; ++j) {
+        const double dtau = tau[j + 1] - tau[j], h = Tk * dtau;
+        const double wEnd = d.scheme == CollocationScheme::Trapezoidal ? 0.5 : 1.0 / 6;
+        // end points
+        for (int e = 0; e < 2; ++e) {
+          const int node = j + e;
+          double Lt = 0;
+          const double L = c->gradient(Tk * tau[node], d.xSeg(w, node), d.uSeg(w, node), d.pSeg(),
+                                       w.Lx, w.Lu, w.Lp, Lt);
+          gx(node) += (wEnd * h) * w.Lx;
+          gu(node) += (wEnd * h) * w.Lu;
+          gp += (wEnd * h) * w.Lp;
+          gf[w.tIndex] += wEnd * dtau * L + wEnd * h * Lt * tau[node];
+        }
+        if (d.scheme == CollocationScheme::Trapezoidal) continue;
+        // midpoint, through x_m = (x_j + x_{j+1})/2 + h/8 (f_j - f_{j+1})
+        const double taum = 0.5 * (tau[j] + tau[j + 1]);
+        double Lt = 0;
+        const double Lm =
+            c->gradient(Tk * taum, w.Xm.col(j), w.Um.col(j), d.pSeg(), w.Lxm, w.Lum, w.Lpm, Lt);
+        const double wm = 4 * h / 6;
+        const auto& a = w.Lxm;
+        gx(j).noalias() += wm * 0.5 * a;
+        gx(j).noalias() += (wm * h / 8) * (w.Jx[j].transpose() * a);
+        gx(j + 1).noalias() += wm * 0.5 * a;
+        gx(j + 1).noalias() -= (wm * h / 8) * (w.Jx[j + 1].transpose() * a);
+        gu(j).noalias() += wm * 0.5 * w.Lum;
+        gu(j).noalias() += (wm * h / 8) * (w.Ju[j].transpose() * a);
+        gu(j + 1).noalias() += wm * 0.5 * w.Lum;
+        gu(j + 1).noalias() -= (wm * h / 8) * (w.Ju[j + 1].transpose() * a);
+        if (d.np > 0) {
+          gp += wm * w.Lpm;
+          gp.noalias() += (wm * h / 8) * (w.Jp[j].transpose() * a);
+          gp.noalias() -= (wm * h / 8) * (w.Jp[j + 1].transpose() * a);
+        }
+        double dxmdT = (dtau / 8) * a.dot(w.F.col(j) - w.F.col(j + 1));
+        if (w.timeDependent)
+          dxmdT += (h / 8) * a.dot(tau[j] * w.Ft.col(j) - tau[j + 1] * w.Ft.col(j + 1));
+        gf[w.tIndex] += 4 * dtau / 6 * Lm + wm * (dxmdT + Lt * taum);
+      }
+    }
+  }
+  for (int i = 0; i < d.n; ++i) grad[i] = gf[d.reducedToFull[i]];
+  return gf.allFinite();
+}
+
+bool Transcription::constraints(const double* x, bool newX, double* gptr) {
+  auto& d = *impl_;
+  d.setPoint(x, newX);
+  d.computeValues();
+  Eigen::Map<Eigen::VectorXd> g(gptr, d.m);
+  for (size_t k = 0; k < d.phases.size(); ++k) {
+    PhaseWork& w = d.phases[k];
+    const double Tk = d.T(w);
+    const auto& tau = *w.tau;
+    for (int j = 0; j + 1 < w.N; ++j) {
+      const double h = Tk * (tau[j + 1] - tau[j]);
+      auto row = g.segment(w.defectRow + j * w.nx, w.nx);
+      if (d.scheme == CollocationScheme::Trapezoidal)
+        row = d.xSeg(w, j + 1) - d.xSeg(w, j) - (h / 2) * (w.F.col(j) + w.F.col(j + 1));
+      else
+        row = d.xSeg(w, j + 1) - d.xSeg(w, j) -
+              (h / 6) * (w.F.col(j) + 4 * w.Fm.col(j) + w.F.col(j + 1));
+    }
+    auto evalList = [&](std::vector<ConstraintWork>& list, int first) {
+      for (auto& cw : list)
+        for (size_t b = 0; b < cw.blocks.size(); ++b) {
+          const int j = first + static_cast<int>(b);
+          cw.c->eval(Tk * tau[j], d.xSeg(w, j), d.uSeg(w, j), d.pSeg(),
+                     g.segment(cw.blocks[b].row0, cw.blocks[b].rows));
+        }
+    };
+    evalList(w.path, 0);
+    evalList(w.initial, 0);
+    evalList(w.final, w.N - 1);
+  }
+  for (size_t l = 0; l < d.links.size(); ++l) {
+    const auto& link = d.prob.linkages[l];
+    const auto& lw = d.links[l];
+    for (int r = 0; r < link.size(); ++r)
+      g[lw.row0 + r] = d.z[lw.toCol[r]] - link.sign[r] * d.z[lw.fromCol[r]] - link.offset[r];
+  }
+  return g.allFinite();
+}
+
+void Transcription::jacobianStructure(int* rows, int* cols) const {
+  std::copy(impl_->jacRows.begin(), impl_->jacRows.end(), rows);
+  std::copy(impl_->jacCols.begin(), impl_->jacCols.end(), cols);
+}
+
+namespace {
+template <class Derived>
+void scatter(const Block& b, const Eigen::DenseBase<Derived>& B, double* values) {
+  const double* src = B.derived().data();
+  for (size_t i = 0; i < b.slot.size(); ++i)
+    if (b.slot[i] >= 0) values[b.slot[i]] = src[i];
+}
+}  // namespace
+
+bool Transcription::jacobianValues(const double* x, bool newX, double* values) {
+  auto& d = *impl_;
+  d.setPoint(x, newX);
+  d.computeJacobians();
+  bool finite = true;
+  for (size_t k = 0; k < d.phases.size(); ++k) {
+    PhaseWork& w = d.phases[k];
+    const double Tk = d.T(w);
+    const auto& tau = *w.tau;
+    for (int j = 0; j + 1 < w.N; ++j) {
+      d.fillDefectBlock(w, j);
+      finite = finite && w.B.allFinite();
+      scatter(w.defectBlocks[j], w.B, values);
+    }
+    auto jacList = [&](std::vector<ConstraintWork>& list, int first) {
+      for (auto& cw : list) {
+        const int s = w.stride;
+        for (size_t b = 0; b < cw.blocks.size(); ++b) {
+          const int j = first + static_cast<int>(b);
+          cw.c->jacobian(Tk * tau[j], d.xSeg(w, j), d.uSeg(w, j), d.pSeg(), cw.G.leftCols(w.nx),
+                         cw.G.middleCols(w.nx, w.nu), cw.G.rightCols(d.np), cw.Gt);
+          if (cw.usesT) cw.G.col(s) = tau[j] * cw.Gt;
+          finite = finite && cw.G.allFinite();
+          scatter(cw.blocks[b], cw.G, values);
+        }
+      }
+    };
+    jacList(w.path, 0);
+    jacList(w.initial, 0);
+    jacList(w.final, w.N - 1);
+  }
+  for (size_t l = 0; l < d.links.size(); ++l) {
+    const auto& link = d.prob.linkages[l];
+    const auto& lw = d.links[l];
+    for (int r = 0; r < link.size(); ++r) {
+      if (lw.toSlot[r] >= 0) values[lw.toSlot[r]] = 1.0;
+      if (lw.fromSlot[r] >= 0) values[lw.fromSlot[r]] = -link.sign[r];
+    }
+  }
+  return finite;
+}
+
+std::string Transcription::variableName(int i) const {
+  const auto& d = *impl_;
+  const int full = d.reducedToFull.at(i);
+  if (full >= d.pOffset) return "p[" + std::to_string(full - d.pOffset) + "]";
+  for (size_t k = 0; k < d.phases.size(); ++k) {
+    const auto& w = d.phases[k];
+    if (full > w.tIndex) continue;
+    const std::string ph = "phase" + std::to_string(k) + ".";
+    if (full == w.tIndex) return ph + "duration";
+    const int j = (full - w.offset) / w.stride, r = (full - w.offset) % w.stride;
+    const Phase& p = d.prob.phases[k];
+    if (r < w.nx)
+      return ph + (p.stateNames.empty() ? "x" + std::to_string(r) : p.stateNames[r]) + "[" +
+             std::to_string(j) + "]";
+    return ph +
+           (p.controlNames.empty() ? "u" + std::to_string(r - w.nx) : p.controlNames[r - w.nx]) +
+           "[" + std::to_string(j) + "]";
+  }
+  return SparseNlp::variableName(i);
+}
+
+std::string Transcription::constraintName(int i) const {
+  const auto& d = *impl_;
+  for (size_t k = 0; k < d.phases.size(); ++k) {
+    const auto& w = d.phases[k];
+    const int defects = (w.N - 1) * w.nx;
+    if (i >= w.defectRow && i < w.defectRow + defects)
+      return "phase" + std::to_string(k) + ".defect[" + std::to_string((i - w.defectRow) / w.nx) +
+             "][" + std::to_string((i - w.defectRow) % w.nx) + "]";
+    for (const auto* list : {&w.path, &w.initial, &w.final})
+      for (const auto& cw : *list)
+        for (size_t b = 0; b < cw.blocks.size(); ++b)
+          if (i >= cw.blocks[b].row0 && i < cw.blocks[b].row0 + cw.blocks[b].rows)
+            return "phase" + std::to_string(k) + "." + cw.c->name() + "[" + std::to_string(b) + "]";
+  }
+  for (size_t l = 0; l < d.links.size(); ++l)
+    if (i >= d.links[l].row0 && i < d.links[l].row0 + d.prob.linkages[l].size())
+      return d.prob.linkages[l].name + "[" + std::to_string(i - d.links[l].row0) + "]";
+  return SparseNlp::constraintName(i);
+}
+
+NlpSizes Transcription::sizes() const {
+  NlpSizes s = nlpSizes(*this);
+  for (const auto& w : impl_->phases) s.gridPoints += w.N;
+  return s;
+}
+
+Trajectory Transcription::trajectory(const double* x) {
+  auto& d = *impl_;
+  d.setPoint(x, true);
+  d.computeValues();
+  Trajectory t;
+  double start = d.prob.startTime;
+  for (size_t k = 0; k < d.phases.size(); ++k) {
+    const Phase& ph = d.prob.phases[k];
+    const PhaseWork& w = d.phases[k];
+    TrajectoryPhase tp;
+    tp.name = ph.name;
+    tp.startTime = start;
+    tp.stateNames = ph.stateNames;
+    tp.controlNames = ph.controlNames;
+    tp.contacts = ph.contacts;
+    const double Tk = d.T(w);
+    tp.states.resize(w.nx, w.N);
+    tp.controls.resize(w.nu, w.N);
+    for (int j = 0; j < w.N; ++j) {
+      tp.times.push_back(start + Tk * (*w.tau)[j]);
+      tp.states.col(j) = d.xSeg(w, j);
+      tp.controls.col(j) = d.uSeg(w, j);
+    }
+    tp.stateDerivatives = w.F;
+    start += Tk;
+    t.phases.push_back(std::move(tp));
+  }
+  t.parameters = d.pSeg();
+  t.parameterNames = d.prob.parameterNames;
+  return t;
+}
+
+CollocationResult solveCollocation(OptimalControlProblem& problem,
+                                   const CollocationOptions& options, const Trajectory* guess) {
+  Transcription nlp(problem, options.scheme, options.grids);
+  if (guess) nlp.setGuess(*guess);
+  CollocationResult result;
+  result.report = solveWithIpopt(nlp, options.solver);
+  result.report.sizes = nlp.sizes();
+  if (!result.report.x.empty()) result.trajectory = nlp.trajectory(result.report.x.data());
+  result.trajectory.converged = result.report.converged;
+  result.trajectory.status = result.report.status;
+  return result;
+}
+
+}  // namespace colloco

@@ -1,0 +1,104 @@
+#pragma once
+// Direct collocation of an OptimalControlProblem into a SparseNlp (DIRCOL's compressed form).
+//
+// Variables: per phase the grid values x_j (nx), u_j (nu), j = 0..N-1, and the duration T;
+// then the problem's parameters p. Any variable whose bounds are equal is fixed and removed.
+//
+// Constraints, in this order per phase k (then the linkages):
+//   defects (N-1) x nx, equality:
+//     Hermite-Simpson  x_{j+1} - x_j - h/6 (f_j + 4 f_m + f_{j+1}) = 0,
+//                      x_m = (x_j + x_{j+1})/2 + h/8 (f_j - f_{j+1}),  u_m = (u_j + u_{j+1})/2,
+//                      t_m = t_j + h/2,  h = T (tau_{j+1} - tau_j)
+//     trapezoidal      x_{j+1} - x_j - h/2 (f_j + f_{j+1}) = 0
+//   path constraints at every grid point, initial constraints at j = 0, final at j = N-1;
+//   linkages  x_to(0)[target] - sign x_from(T)[source] - offset = 0.
+// Objective: Mayer terms plus Lagrange terms integrated by Simpson's rule with the same midpoint
+// (Hermite-Simpson) or the trapezoidal rule.
+//
+// The constraint Jacobian is exact and assembled from dense per-interval blocks whose triplet
+// structure is computed once at construction; evaluations do not allocate.
+
+#include <Eigen/Core>
+#include <memory>
+#include <vector>
+
+#include "colloco/nlp/ipopt_solver.hpp"
+#include "colloco/nlp/sparse_nlp.hpp"
+#include "colloco/ocp/problem.hpp"
+#include "colloco/trajectory/trajectory.hpp"
+
+namespace colloco {
+
+enum class CollocationScheme { HermiteSimpson, Trapezoidal };
+
+/// A normalised grid per phase: increasing, from 0 to 1, >= 2 points.
+using PhaseGrids = std::vector<std::vector<double>>;
+
+/// Uniform grids with phase.gridPoints points each.
+PhaseGrids uniformGrids(const OptimalControlProblem& problem);
+
+class Transcription : public SparseNlp {
+ public:
+  /// Keeps a reference to `problem` (must outlive this). grids: one per phase (empty: uniform).
+  /// Throws std::invalid_argument if the problem or the grids are invalid.
+  Transcription(OptimalControlProblem& problem, CollocationScheme scheme, PhaseGrids grids = {});
+  ~Transcription() override;
+
+  // SparseNlp
+  int numVariables() const override;
+  int numConstraints() const override;
+  int jacobianNonZeros() const override;
+  void bounds(double* xl, double* xu, double* gl, double* gu) const override;
+  void initialPoint(double* x) const override;
+  bool objective(const double* x, bool newX, double& f) override;
+  bool gradient(const double* x, bool newX, double* grad) override;
+  bool constraints(const double* x, bool newX, double* g) override;
+  void jacobianStructure(int* rows, int* cols) const override;
+  bool jacobianValues(const double* x, bool newX, double* values) override;
+  std::string variableName(int i) const override;
+  std::string constraintName(int i) const override;
+
+  /// Sets the starting point from the phase guesses of the problem (the default).
+  void setGuessFromProblem();
+  /// Sets the starting point by sampling `guess` at the grid times (phase by phase; phases
+  /// beyond guess's count and mismatched dimensions fall back to the problem's guess).
+  void setGuess(const Trajectory& guess);
+
+  /// The trajectory represented by NLP point x (dim numVariables()).
+  Trajectory trajectory(const double* x);
+  /// NLP sizes; gridPoints is the total over phases.
+  NlpSizes sizes() const;
+  const PhaseGrids& grids() const;
+  CollocationScheme scheme() const;
+
+  /// Full (with fixed variables) index of x_j[i] / u_j[i] / T of phase k / p[i]; tests.
+  int stateIndex(int phase, int node, int i) const;
+  int controlIndex(int phase, int node, int i) const;
+  int durationIndex(int phase) const;
+  /// Reduced NLP index of a full index, -1 if that variable is fixed.
+  int reducedIndex(int fullIndex) const;
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
+
+/// Options of solveCollocation.
+struct CollocationOptions {
+  CollocationScheme scheme = CollocationScheme::HermiteSimpson;
+  PhaseGrids grids;  ///< empty: uniform with each phase's gridPoints
+  SolverOptions solver;
+};
+
+/// A solved (or not) collocation problem.
+struct CollocationResult {
+  Trajectory trajectory;  ///< last iterate; trajectory.converged mirrors report.converged
+  SolveReport report;     ///< sizes include gridPoints
+};
+
+/// Transcribes and solves with Ipopt, starting from `guess` if given, else the problem's guess.
+CollocationResult solveCollocation(OptimalControlProblem& problem,
+                                   const CollocationOptions& options = {},
+                                   const Trajectory* guess = nullptr);
+
+}  // namespace colloco

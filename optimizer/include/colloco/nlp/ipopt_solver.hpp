@@ -1,0 +1,84 @@
+#pragma once
+// Solve a SparseNlp with Ipopt. This header does not include Ipopt; only optimizer/nlp/*.cpp do.
+
+#include <functional>
+#include <map>
+#include <string>
+#include <vector>
+
+#include "colloco/nlp/sparse_nlp.hpp"
+
+namespace colloco {
+
+/// One line of solver progress, passed to the iteration callback.
+struct IterationInfo {
+  int iteration = 0;
+  double objective = 0.0;
+  double primalInfeasibility = 0.0;  ///< Ipopt's inf_pr
+  double dualInfeasibility = 0.0;    ///< Ipopt's inf_du
+  double elapsedSeconds = 0.0;       ///< wall time since the solve started
+};
+
+/// Options passed through to Ipopt, plus the adapter's own.
+struct SolverOptions {
+  std::map<std::string, std::string> stringOptions;
+  std::map<std::string, int> intOptions;
+  std::map<std::string, double> numericOptions;
+  /// false: Ipopt prints nothing (print_level 0, no banner) unless print_level is set explicitly.
+  bool verbose = false;
+  /// Called once per iteration; return false to stop the solve (status "user_stop").
+  std::function<bool(const IterationInfo&)> iterationCallback;
+
+  void set(const std::string& name, const std::string& value) { stringOptions[name] = value; }
+  void set(const std::string& name, const char* value) { stringOptions[name] = value; }
+  void set(const std::string& name, int value) { intOptions[name] = value; }
+  void set(const std::string& name, double value) { numericOptions[name] = value; }
+};
+
+/// NLP sizes as the paper reports them.
+struct NlpSizes {
+  int variables = 0;              ///< free variables (fixed ones are removed before the NLP)
+  int equalityConstraints = 0;    ///< rows with g_l == g_u
+  int inequalityConstraints = 0;  ///< the other rows
+  int jacobianNonZeros = 0;
+  int gridPoints = 0;  ///< total grid points over all phases (0 for a plain NLP)
+};
+
+/// Outcome of one solve.
+struct SolveReport {
+  /// "optimal", "acceptable", "infeasible", "max_iterations", "max_cpu_time", "user_stop",
+  /// "search_direction_too_small", "diverging", "restoration_failed", "error_in_step",
+  /// "not_enough_degrees_of_freedom", "invalid_problem", "invalid_option", "invalid_number",
+  /// "feasible_point_found", "error".
+  std::string status = "not_solved";
+  bool converged = false;  ///< status is "optimal" or "acceptable"
+  int ipoptReturnCode = 0;
+  int iterations = 0;
+  double objective = 0.0;
+  double constraintViolation = 0.0;  ///< max over rows and bounds of the violation at x
+  double wallSeconds = 0.0;
+  NlpSizes sizes;
+  std::vector<double> x;            ///< last iterate (length n), also when not converged
+  std::vector<double> multipliers;  ///< constraint multipliers (length m), if available
+};
+
+/// Solves `nlp` with Ipopt. Uses the exact Hessian if nlp.hasHessian() and the option
+/// hessian_approximation is not set to "limited-memory"; otherwise limited-memory BFGS.
+/// Never throws for solver failures: the status says what happened.
+SolveReport solveWithIpopt(SparseNlp& nlp, const SolverOptions& options = {});
+
+/// Counts the sizes of `nlp` (gridPoints left 0).
+NlpSizes nlpSizes(const SparseNlp& nlp);
+
+/// Result of a central-difference check of the gradient and the constraint Jacobian.
+struct DerivativeCheck {
+  double maxGradientError = 0.0;  ///< max |analytic - numeric| / (1 + |numeric|)
+  double maxJacobianError = 0.0;  ///< same, over all Jacobian entries (also off the structure)
+  int worstRow = -1, worstCol = -1;
+};
+
+/// Central differences of f and g at x (length n) with step h * (1 + |x_i|). Entries of the
+/// numeric Jacobian outside the declared structure count as errors. Allocates; for tests.
+DerivativeCheck checkDerivatives(SparseNlp& nlp, const double* x, double h = 1e-6);
+
+}  // namespace colloco

@@ -1,0 +1,90 @@
+#pragma once
+// The ordinary differential equation of one phase,  xdot = f(t, x, u, p).
+
+#include <Eigen/Core>
+#include <functional>
+
+namespace colloco {
+
+using VecRef = Eigen::Ref<Eigen::VectorXd>;
+using CVecRef = Eigen::Ref<const Eigen::VectorXd>;
+using MatRef = Eigen::Ref<Eigen::MatrixXd>;
+
+/// xdot = f(t, x, u, p) with its exact first derivatives.
+///
+/// t is the time since the start of the phase; x: dim nx(), u: dim nu(), p: dim np() (the
+/// problem's parameters). Outputs are views into caller-preallocated storage of the stated size;
+/// implementations must not allocate (keep any workspace, e.g. a dynamics Data, as members: the
+/// methods are non-const for that reason). `eval` and `jacobian` may be called in any order.
+class Dynamics {
+ public:
+  virtual ~Dynamics() = default;
+  virtual int nx() const = 0;
+  virtual int nu() const = 0;
+  virtual int np() const { return 0; }
+
+  /// xdot: dim nx.
+  virtual void eval(double t, const CVecRef& x, const CVecRef& u, const CVecRef& p,
+                    VecRef xdot) = 0;
+  /// xdot: dim nx (same value as eval); Jx = df/dx: nx x nx; Ju = df/du: nx x nu;
+  /// Jp = df/dp: nx x np.
+  virtual void jacobian(double t, const CVecRef& x, const CVecRef& u, const CVecRef& p, VecRef xdot,
+                        MatRef Jx, MatRef Ju, MatRef Jp) = 0;
+
+  /// true if f depends on t explicitly; then timeDerivative must be overridden.
+  virtual bool timeDependent() const { return false; }
+  /// ft = df/dt: dim nx. Only called if timeDependent().
+  virtual void timeDerivative(double /*t*/, const CVecRef& /*x*/, const CVecRef& /*u*/,
+                              const CVecRef& /*p*/, VecRef ft) {
+    ft.setZero();
+  }
+};
+
+/// Dynamics from two callables (convenient for tests and small models). The callables must not
+/// allocate if the no-allocation guarantee of the NLP is wanted.
+class FunctionDynamics : public Dynamics {
+ public:
+  using EvalFn =
+      std::function<void(double, const CVecRef&, const CVecRef&, const CVecRef&, VecRef)>;
+  using JacobianFn = std::function<void(double, const CVecRef&, const CVecRef&, const CVecRef&,
+                                        MatRef, MatRef, MatRef)>;
+  using TimeFn =
+      std::function<void(double, const CVecRef&, const CVecRef&, const CVecRef&, VecRef)>;
+
+  /// eval(t, x, u, p, xdot); jacobian(t, x, u, p, Jx, Ju, Jp); optional time(t, x, u, p, ft).
+  FunctionDynamics(int nx, int nu, int np, EvalFn eval, JacobianFn jacobian, TimeFn time = {})
+      : nx_(nx),
+        nu_(nu),
+        np_(np),
+        eval_(std::move(eval)),
+        jac_(std::move(jacobian)),
+        time_(std::move(time)) {}
+
+  int nx() const override { return nx_; }
+  int nu() const override { return nu_; }
+  int np() const override { return np_; }
+  void eval(double t, const CVecRef& x, const CVecRef& u, const CVecRef& p, VecRef xdot) override {
+    eval_(t, x, u, p, xdot);
+  }
+  void jacobian(double t, const CVecRef& x, const CVecRef& u, const CVecRef& p, VecRef xdot,
+                MatRef Jx, MatRef Ju, MatRef Jp) override {
+    eval_(t, x, u, p, xdot);
+    jac_(t, x, u, p, Jx, Ju, Jp);
+  }
+  bool timeDependent() const override { return static_cast<bool>(time_); }
+  void timeDerivative(double t, const CVecRef& x, const CVecRef& u, const CVecRef& p,
+                      VecRef ft) override {
+    if (time_)
+      time_(t, x, u, p, ft);
+    else
+      ft.setZero();
+  }
+
+ private:
+  int nx_, nu_, np_;
+  EvalFn eval_;
+  JacobianFn jac_;
+  TimeFn time_;
+};
+
+}  // namespace colloco

@@ -1,0 +1,264 @@
+// Ipopt adapter: the only translation unit that includes Ipopt.
+#include "colloco/nlp/ipopt_solver.hpp"
+
+#include <IpIpoptApplication.hpp>
+#include <IpSolveStatistics.hpp>
+#include <IpTNLP.hpp>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <limits>
+
+namespace colloco {
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+double maxViolation(const SparseNlp& nlp, const std::vector<double>& x, const double* g,
+                    const std::vector<double>& xl, const std::vector<double>& xu,
+                    const std::vector<double>& gl, const std::vector<double>& gu) {
+  double v = 0.0;
+  for (size_t i = 0; i < x.size(); ++i) v = std::max({v, xl[i] - x[i], x[i] - xu[i]});
+  for (int i = 0; i < nlp.numConstraints(); ++i) v = std::max({v, gl[i] - g[i], g[i] - gu[i]});
+  return v;
+}
+
+// Wraps a SparseNlp as an Ipopt TNLP; records the last iterate in finalize_solution.
+class TnlpAdapter : public Ipopt::TNLP {
+ public:
+  TnlpAdapter(SparseNlp& nlp, const SolverOptions& options, bool exactHessian, SolveReport& report)
+      : nlp_(nlp), options_(options), exactHessian_(exactHessian), report_(report) {
+    const int n = nlp.numVariables(), m = nlp.numConstraints();
+    xl_.resize(n);
+    xu_.resize(n);
+    gl_.resize(m);
+    gu_.resize(m);
+    nlp.bounds(xl_.data(), xu_.data(), gl_.data(), gu_.data());
+    // Ipopt reads |bound| >= 1e19 (also +-inf) as no bound
+    start_ = Clock::now();
+  }
+
+  bool get_nlp_info(Ipopt::Index& n, Ipopt::Index& m, Ipopt::Index& nnz_jac_g,
+                    Ipopt::Index& nnz_h_lag, IndexStyleEnum& index_style) override {
+    n = nlp_.numVariables();
+    m = nlp_.numConstraints();
+    nnz_jac_g = nlp_.jacobianNonZeros();
+    nnz_h_lag = exactHessian_ ? nlp_.hessianNonZeros() : 0;
+    index_style = C_STYLE;
+    return true;
+  }
+  bool get_bounds_info(Ipopt::Index n, Ipopt::Number* x_l, Ipopt::Number* x_u, Ipopt::Index m,
+                       Ipopt::Number* g_l, Ipopt::Number* g_u) override {
+    std::copy(xl_.begin(), xl_.begin() + n, x_l);
+    std::copy(xu_.begin(), xu_.begin() + n, x_u);
+    std::copy(gl_.begin(), gl_.begin() + m, g_l);
+    std::copy(gu_.begin(), gu_.begin() + m, g_u);
+    return true;
+  }
+  bool get_starting_point(Ipopt::Index, bool init_x, Ipopt::Number* x, bool, Ipopt::Number*,
+                          Ipopt::Number*, Ipopt::Index, bool, Ipopt::Number*) override {
+    if (init_x) nlp_.initialPoint(x);
+    return true;
+  }
+  bool eval_f(Ipopt::Index, const Ipopt::Number* x, bool new_x, Ipopt::Number& obj) override {
+    return nlp_.objective(x, new_x, obj);
+  }
+  bool eval_grad_f(Ipopt::Index, const Ipopt::Number* x, bool new_x, Ipopt::Number* grad) override {
+    return nlp_.gradient(x, new_x, grad);
+  }
+  bool eval_g(Ipopt::Index, const Ipopt::Number* x, bool new_x, Ipopt::Index,
+              Ipopt::Number* g) override {
+    return nlp_.constraints(x, new_x, g);
+  }
+  bool eval_jac_g(Ipopt::Index, const Ipopt::Number* x, bool new_x, Ipopt::Index, Ipopt::Index,
+                  Ipopt::Index* iRow, Ipopt::Index* jCol, Ipopt::Number* values) override {
+    if (values == nullptr) {
+      nlp_.jacobianStructure(iRow, jCol);
+      return true;
+    }
+    return nlp_.jacobianValues(x, new_x, values);
+  }
+  bool eval_h(Ipopt::Index, const Ipopt::Number* x, bool new_x, Ipopt::Number obj_factor,
+              Ipopt::Index, const Ipopt::Number* lambda, bool new_lambda, Ipopt::Index,
+              Ipopt::Index* iRow, Ipopt::Index* jCol, Ipopt::Number* values) override {
+    if (!exactHessian_) return false;
+    if (values == nullptr) {
+      nlp_.hessianStructure(iRow, jCol);
+      return true;
+    }
+    return nlp_.hessianValues(x, new_x, obj_factor, lambda, new_lambda, values);
+  }
+  bool intermediate_callback(Ipopt::AlgorithmMode, Ipopt::Index iter, Ipopt::Number obj_value,
+                             Ipopt::Number inf_pr, Ipopt::Number inf_du, Ipopt::Number,
+                             Ipopt::Number, Ipopt::Number, Ipopt::Number, Ipopt::Number,
+                             Ipopt::Index, const Ipopt::IpoptData*,
+                             Ipopt::IpoptCalculatedQuantities*) override {
+    report_.iterations = iter;
+    if (!options_.iterationCallback) return true;
+    IterationInfo info;
+    info.iteration = iter;
+    info.objective = obj_value;
+    info.primalInfeasibility = inf_pr;
+    info.dualInfeasibility = inf_du;
+    info.elapsedSeconds = std::chrono::duration<double>(Clock::now() - start_).count();
+    return options_.iterationCallback(info);
+  }
+  void finalize_solution(Ipopt::SolverReturn, Ipopt::Index n, const Ipopt::Number* x,
+                         const Ipopt::Number*, const Ipopt::Number*, Ipopt::Index m,
+                         const Ipopt::Number* g, const Ipopt::Number* lambda,
+                         Ipopt::Number obj_value, const Ipopt::IpoptData*,
+                         Ipopt::IpoptCalculatedQuantities*) override {
+    report_.x.assign(x, x + n);
+    if (lambda) report_.multipliers.assign(lambda, lambda + m);
+    report_.objective = obj_value;
+    report_.constraintViolation = maxViolation(nlp_, report_.x, g, xl_, xu_, gl_, gu_);
+    finalized_ = true;
+  }
+
+  bool finalized() const { return finalized_; }
+
+ private:
+  SparseNlp& nlp_;
+  const SolverOptions& options_;
+  bool exactHessian_;
+  SolveReport& report_;
+  std::vector<double> xl_, xu_, gl_, gu_;
+  Clock::time_point start_;
+  bool finalized_ = false;
+};
+
+const char* statusName(Ipopt::ApplicationReturnStatus s) {
+  switch (s) {
+    case Ipopt::Solve_Succeeded:
+      return "optimal";
+    case Ipopt::Solved_To_Acceptable_Level:
+      return "acceptable";
+    case Ipopt::Infeasible_Problem_Detected:
+      return "infeasible";
+    case Ipopt::Search_Direction_Becomes_Too_Small:
+      return "search_direction_too_small";
+    case Ipopt::Diverging_Iterates:
+      return "diverging";
+    case Ipopt::User_Requested_Stop:
+      return "user_stop";
+    case Ipopt::Feasible_Point_Found:
+      return "feasible_point_found";
+    case Ipopt::Maximum_Iterations_Exceeded:
+      return "max_iterations";
+    case Ipopt::Restoration_Failed:
+      return "restoration_failed";
+    case Ipopt::Error_In_Step_Computation:
+      return "error_in_step";
+    case Ipopt::Maximum_CpuTime_Exceeded:
+      return "max_cpu_time";
+    case Ipopt::Not_Enough_Degrees_Of_Freedom:
+      return "not_enough_degrees_of_freedom";
+    case Ipopt::Invalid_Problem_Definition:
+      return "invalid_problem";
+    case Ipopt::Invalid_Option:
+      return "invalid_option";
+    case Ipopt::Invalid_Number_Detected:
+      return "invalid_number";
+    default:
+      return "error";
+  }
+}
+
+}  // namespace
+
+NlpSizes nlpSizes(const SparseNlp& nlp) {
+  NlpSizes s;
+  s.variables = nlp.numVariables();
+  const int m = nlp.numConstraints();
+  std::vector<double> xl(s.variables), xu(s.variables), gl(m), gu(m);
+  nlp.bounds(xl.data(), xu.data(), gl.data(), gu.data());
+  for (int i = 0; i < m; ++i) (gl[i] == gu[i] ? s.equalityConstraints : s.inequalityConstraints)++;
+  s.jacobianNonZeros = nlp.jacobianNonZeros();
+  return s;
+}
+
+SolveReport solveWithIpopt(SparseNlp& nlp, const SolverOptions& options) {
+  const auto start = Clock::now();
+  SolveReport report;
+  report.sizes = nlpSizes(nlp);
+
+  Ipopt::SmartPtr<Ipopt::IpoptApplication> app = IpoptApplicationFactory();
+  auto ipoptOptions = app->Options();
+  // quiet unless asked: no banner, no iteration table
+  ipoptOptions->SetStringValue("sb", "yes");
+  ipoptOptions->SetIntegerValue("print_level", options.verbose ? 5 : 0);
+  bool exactHessian = nlp.hasHessian();
+  auto hess = options.stringOptions.find("hessian_approximation");
+  if (hess != options.stringOptions.end()) exactHessian = exactHessian && hess->second == "exact";
+  if (!exactHessian) ipoptOptions->SetStringValue("hessian_approximation", "limited-memory");
+  bool optionsOk = true;
+  for (const auto& [name, value] : options.stringOptions)
+    optionsOk = ipoptOptions->SetStringValue(name, value) && optionsOk;
+  for (const auto& [name, value] : options.intOptions)
+    optionsOk = ipoptOptions->SetIntegerValue(name, value) && optionsOk;
+  for (const auto& [name, value] : options.numericOptions)
+    optionsOk = ipoptOptions->SetNumericValue(name, value) && optionsOk;
+  if (!exactHessian) ipoptOptions->SetStringValue("hessian_approximation", "limited-memory");
+
+  // an empty file name: never read a stray ipopt.opt from the working directory
+  Ipopt::ApplicationReturnStatus status = app->Initialize("");
+  if (!optionsOk) status = Ipopt::Invalid_Option;
+  if (status == Ipopt::Solve_Succeeded) {
+    Ipopt::SmartPtr<TnlpAdapter> tnlp = new TnlpAdapter(nlp, options, exactHessian, report);
+    status = app->OptimizeTNLP(Ipopt::SmartPtr<Ipopt::TNLP>(GetRawPtr(tnlp)));
+    auto stats = app->Statistics();
+    if (IsValid(stats)) report.iterations = stats->IterationCount();
+    if (!tnlp->finalized()) {
+      // Ipopt stopped before finalize_solution (e.g. invalid option): report the start point
+      report.x.resize(nlp.numVariables());
+      nlp.initialPoint(report.x.data());
+      report.constraintViolation = std::numeric_limits<double>::quiet_NaN();
+    }
+  }
+  report.ipoptReturnCode = static_cast<int>(status);
+  report.status = statusName(status);
+  report.converged =
+      status == Ipopt::Solve_Succeeded || status == Ipopt::Solved_To_Acceptable_Level;
+  report.wallSeconds = std::chrono::duration<double>(Clock::now() - start).count();
+  return report;
+}
+
+DerivativeCheck checkDerivatives(SparseNlp& nlp, const double* x0, double h) {
+  const int n = nlp.numVariables(), m = nlp.numConstraints(), nnz = nlp.jacobianNonZeros();
+  std::vector<double> x(x0, x0 + n), grad(n), g1(m), g2(m), vals(nnz);
+  std::vector<int> rows(nnz), cols(nnz);
+  nlp.jacobianStructure(rows.data(), cols.data());
+  nlp.gradient(x.data(), true, grad.data());
+  nlp.jacobianValues(x.data(), false, vals.data());
+  // analytic Jacobian, dense, column-major (tests only)
+  std::vector<double> jac(static_cast<size_t>(n) * m, 0.0);
+  for (int k = 0; k < nnz; ++k) jac[static_cast<size_t>(cols[k]) * m + rows[k]] += vals[k];
+  DerivativeCheck check;
+  for (int j = 0; j < n; ++j) {
+    const double step = h * (1.0 + std::abs(x0[j]));
+    double f1 = 0, f2 = 0;
+    x[j] = x0[j] + step;
+    nlp.objective(x.data(), true, f1);
+    nlp.constraints(x.data(), false, g1.data());
+    x[j] = x0[j] - step;
+    nlp.objective(x.data(), true, f2);
+    nlp.constraints(x.data(), false, g2.data());
+    x[j] = x0[j];
+    const double df = (f1 - f2) / (2 * step);
+    check.maxGradientError =
+        std::max(check.maxGradientError, std::abs(df - grad[j]) / (1.0 + std::abs(df)));
+    for (int i = 0; i < m; ++i) {
+      const double dg = (g1[i] - g2[i]) / (2 * step);
+      const double e = std::abs(dg - jac[static_cast<size_t>(j) * m + i]) / (1.0 + std::abs(dg));
+      if (e > check.maxJacobianError) {
+        check.maxJacobianError = e;
+        check.worstRow = i;
+        check.worstCol = j;
+      }
+    }
+  }
+  return check;
+}
+
+}  // namespace colloco
