@@ -125,4 +125,88 @@ inline double cycloidTime(double xf, double yf, double g = 9.81) {
   return phi * std::sqrt(R / g);
 }
 
+// A problem using every term: time-dependent dynamics with a parameter, path / initial / final
+// constraints (some time-dependent), tracking, effort, Mayer costs, free duration, a linkage.
+inline OptimalControlProblem everyTermProblem(int grid) {
+  auto dyn = std::make_shared<FunctionDynamics>(
+      2, 1, 1,
+      [](double t, const CVecRef& x, const CVecRef& u, const CVecRef& p, VecRef xdot) {
+        xdot[0] = x[1];
+        xdot[1] = p[0] * u[0] - std::sin(x[0]) + 0.3 * std::cos(t) * x[1];
+      },
+      [](double t, const CVecRef& x, const CVecRef& u, const CVecRef& p, MatRef Jx, MatRef Ju,
+         MatRef Jp) {
+        Jx << 0, 1, -std::cos(x[0]), 0.3 * std::cos(t);
+        Ju << 0, p[0];
+        Jp << 0, u[0];
+      },
+      [](double t, const CVecRef& x, const CVecRef&, const CVecRef&, VecRef ft) {
+        ft << 0, -0.3 * std::sin(t) * x[1];
+      });
+  Phase ph(dyn, "every_term");
+  ph.freeDuration(0.5, 5.0, 2.0);
+  ph.gridPoints = grid;
+  ph.fixInitialState(0, 0.1);
+  ph.guessFinal = Eigen::Vector2d(1.0, 0.5);
+  ph.guessControl << 0.2;
+  ph.pathConstraints.push_back(std::make_shared<FunctionConstraint>(
+      "x0^2 + u^2 - 0.1 t", Eigen::VectorXd::Constant(1, -kInf), Eigen::VectorXd::Constant(1, 4.0),
+      [](double t, const CVecRef& x, const CVecRef& u, const CVecRef&, VecRef g) {
+        g[0] = x[0] * x[0] + u[0] * u[0] - 0.1 * t;
+      },
+      [](double, const CVecRef& x, const CVecRef& u, const CVecRef&, MatRef Gx, MatRef Gu,
+         MatRef Gp, VecRef Gt) {
+        Gx << 2 * x[0], 0;
+        Gu << 2 * u[0];
+        Gp.setZero();
+        Gt << -0.1;
+      },
+      true));
+  ph.initialConstraints.push_back(std::make_shared<LinearPointConstraint>(
+      Eigen::RowVector2d(1, 1), Eigen::MatrixXd::Zero(1, 1), Eigen::VectorXd::Constant(1, 0.2),
+      Eigen::VectorXd::Constant(1, 0.2)));
+  ph.finalConstraints.push_back(std::make_shared<FunctionConstraint>(
+      "p x0 T", Eigen::VectorXd::Constant(1, -kInf), Eigen::VectorXd::Constant(1, 3.0),
+      [](double t, const CVecRef& x, const CVecRef&, const CVecRef& p, VecRef g) {
+        g[0] = p[0] * x[0] * t;
+      },
+      [](double t, const CVecRef& x, const CVecRef&, const CVecRef& p, MatRef Gx, MatRef Gu,
+         MatRef Gp, VecRef Gt) {
+        Gx << p[0] * t, 0;
+        Gu.setZero();
+        Gp << x[0] * t;
+        Gt << p[0] * x[0];
+      },
+      true));
+  ph.lagrangeCosts.push_back(std::make_shared<StateTrackingCost>(
+      Eigen::Vector2d(1.0, 0.5).asDiagonal().toDenseMatrix(), [](double t, VecRef r, VecRef rdot) {
+        r << std::sin(t), std::cos(t);
+        rdot << std::cos(t), -std::sin(t);
+      }));
+  ph.lagrangeCosts.push_back(
+      std::make_shared<ControlEffortCost>(Eigen::MatrixXd::Constant(1, 1, 0.1)));
+  ph.lagrangeCosts.push_back(std::make_shared<FunctionLagrangeCost>(
+      [](double t, const CVecRef& x, const CVecRef& u, const CVecRef& p) {
+        return p[0] * x[0] * u[0] * t;
+      },
+      [](double t, const CVecRef& x, const CVecRef& u, const CVecRef& p, VecRef Lx, VecRef Lu,
+         VecRef Lp, double& Lt) {
+        Lx << p[0] * u[0] * t, 0;
+        Lu << p[0] * x[0] * t;
+        Lp << x[0] * u[0] * t;
+        Lt = p[0] * x[0] * u[0];
+        return p[0] * x[0] * u[0] * t;
+      }));
+  ph.mayerCosts.push_back(std::make_shared<MinimumTimeCost>(0.3));
+  ph.mayerCosts.push_back(
+      std::make_shared<FinalStateCost>(Eigen::Matrix2d::Identity(), Eigen::Vector2d(1, 0)));
+  OptimalControlProblem p;
+  p.addPhase(ph);
+  p.setParameters(Eigen::VectorXd::Constant(1, 0.5), Eigen::VectorXd::Constant(1, 2.0),
+                  Eigen::VectorXd::Constant(1, 1.0));
+  p.linkages.push_back(PhaseLinkage::periodic(0, 0, {1}, {-1.0}, {0.1}));
+  p.linkages.back().target = {1};
+  return p;
+}
+
 }  // namespace colloco::test
