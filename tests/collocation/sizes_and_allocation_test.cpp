@@ -1,27 +1,10 @@
 // NLP sizes (the paper's counting convention) and the no-allocation guarantee of evaluations.
 #include <gtest/gtest.h>
 
-#include <atomic>
-#include <cstdlib>
-#include <new>
 
 #include "colloco/collocation/transcription.hpp"
+#include "support/alloc_counter.hpp"
 #include "test_problems.hpp"
-
-// Counts heap allocations of the whole test program (malloc/free pairs on purpose).
-#pragma GCC diagnostic ignored "-Wmismatched-new-delete"
-static std::atomic<long> gAllocations{0};
-void* operator new(std::size_t n) {
-  ++gAllocations;
-  if (void* p = std::malloc(n ? n : 1)) return p;
-  throw std::bad_alloc();
-}
-void operator delete(void* p) noexcept {
-  std::free(p);
-}
-void operator delete(void* p, std::size_t) noexcept {
-  std::free(p);
-}
 
 namespace colloco {
 namespace {
@@ -100,7 +83,7 @@ long allocationsDuringEvaluations(Transcription& nlp) {
       jac(nlp.jacobianNonZeros());
   nlp.initialPoint(x.data());
   double f = 0;
-  const long before = gAllocations.load();
+  test::AllocationGuard guard;
   for (int k = 0; k < 3; ++k) {
     x[0] += 0.01;
     nlp.objective(x.data(), true, f);
@@ -113,7 +96,7 @@ long allocationsDuringEvaluations(Transcription& nlp) {
     nlp.gradient(x.data(), false, grad.data());
     nlp.objective(x.data(), false, f);
   }
-  return gAllocations.load() - before;
+  return static_cast<long>(guard.count());
 }
 
 TEST(Allocation, NlpEvaluationsDoNotAllocate) {
@@ -126,9 +109,9 @@ TEST(Allocation, NlpEvaluationsDoNotAllocate) {
     EXPECT_EQ(allocationsDuringEvaluations(t2), 0);
   }
   // the counter works
-  const long before = gAllocations.load();
+  test::AllocationGuard guard;
   auto v = std::make_unique<std::vector<double>>(100);
-  EXPECT_GT(gAllocations.load() - before, 0);
+  EXPECT_GT(guard.count(), 0u);
 }
 
 }  // namespace
