@@ -1,7 +1,6 @@
 // NLP sizes (the paper's counting convention) and the no-allocation guarantee of evaluations.
 #include <gtest/gtest.h>
 
-
 #include "colloco/collocation/transcription.hpp"
 #include "support/alloc_counter.hpp"
 #include "test_problems.hpp"

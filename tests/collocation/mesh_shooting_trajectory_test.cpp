@@ -1,0 +1,174 @@
+// Mesh refinement, the direct-shooting baseline, and the trajectory type.
+#include <gtest/gtest.h>
+
+#include <cstdio>
+#include <fstream>
+
+#include "colloco/collocation/mesh_refinement.hpp"
+#include "colloco/shooting/direct_shooting.hpp"
+#include "test_problems.hpp"
+
+namespace colloco {
+namespace {
+
+TEST(MeshRefinement, ErrorEstimateIsZeroForAnExactlyRepresentedSolution) {
+  // minimum effort rest to rest: u* is linear in t, x* cubic: Hermite-Simpson is exact
+  auto p = test::brysonDenham(10.0, 6);  // bound inactive
+  auto r = solveCollocation(p);
+  ASSERT_TRUE(r.report.converged);
+  const auto errors = intervalErrors(p, r.trajectory);
+  ASSERT_EQ(errors[0].size(), 5u);
+  for (double e : errors[0]) EXPECT_LT(e, 1e-10);
+  EXPECT_NEAR(r.report.objective, 2.0, 1e-8);  // u* = -2 for all t, J = 1/2 * 4
+}
+
+TEST(MeshRefinement, BrachistochroneRefinesUntilTolerance) {
+  // a nonlinear problem: the collocation residual between the collocation points is non-zero
+  // (for the linear double integrator it vanishes identically, so the estimate sees nothing)
+  auto p = test::brachistochrone(2.0, 1.0, 6);
+  MeshRefinementOptions opts;
+  opts.tolerance = 1e-7;
+  opts.maxRounds = 8;
+  auto out = solveWithMeshRefinement(p, opts);
+  ASSERT_TRUE(out.toleranceMet);
+  ASSERT_GE(out.rounds.size(), 2u);
+  EXPECT_GT(out.rounds.front().maxError, opts.tolerance);
+  EXPECT_LE(out.rounds.back().maxError, opts.tolerance);
+  EXPECT_GT(out.rounds.front().intervalsRefined, 0);
+  for (size_t k = 1; k < out.rounds.size(); ++k) {
+    EXPECT_LT(out.rounds[k].maxError, out.rounds[k - 1].maxError);
+    EXPECT_TRUE(out.rounds[k].report.converged);
+    EXPECT_GT(out.rounds[k].grids[0].size(), out.rounds[k - 1].grids[0].size());
+  }
+  const double exact = test::cycloidTime(2.0, 1.0);
+  EXPECT_NEAR(out.result.trajectory.phases[0].duration(), exact, 1e-6 * exact);
+}
+
+TEST(Shooting, DoubleIntegratorMatchesCollocation) {
+  // with controls linear on the same 11 points, states are cubic: Hermite-Simpson is exact,
+  // so shooting and collocation solve the same finite problem and agree to solver accuracy
+  auto pc = test::minimumTimeDoubleIntegrator(1.0, 1.0, 11);
+  auto coll = solveCollocation(pc);
+  ASSERT_TRUE(coll.report.converged);
+  auto ps = test::minimumTimeDoubleIntegrator(1.0, 1.0, 11);
+  ShootingOptions so;
+  so.controlPoints = 11;
+  auto shoot = solveDirectShooting(ps, so);
+  ASSERT_TRUE(shoot.report.converged) << shoot.report.status;
+  const double Tc = coll.trajectory.phases[0].duration();
+  const double Ts = shoot.trajectory.phases[0].duration();
+  EXPECT_NEAR(Ts, Tc, 1e-4);
+  EXPECT_NEAR(Ts, 2.0, 0.05);  // piecewise-linear controls cannot switch instantly
+  EXPECT_GT(shoot.integrations, shoot.report.iterations * 10);
+  // final state reached
+  EXPECT_NEAR(shoot.trajectory.phases[0].states(0, 10), 1.0, 1e-6);
+  EXPECT_NEAR(shoot.trajectory.phases[0].states(1, 10), 0.0, 1e-6);
+}
+
+TEST(Shooting, Rk45IntegratesToTolerance) {
+  Rk45Options o;
+  o.relativeTolerance = o.absoluteTolerance = 1e-10;
+  Rk45 rk(o);
+  Eigen::VectorXd x(2);
+  x << 1, 0;
+  rk.integrate([](double, const Eigen::VectorXd& y, Eigen::VectorXd& yd) { yd << y[1], -y[0]; },
+               0.0, 10.0, x);
+  EXPECT_NEAR(x[0], std::cos(10.0), 1e-8);
+  EXPECT_NEAR(x[1], -std::sin(10.0), 1e-8);
+  EXPECT_GT(rk.stats().acceptedSteps, 10);
+}
+
+TrajectoryPhase cubicPhase() {
+  // x(t) = t^3 - t, xdot = 3 t^2 - 1, u = 2 t on [0, 1, 2]
+  TrajectoryPhase ph;
+  ph.name = "test";
+  ph.startTime = 0;
+  ph.times = {0.0, 1.0, 2.0};
+  ph.states.resize(1, 3);
+  ph.stateDerivatives.resize(1, 3);
+  ph.controls.resize(1, 3);
+  for (int j = 0; j < 3; ++j) {
+    const double t = j;
+    ph.states(0, j) = t * t * t - t;
+    ph.stateDerivatives(0, j) = 3 * t * t - 1;
+    ph.controls(0, j) = 2 * t;
+  }
+  ph.stateNames = {"q"};
+  ph.controlNames = {"tau"};
+  ph.contacts = {"left_foot"};
+  return ph;
+}
+
+TEST(TrajectoryType, HermiteInterpolationIsExactForCubics) {
+  Trajectory t;
+  t.phases.push_back(cubicPhase());
+  for (double s : {0.0, 0.3, 0.99, 1.0, 1.7, 2.0}) {
+    EXPECT_NEAR(t.state(s)[0], s * s * s - s, 1e-12) << s;
+    EXPECT_NEAR(t.control(s)[0], 2 * s, 1e-12) << s;
+    Eigen::VectorXd rate(1);
+    t.phases[0].stateRate(s, rate);
+    EXPECT_NEAR(rate[0], 3 * s * s - 1, 1e-12) << s;
+  }
+}
+
+TEST(TrajectoryType, JsonRoundTripKeepsNamesTimesAndContacts) {
+  auto p = test::minimumTimeDoubleIntegrator(1.0, 1.0, 9);
+  auto r = solveCollocation(p);
+  ASSERT_TRUE(r.report.converged);
+  const std::string file = ::testing::TempDir() + "colloco_trajectory.json";
+  r.trajectory.phases[0].contacts = {"foot"};
+  r.trajectory.save(file);
+  Trajectory back = Trajectory::load(file);
+  std::remove(file.c_str());
+  ASSERT_EQ(back.phases.size(), 1u);
+  EXPECT_EQ(back.phases[0].stateNames, (std::vector<std::string>{"position", "velocity"}));
+  EXPECT_EQ(back.phases[0].controlNames, std::vector<std::string>{"force"});
+  EXPECT_EQ(back.phases[0].contacts, std::vector<std::string>{"foot"});
+  EXPECT_TRUE(back.converged);
+  EXPECT_EQ(back.status, "optimal");
+  EXPECT_TRUE(back.phases[0].states.isApprox(r.trajectory.phases[0].states, 1e-15));
+  EXPECT_NEAR(back.state(0.77)[0], r.trajectory.state(0.77)[0], 1e-14);
+  EXPECT_NEAR(back.toJson()["phases"][0]["duration"].get<double>(),
+              r.trajectory.phases[0].duration(), 1e-15);
+}
+
+TEST(TrajectoryType, LoadRejectsBadFilesWithClearErrors) {
+  Trajectory t;
+  t.phases.push_back(cubicPhase());
+  auto expectError = [](const nlohmann::json& j, const std::string& needle) {
+    try {
+      Trajectory::fromJson(j);
+      ADD_FAILURE() << "no error for " << needle;
+    } catch (const std::invalid_argument& e) {
+      EXPECT_NE(std::string(e.what()).find(needle), std::string::npos) << e.what();
+    }
+  };
+  auto j = t.toJson();
+  j["phases"][0]["states"][1][0] = nullptr;  // what NaN becomes in JSON
+  expectError(j, "phases[0].states[1][0]");
+  j = t.toJson();
+  j["phases"][0]["controls"].erase(2);
+  expectError(j, "3 grid points");
+  j = t.toJson();
+  j["phases"][0]["state_names"] = {"a", "b"};
+  expectError(j, "state_names");
+  j = t.toJson();
+  j["phases"][0].erase("time");
+  expectError(j, "time");
+  j = t.toJson();
+  j["phases"][0]["time"] = {0.0, 2.0, 1.0};
+  expectError(j, "does not increase");
+  // a NaN set in memory is rejected by validate
+  t.phases[0].states(0, 1) = std::nan("");
+  EXPECT_THROW(t.validate(), std::invalid_argument);
+  // a missing file names the file
+  try {
+    Trajectory::load("/nonexistent/solution.json");
+    ADD_FAILURE();
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("/nonexistent/solution.json"), std::string::npos);
+  }
+}
+
+}  // namespace
+}  // namespace colloco
