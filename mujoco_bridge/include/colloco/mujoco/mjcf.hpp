@@ -1,0 +1,84 @@
+// MJCF generated from the native Model, so that MuJoCo integrates the same bodies, inertias, joint
+// axes and generalized coordinates as the optimizer (never a hand-written MuJoCo model).
+//
+// Mapping (native → MuJoCo):
+// - Body i becomes a MuJoCo body named model.bodyName[i], nested like the native tree, placed at
+//   model.jointPlacement[i] in its parent, with one hinge (revolute) or slide (prismatic) joint
+//   named model.jointName[i] at the body origin along model.axis[i] (body frame). So MuJoCo's
+//   qpos/qvel, read by joint name, equal our q/v.
+// - The root link is a MuJoCo body named model.rootLink. With a fixed base it is static (welded
+//   to the world) and the native bodies whose parent is the world are its children. With a
+//   floating base the six virtual native bodies (base_x, base_y, base_z slides along world x, y,
+//   z; base_yaw, base_pitch, base_roll hinges about z, y, x) collapse into the root body, which
+//   carries the six joints in that order: MuJoCo composes several joints of one body in order,
+//   which reproduces the massless virtual bodies exactly (identity placements, zero inertia).
+// - Inertias: <inertial pos quat mass diaginertia>, principal axes from our own eigen-
+//   decomposition of the body's rotational inertia about its centre of mass (MuJoCo's own
+//   iterative one is less accurate). No geom contributes mass (inertiafromgeom="false").
+// - Every native frame becomes a site of the same name on its body; contact spheres and box
+//   soles are geoms named after their frame. A floor plane; small visual capsules along the
+//   links (contype = conaffinity = 0, no mass); motors (gear 1) on the actuated joints, named like
+//   the joint, ctrlrange = ±effort limit when finite; a light and a camera.
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include "colloco/dynamics/spatial.hpp"
+#include "colloco/model/model.hpp"
+
+namespace colloco::mj {
+
+enum class Integrator { Euler, RK4, Implicit };
+
+/// A collision sphere centred at the origin of a native frame, named like the frame.
+struct ContactSphere {
+  std::string frame;
+  double radius = 0.0;  ///< [m]; <= 0 means MjcfOptions::contactRadius
+};
+
+/// A collision box (e.g. a foot sole) attached to a native frame, named like the frame (or
+/// "<frame>_sole" when the frame also has a sphere).
+struct ContactBox {
+  std::string frame;
+  Vec3 halfSize = Vec3(0.05, 0.03, 0.005);  ///< half extents along the box axes [m]
+  SE3 placement;                            ///< pose of the box centre in the frame
+};
+
+struct MjcfOptions {
+  double timestep = 0.001;  ///< [s]
+  Integrator integrator = Integrator::Euler;
+  bool useModelGravity = true;               ///< gravity = model.gravity, else `gravity`
+  Vec3 gravity = Vec3(0.0, 0.0, -9.81);      ///< [m/s²], world frame
+  bool floor = true;                         ///< a plane z = 0 that the contact geoms touch
+  std::string floorName = "floor";           ///< geom name of the floor
+  Vec3 friction = Vec3(1.0, 0.005, 0.0001);  ///< sliding, torsional, rolling (floor and feet)
+  Eigen::Vector2d solref = Eigen::Vector2d(0.02, 1.0);  ///< MuJoCo contact solref
+  Eigen::Matrix<double, 5, 1> solimp =
+      (Eigen::Matrix<double, 5, 1>() << 0.9, 0.95, 0.001, 0.5, 2.0).finished();
+  double contactRadius = 0.02;  ///< default sphere radius [m]
+  std::vector<ContactSphere> contactSpheres;
+  std::vector<ContactBox> contactBoxes;
+  bool linkCollision = false;  ///< visual link geoms also collide with the floor (fall checks)
+  bool actuators = true;       ///< motors on the actuated joints
+  bool visualGeoms = true;     ///< capsules along links and spheres at joints, for rendering
+  double visualRadius = 0.0;   ///< capsule radius [m]; <= 0: 1.5 % of the model's extent
+  int offscreenWidth = 640;    ///< <visual><global offwidth offheight>, pixels
+  int offscreenHeight = 480;
+};
+
+/// The MJCF document for `model` as described at the top of this file. Deterministic: the same
+/// model and options give the same string. Throws std::invalid_argument when an option names an
+/// unknown frame, a name collides, a value is not finite or positive where it must be, or a
+/// floating base does not have the six-virtual-body form of model.hpp.
+std::string exportMjcf(const Model& model, const MjcfOptions& options = {});
+
+/// Writes `content` to `path` atomically: a temporary file in the same folder, then a rename, so
+/// a reader (e.g. MuJoCo's viewer) never sees a half-written file. Throws std::runtime_error
+/// naming the path on failure (and leaves no temporary file behind).
+void writeFileAtomically(const std::string& path, const std::string& content);
+
+/// exportMjcf(model, options) written atomically to `path`.
+void writeMjcf(const std::string& path, const Model& model, const MjcfOptions& options = {});
+
+}  // namespace colloco::mj
