@@ -4,4 +4,5 @@ add_executable(colloco ${CLI_SOURCES})
 target_link_libraries(colloco PRIVATE colloco::optimizer colloco::mujoco_bridge CLI11::CLI11
   nlohmann_json::nlohmann_json yaml-cpp)
 target_compile_definitions(colloco PRIVATE COLLOCO_BUILD_TYPE="${CMAKE_BUILD_TYPE}")
+target_include_directories(colloco PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/cli)
 set_target_properties(colloco PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})

@@ -26,6 +26,9 @@ Data::Data(const Model& model) {
   Dinv.assign(n, 0.0);
   u.assign(n, 0.0);
   ag.assign(n, Vec6::Zero());
+  oS.assign(n, Vec6::Zero());
+  ov.assign(n, Vec6::Zero());
+  oa.assign(n, Vec6::Zero());
   Ycrb.assign(n, Inertia::Zero());
   tau = VecX::Zero(n);
   qdd = VecX::Zero(n);

@@ -7,6 +7,7 @@
 #include <cmath>
 #include <fstream>
 #include <functional>
+#include <map>
 #include <mutex>
 #include <sstream>
 
@@ -248,6 +249,16 @@ Model loadUrdfString(const std::string& xml, const UrdfOptions& options,
   if (!urdfModel) {
     throw ModelError(sourceName + ": not a valid URDF: " +
                      (messages.empty() ? std::string("parser rejected the document") : messages));
+  }
+  // a link that is the child of two joints closes a kinematic loop
+  std::map<std::string, std::string> parentJointOf;
+  for (const auto& [jointName, joint] : urdfModel->joints_) {
+    auto [it, inserted] = parentJointOf.emplace(joint->child_link_name, jointName);
+    if (!inserted) {
+      throw ModelError(sourceName + ": link '" + joint->child_link_name + "': child of joints '" +
+                       it->second + "' and '" + jointName +
+                       "': closed kinematic loops are not supported");
+    }
   }
   const auto root = urdfModel->getRoot();
   if (!root) throw ModelError(sourceName + ": URDF has no root link");

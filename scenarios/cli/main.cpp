@@ -1,1 +1,35 @@
-int main() { return 0; }
+// The `colloco` command-line program.
+#include <iostream>
+
+#include "colloco/model/model.hpp"
+#include "commands.hpp"
+
+int main(int argc, char** argv) {
+  using namespace colloco::cli;
+  CLI::App app{"colloco: optimal motions with a native multibody engine, validated in MuJoCo"};
+  app.require_subcommand(1);
+  int exitCode = kOk;
+  addModelCommands(app, exitCode);
+  addBenchCommand(app, exitCode);
+  addPendingCommands(app, exitCode);
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::CallForHelp& e) {
+    return app.exit(e);
+  } catch (const CLI::CallForAllHelp& e) {
+    return app.exit(e);
+  } catch (const CLI::ParseError& e) {
+    app.exit(e);
+    return kBadInput;
+  } catch (const InputError& e) {
+    std::cerr << "colloco: error: " << e.what() << "\n";
+    return kBadInput;
+  } catch (const colloco::ModelError& e) {
+    std::cerr << "colloco: error: " << e.what() << "\n";
+    return kBadInput;
+  } catch (const std::exception& e) {
+    std::cerr << "colloco: error: " << e.what() << "\n";
+    return kBadInput;
+  }
+  return exitCode;
+}

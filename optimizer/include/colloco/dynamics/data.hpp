@@ -25,13 +25,16 @@ struct Data {
   std::vector<Vec6> f;    ///< RNEA: spatial force transmitted by joint i, body frame
 
   // ABA workspace.
-  std::vector<Mat6> IA;      ///< articulated-body inertia, body frame
-  std::vector<Vec6> pA;      ///< articulated bias force, body frame
+  std::vector<Mat6> IA;      ///< articulated-body inertia (ABA: world frame)
+  std::vector<Vec6> pA;      ///< articulated bias force (ABA: world frame)
   std::vector<Vec6> U;       ///< IA S
   std::vector<Vec6> c;       ///< velocity-product acceleration v × S q̇
   std::vector<double> Dinv;  ///< 1 / (Sᵀ IA S)
   std::vector<double> u;     ///< τ − Sᵀ pA
-  std::vector<Vec6> ag;      ///< acceleration including the gravity offset (ABA, RNEA)
+  std::vector<Vec6> ag;      ///< RNEA: acceleration including the gravity offset, body frame
+  std::vector<Vec6> oS;      ///< ABA: joint motion subspace in the world frame
+  std::vector<Vec6> ov;      ///< ABA: spatial velocity, world frame (at the world origin)
+  std::vector<Vec6> oa;      ///< ABA: acceleration with the gravity offset, world frame
 
   // CRBA workspace.
   std::vector<Inertia> Ycrb;  ///< composite rigid-body inertia of subtree i, body frame

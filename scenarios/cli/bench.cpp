@@ -1,0 +1,144 @@
+// `colloco bench`: speed measured as ratios against references measured in the same run.
+#include <algorithm>
+#include <chrono>
+#include <functional>
+#include <iostream>
+#include <nlohmann/json.hpp>
+#include <random>
+
+#include "colloco/dynamics/aba.hpp"
+#include "colloco/dynamics/crba.hpp"
+#include "colloco/dynamics/rnea.hpp"
+#include "colloco/model/synthetic.hpp"
+#include "colloco/mujoco/handle.hpp"
+#include "commands.hpp"
+
+#ifndef COLLOCO_BUILD_TYPE
+#define COLLOCO_BUILD_TYPE "unknown"
+#endif
+
+namespace colloco::cli {
+
+namespace {
+
+/// Median over batches of the time per call, in microseconds.
+double microsecondsPerCall(const std::function<void()>& fn) {
+  using clock = std::chrono::steady_clock;
+  for (int i = 0; i < 200; ++i) fn();  // warm-up
+  // batch size so that a batch takes about 2 ms
+  int batch = 1;
+  for (;;) {
+    const auto t0 = clock::now();
+    for (int i = 0; i < batch; ++i) fn();
+    const double dt = std::chrono::duration<double>(clock::now() - t0).count();
+    if (dt > 2e-3 || batch > (1 << 24)) break;
+    batch *= 2;
+  }
+  std::vector<double> samples;
+  for (int b = 0; b < 41; ++b) {
+    const auto t0 = clock::now();
+    for (int i = 0; i < batch; ++i) fn();
+    samples.push_back(std::chrono::duration<double, std::micro>(clock::now() - t0).count() / batch);
+  }
+  std::nth_element(samples.begin(), samples.begin() + samples.size() / 2, samples.end());
+  return samples[samples.size() / 2];
+}
+
+struct BenchModel {
+  std::string name;
+  std::string description;
+  std::string urdf;
+  bool floating;
+};
+
+// MuJoCo model of the same robot: its own URDF import with fixed links kept as bodies.
+mj::ModelPtr mujocoFor(const BenchModel& bm) {
+  std::string urdf = bm.urdf;
+  const size_t close = urdf.find('>', urdf.find("<robot"));
+  urdf.insert(close + 1, "<mujoco><compiler fusestatic=\"false\"/></mujoco>");
+  return mj::loadXmlString(urdf, bm.name + ".urdf");
+}
+
+nlohmann::json benchDynamics(const BenchModel& bm) {
+  const Model model = loadUrdfString(bm.urdf, {bm.floating}, bm.name);
+  Data data(model);
+  std::mt19937 rng(1);
+  const VecX q = randomVector(rng, model.nv, -1, 1);
+  const VecX v = randomVector(rng, model.nv, -1, 1);
+  const VecX tau = randomVector(rng, model.nv, -1, 1);
+  nlohmann::json j;
+  j["model"] = bm.name;
+  j["description"] = bm.description;
+  j["dof"] = model.nv;
+  j["bodies"] = model.nbodies;
+  const double abaUs = microsecondsPerCall([&] { aba(model, data, q, v, tau); });
+  j["aba_us"] = abaUs;
+  j["rnea_us"] = microsecondsPerCall([&] { rnea(model, data, q, v, tau); });
+  j["crba_us"] = microsecondsPerCall([&] { crba(model, data, q); });
+  if (!bm.floating) {
+    auto m = mujocoFor(bm);
+    m->opt.disableflags |= mjDSBL_CONTACT | mjDSBL_CONSTRAINT;
+    auto d = mj::makeData(m.get());
+    for (int i = 0; i < model.nv; ++i) {
+      const int jnt = mj_name2id(m.get(), mjOBJ_JOINT, model.jointName[i].c_str());
+      d->qpos[m->jnt_qposadr[jnt]] = q[i];
+      d->qvel[m->jnt_dofadr[jnt]] = v[i];
+      d->qfrc_applied[m->jnt_dofadr[jnt]] = tau[i];
+    }
+    const double mjUs = microsecondsPerCall([&] { mj_forward(m.get(), d.get()); });
+    j["mujoco_forward_us"] = mjUs;
+    j["mujoco_forward_over_aba"] = mjUs / abaUs;
+  } else {
+    j["mujoco_forward_us"] = nullptr;
+    j["mujoco_note"] = "floating base: MuJoCo comparison needs the MJCF export";
+  }
+  return j;
+}
+
+}  // namespace
+
+void addBenchCommand(CLI::App& app, int& exitCode) {
+  auto* bench = app.add_subcommand("bench", "benchmarks (Release builds only)");
+  bench->require_subcommand(1);
+  auto* dyn = bench->add_subcommand("dynamics", "ABA, RNEA, CRBA against MuJoCo's forward pass");
+  static bool asJson = false;
+  dyn->add_flag("--json", asJson, "print JSON");
+  dyn->callback([&exitCode] {
+    const std::string buildType = COLLOCO_BUILD_TYPE;
+    if (buildType == "Debug" || buildType.empty()) {
+      std::cerr << "colloco bench: refusing to benchmark a "
+                << (buildType.empty() ? "unset" : buildType)
+                << " build; configure with -DCMAKE_BUILD_TYPE=Release\n";
+      exitCode = kBadInput;
+      return;
+    }
+    std::mt19937 rng(2024);
+    std::vector<BenchModel> models;
+    models.push_back(
+        {"chain12", "12-joint fixed-base revolute chain", randomChainUrdf(rng, 12), false});
+    models.push_back(
+        {"quadruped18", "18-dof floating quadruped-sized tree", quadrupedTreeUrdf(), true});
+    RandomTreeOptions opt;
+    opt.links = 30;
+    opt.fixedFraction = 0.0;
+    models.push_back({"random30", "30-body random tree (revolute and prismatic)",
+                      randomTreeUrdf(rng, opt, "random30"), false});
+    nlohmann::json out;
+    out["build_type"] = buildType;
+    out["unit"] = "microseconds per call (median of 41 batches)";
+    for (const auto& bm : models) out["models"].push_back(benchDynamics(bm));
+    if (asJson) {
+      std::cout << out.dump(2) << "\n";
+    } else {
+      std::cout << "build " << buildType << "\n";
+      for (const auto& m : out["models"]) {
+        std::cout << m["model"].get<std::string>() << " (" << m["dof"] << " dof): ABA "
+                  << m["aba_us"] << " us, RNEA " << m["rnea_us"] << " us, CRBA " << m["crba_us"]
+                  << " us, MuJoCo forward " << m["mujoco_forward_us"] << " us\n";
+      }
+    }
+    exitCode = kOk;
+  });
+}
+
+}  // namespace colloco::cli

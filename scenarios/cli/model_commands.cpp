@@ -1,0 +1,186 @@
+// `colloco model` and `colloco dynamics`.
+#include <cmath>
+#include <fstream>
+#include <iomanip>
+#include <iostream>
+#include <nlohmann/json.hpp>
+#include <sstream>
+
+#include "colloco/dynamics/aba.hpp"
+#include "colloco/dynamics/crba.hpp"
+#include "colloco/dynamics/kinematics.hpp"
+#include "colloco/dynamics/rnea.hpp"
+#include "commands.hpp"
+#include "json_util.hpp"
+
+namespace colloco::cli {
+
+std::string readFile(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw InputError(path + ": cannot open the file");
+  std::stringstream buffer;
+  buffer << in.rdbuf();
+  return buffer.str();
+}
+
+namespace {
+
+std::string limitText(double lo, double hi) {
+  if (std::isinf(lo) && std::isinf(hi)) return "unlimited";
+  std::ostringstream s;
+  s << "[" << lo << ", " << hi << "]";
+  return s.str();
+}
+
+std::string vecText(const Vec3& v) {
+  std::ostringstream s;
+  s << std::setprecision(4) << "(" << v.x() << ", " << v.y() << ", " << v.z() << ")";
+  return s.str();
+}
+
+void printModel(const Model& model, std::ostream& out) {
+  out << "model " << model.name << " (" << model.sourceFile << ")\n";
+  out << "  root link " << model.rootLink
+      << (model.floatingBase ? ", floating base" : ", fixed to the world") << "\n";
+  out << "  dof " << model.nv << ", bodies " << model.nbodies << ", total mass "
+      << std::setprecision(6) << model.totalMass() << " kg\n";
+  out << "  joints (model order):\n";
+  for (int i = 0; i < model.nbodies; ++i) {
+    out << "    " << std::setw(2) << i << "  " << std::left << std::setw(20) << model.jointName[i]
+        << std::right << (model.jointType[i] == JointType::Revolute ? " revolute " : " prismatic")
+        << "  axis " << vecText(model.axis[i]) << "  parent "
+        << (model.parent[i] >= 0 ? model.jointName[model.parent[i]] : std::string("world"))
+        << "  body " << model.bodyName[i] << "  mass " << model.inertia[i].mass << "  range "
+        << limitText(model.lowerLimit[i], model.upperLimit[i]) << "  velocity "
+        << model.velocityLimit[i] << "  effort " << model.effortLimit[i]
+        << (model.actuated[i] ? "" : "  (not actuated)") << "\n";
+  }
+  out << "  frames:\n";
+  for (const auto& f : model.frames) {
+    out << "    " << std::left << std::setw(22) << f.name << std::right << " on "
+        << (f.body >= 0 ? model.bodyName[f.body] : std::string("world")) << " at "
+        << vecText(f.placement.p) << (f.isLink ? "" : "  (added)") << "\n";
+  }
+}
+
+nlohmann::json modelJson(const Model& model) {
+  nlohmann::json j;
+  j["name"] = model.name;
+  j["file"] = model.sourceFile;
+  j["floating_base"] = model.floatingBase;
+  j["dof"] = model.nv;
+  j["total_mass"] = model.totalMass();
+  for (int i = 0; i < model.nbodies; ++i) {
+    nlohmann::json jj;
+    jj["name"] = model.jointName[i];
+    jj["type"] = model.jointType[i] == JointType::Revolute ? "revolute" : "prismatic";
+    jj["axis"] = {model.axis[i].x(), model.axis[i].y(), model.axis[i].z()};
+    jj["parent"] = model.parent[i] >= 0 ? nlohmann::json(model.jointName[model.parent[i]])
+                                        : nlohmann::json(nullptr);
+    jj["body"] = model.bodyName[i];
+    jj["lower"] = jsonNumber(model.lowerLimit[i]);
+    jj["upper"] = jsonNumber(model.upperLimit[i]);
+    jj["velocity"] = jsonNumber(model.velocityLimit[i]);
+    jj["effort"] = jsonNumber(model.effortLimit[i]);
+    jj["actuated"] = static_cast<bool>(model.actuated[i]);
+    j["joints"].push_back(jj);
+  }
+  for (const auto& f : model.frames) {
+    j["frames"].push_back(
+        {{"name", f.name},
+         {"body", f.body >= 0 ? model.bodyName[f.body] : "world"},
+         {"position", {f.placement.p.x(), f.placement.p.y(), f.placement.p.z()}}});
+  }
+  return j;
+}
+
+// Reads one of "q", "v", "tau" from the state file: an object joint name → number.
+VecX readJointVector(const Model& model, const nlohmann::json& state, const std::string& key,
+                     const std::string& file) {
+  VecX x = VecX::Zero(model.nv);
+  if (!state.contains(key)) return x;
+  const auto& obj = state.at(key);
+  if (!obj.is_object()) {
+    throw InputError(file + ": key \"" + key + "\": expected an object from joint name to number");
+  }
+  for (auto it = obj.begin(); it != obj.end(); ++it) {
+    const int i = model.jointIndex(it.key());
+    if (i < 0) {
+      throw InputError(file + ": key \"" + key + "\": unknown joint \"" + it.key() + "\" (model " +
+                       model.name + " has: " + joinNames(model.jointName) + ")");
+    }
+    if (!it.value().is_number()) {
+      throw InputError(file + ": key \"" + key + "\".\"" + it.key() + "\": expected a number");
+    }
+    x[i] = it.value().get<double>();
+    if (!std::isfinite(x[i])) {
+      throw InputError(file + ": key \"" + key + "\".\"" + it.key() + "\": not a finite number");
+    }
+  }
+  return x;
+}
+
+}  // namespace
+
+void addModelCommands(CLI::App& app, int& exitCode) {
+  auto* model = app.add_subcommand("model", "summarize a URDF model: joints, limits, mass, frames");
+  static std::string modelFile;
+  static bool floating = false, asJson = false;
+  model->add_option("file", modelFile, "URDF file")->required();
+  model->add_flag("--floating-base", floating, "add a six-dof floating base above the root link");
+  model->add_flag("--json", asJson, "print JSON instead of text");
+  model->callback([&exitCode] {
+    const Model m = loadUrdf(modelFile, {floating});
+    if (asJson) {
+      std::cout << modelJson(m).dump(2) << "\n";
+    } else {
+      printModel(m, std::cout);
+    }
+    exitCode = kOk;
+  });
+
+  auto* dyn = app.add_subcommand("dynamics", "forward dynamics of a model at a state, as JSON");
+  static std::string dynModel, stateFile;
+  static bool dynFloating = false, massMatrix = false, derivatives = false;
+  dyn->add_option("--model", dynModel, "URDF file")->required();
+  dyn->add_option("--state", stateFile, "JSON with \"q\", \"v\", \"tau\": joint name → value")
+      ->required();
+  dyn->add_flag("--floating-base", dynFloating, "add a six-dof floating base");
+  dyn->add_flag("--mass-matrix", massMatrix, "also print the mass matrix and the bias forces");
+  dyn->add_flag("--derivatives", derivatives, "also print dqdd_dq, dqdd_dv, dqdd_dtau");
+  dyn->callback([&exitCode] {
+    const Model m = loadUrdf(dynModel, {dynFloating});
+    const std::string text = readFile(stateFile);
+    nlohmann::json state;
+    try {
+      state = nlohmann::json::parse(text);
+    } catch (const nlohmann::json::parse_error& e) {
+      throw InputError(stateFile + ": not valid JSON: " + e.what());
+    }
+    if (!state.is_object()) throw InputError(stateFile + ": expected a JSON object");
+    for (auto it = state.begin(); it != state.end(); ++it) {
+      if (it.key() != "q" && it.key() != "v" && it.key() != "tau") {
+        throw InputError(stateFile + ": unknown key \"" + it.key() + "\" (expected q, v, tau)");
+      }
+    }
+    const VecX q = readJointVector(m, state, "q", stateFile);
+    const VecX v = readJointVector(m, state, "v", stateFile);
+    const VecX tau = readJointVector(m, state, "tau", stateFile);
+    Data data(m);
+    nlohmann::json out;
+    out["model"] = m.name;
+    out["joints"] = m.jointName;
+    const VecX qdd = aba(m, data, q, v, tau);
+    out["qdd"] = jointObject(m, qdd);
+    if (massMatrix) {
+      crba(m, data, q);
+      out["mass_matrix"] = matrixJson(data.M);
+      out["bias"] = jointObject(m, nonLinearEffects(m, data, q, v));
+    }
+    if (derivatives) addDerivativesJson(m, q, v, tau, out);
+    std::cout << out.dump(2) << "\n";
+    exitCode = kOk;
+  });
+}
+
+}  // namespace colloco::cli

@@ -1,0 +1,5 @@
+<robot name="loop"><link name="base"/><link name="a"><inertial><mass value="1"/><inertia ixx="0.01" ixy="0" ixz="0" iyy="0.01" iyz="0" izz="0.01"/></inertial></link><link name="b"><inertial><mass value="1"/><inertia ixx="0.01" ixy="0" ixz="0" iyy="0.01" iyz="0" izz="0.01"/></inertial></link><link name="c"><inertial><mass value="1"/><inertia ixx="0.01" ixy="0" ixz="0" iyy="0.01" iyz="0" izz="0.01"/></inertial></link>
+<joint name="j1" type="continuous"><parent link="base"/><child link="a"/><axis xyz="0 0 1"/></joint>
+<joint name="j2" type="continuous"><parent link="base"/><child link="b"/><axis xyz="0 0 1"/></joint>
+<joint name="j3" type="continuous"><parent link="a"/><child link="c"/><axis xyz="0 0 1"/></joint>
+<joint name="j4" type="continuous"><parent link="b"/><child link="c"/><axis xyz="0 0 1"/></joint></robot>

@@ -1,0 +1,2 @@
+<robot name="broken"><link name="base"/><link name="a">
+<joint name="j" type="continuous"><parent link="base"/>
