@@ -88,6 +88,8 @@ std::string poseAttributes(const SE3& M) {
 
 // <inertial> from our own eigen-decomposition: Ic = V diag(λ) Vᵀ, V a rotation (det +1), the
 // principal frame's quaternion and the moments λ given to MuJoCo exactly.
+// Measured on the random trees of mjcf_test: this agrees with the native M to 4e-15 relative;
+// fullinertia (MuJoCo's own iterative eig3) only to 1e-8 (M) and 6e-7 (qacc).
 std::string inertial(const Inertia& I, const std::string& body) {
   const bool noInertia = I.inertiaCom.isZero(0.0);
   if (I.mass == 0.0 && noInertia) return "";

@@ -1,0 +1,104 @@
+// Replay of a planned motion in MuJoCo under PD + feedforward control, and tracking metrics.
+//
+// MuJoCo integrates the model exported by exportMjcf (mjcf.hpp); every control period the
+// controller reads MuJoCo's q, v (native order, mapped by joint name) and applies on each
+// actuated joint
+//     τ = sat( u_ff(t) + Kp (q*(t) − q) + Kd (v*(t) − v) ),   sat = clamp to ±effort limit,
+// held constant (zero-order hold) until the next control update. The floating base is never
+// actuated. The reference is a callable, so any plan representation can be replayed.
+#pragma once
+
+#include <mujoco/mujoco.h>
+
+#include <functional>
+#include <string>
+#include <vector>
+
+#include "colloco/dynamics/spatial.hpp"
+#include "colloco/model/model.hpp"
+#include "colloco/mujoco/handle.hpp"
+
+namespace colloco::mj {
+
+/// The plan at time t [s]: q*(t), v*(t) and the feedforward generalized forces u_ff(t), each
+/// resized by the callee or already of dim model.nv, native joint order. u_ff entries of
+/// unactuated joints are ignored.
+using Reference = std::function<void(double t, VecX& q, VecX& v, VecX& uff)>;
+
+struct ReplayOptions {
+  double startTime = 0.0;      ///< plan time at which the replay starts (MuJoCo starts there)
+  double duration = 1.0;       ///< simulated time [s]
+  double controlRate = 1000;   ///< controller updates per second; a whole number of MuJoCo steps
+  bool openLoop = false;       ///< Kp = Kd = 0: feedforward only (a diagnostic)
+  VecX kp, kd;                 ///< per-joint gains, dim nv (native order); empty: the defaults
+  double kpDefault = 100.0;    ///< [N·m/rad or N/m]
+  double kdDefault = 5.0;      ///< [N·m·s/rad or N·s/m]
+  bool saturate = true;        ///< clamp τ to ±effort limit (where finite)
+  double fallHeight = -1e300;  ///< floating base: fell when base_z drops below this [m]
+  std::string floorGeom = "floor";     ///< for the fall check and foot contacts
+  std::vector<std::string> footGeoms;  ///< geoms allowed to touch the floor; contacts recorded
+  bool recordSamples = true;           ///< keep the time series (ReplayResult::samples)
+};
+
+/// One control instant: plan and simulation, dim nv each (native order).
+struct ReplaySample {
+  double t = 0.0;
+  VecX qPlan, vPlan, q, v;
+  VecX tauFeedforward;            ///< u_ff on actuated joints, 0 elsewhere
+  VecX tauApplied;                ///< after saturation; τ_fb = tauApplied − tauFeedforward
+  std::vector<bool> footContact;  ///< per ReplayOptions::footGeoms: touching the floor
+};
+
+struct JointTracking {
+  std::string joint;
+  double rms = 0.0;  ///< RMS of q* − q over the samples [rad or m]
+  double max = 0.0;  ///< max |q* − q|
+};
+
+struct ReplayMetrics {
+  std::vector<JointTracking> joints;  ///< actuated joints, native order
+  double jointRms = 0.0;              ///< over all actuated joints and samples
+  double jointMax = 0.0;
+  bool hasBase = false;  ///< floating base: the base metrics below are meaningful
+  double basePositionRms = 0.0, basePositionMax = 0.0;        ///< ‖p* − p‖ of the base [m]
+  double baseOrientationRms = 0.0, baseOrientationMax = 0.0;  ///< angle of R*ᵀR [rad]
+  double planForwardSpeed = 0.0;   ///< (x*(T) − x*(0)) / T, base_x [m/s]
+  double simForwardSpeed = 0.0;    ///< same for the simulation
+  double forwardSpeedError = 0.0;  ///< simForwardSpeed − planForwardSpeed [m/s]
+  double feedbackRatio = 0.0;      ///< ‖τ_fb‖ / ‖τ_ff‖, 2-norms over joints and samples
+  double saturatedFraction = 0.0;  ///< share of (sample, joint) pairs clamped at the limit
+  bool fell = false;               ///< base below fallHeight or a non-foot geom on the floor
+  double fellAt = -1.0;            ///< time of the fall, −1 if none
+  int samples = 0;
+};
+
+struct ReplayResult {
+  std::vector<ReplaySample> samples;  ///< at every control instant, including start and end
+  ReplayMetrics metrics;
+};
+
+/// Replays references on one compiled MuJoCo model of a native model (the Model/Data split:
+/// the mjModel is shared and constant, each run uses its own fresh mjData).
+class Replayer {
+ public:
+  /// `m` must contain a hinge or slide joint named like each native joint and a motor named like
+  /// each actuated joint (as exportMjcf writes it); throws std::invalid_argument otherwise.
+  /// `model` and `m` must outlive the Replayer.
+  Replayer(const Model& model, const mjModel* m);
+
+  /// Runs from the plan's state at options.startTime for options.duration. Deterministic: the
+  /// same reference and options give bitwise identical results.
+  ReplayResult run(const Reference& reference, const ReplayOptions& options) const;
+
+  /// MuJoCo's state in native order (dims nv).
+  void readState(const mjData* d, VecX& q, VecX& v) const;
+  /// Sets MuJoCo's qpos, qvel from a native state (dims nv); other coordinates are zeroed.
+  void writeState(mjData* d, const VecX& q, const VecX& v) const;
+
+ private:
+  const Model& model_;
+  const mjModel* m_;
+  std::vector<int> qposAdr_, dofAdr_, actuatorOf_;  ///< per native joint; actuator −1 if none
+};
+
+}  // namespace colloco::mj

@@ -1,0 +1,205 @@
+#include "colloco/mujoco/replay.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <stdexcept>
+
+namespace colloco::mj {
+
+namespace {
+
+// World orientation of the floating base from yaw, pitch, roll: Rz Ry Rx (model.hpp's order).
+Mat3 baseRotation(const VecX& q) {
+  return (Eigen::AngleAxisd(q[3], Vec3::UnitZ()) * Eigen::AngleAxisd(q[4], Vec3::UnitY()) *
+          Eigen::AngleAxisd(q[5], Vec3::UnitX()))
+      .toRotationMatrix();
+}
+
+// Angle of the relative rotation Aᵀ B, robust near 0 and π.
+double rotationAngle(const Mat3& A, const Mat3& B) {
+  const Mat3 R = A.transpose() * B;
+  const Vec3 axisSin(R(2, 1) - R(1, 2), R(0, 2) - R(2, 0), R(1, 0) - R(0, 1));
+  return std::atan2(0.5 * axisSin.norm(), 0.5 * (R.trace() - 1.0));
+}
+
+}  // namespace
+
+Replayer::Replayer(const Model& model, const mjModel* m) : model_(model), m_(m) {
+  if (!m) throw std::invalid_argument("replay: no MuJoCo model");
+  for (int i = 0; i < model.nv; ++i) {
+    const int j = mj_name2id(m, mjOBJ_JOINT, model.jointName[i].c_str());
+    if (j < 0 || (m->jnt_type[j] != mjJNT_HINGE && m->jnt_type[j] != mjJNT_SLIDE))
+      throw std::invalid_argument("replay: MuJoCo model lacks hinge/slide joint '" +
+                                  model.jointName[i] + "'");
+    qposAdr_.push_back(m->jnt_qposadr[j]);
+    dofAdr_.push_back(m->jnt_dofadr[j]);
+    int actuator = -1;
+    if (model.actuated[i]) {
+      actuator = mj_name2id(m, mjOBJ_ACTUATOR, model.jointName[i].c_str());
+      if (actuator < 0 || m->actuator_trntype[actuator] != mjTRN_JOINT ||
+          m->actuator_trnid[2 * actuator] != j)
+        throw std::invalid_argument("replay: MuJoCo model lacks a motor on joint '" +
+                                    model.jointName[i] + "'");
+    }
+    actuatorOf_.push_back(actuator);
+  }
+}
+
+void Replayer::readState(const mjData* d, VecX& q, VecX& v) const {
+  q.resize(model_.nv);
+  v.resize(model_.nv);
+  for (int i = 0; i < model_.nv; ++i) {
+    q[i] = d->qpos[qposAdr_[i]];
+    v[i] = d->qvel[dofAdr_[i]];
+  }
+}
+
+void Replayer::writeState(mjData* d, const VecX& q, const VecX& v) const {
+  if (q.size() != model_.nv || v.size() != model_.nv)
+    throw std::invalid_argument("replay: state of wrong dimension");
+  mju_zero(d->qpos, m_->nq);
+  mju_zero(d->qvel, m_->nv);
+  for (int i = 0; i < model_.nv; ++i) {
+    d->qpos[qposAdr_[i]] = q[i];
+    d->qvel[dofAdr_[i]] = v[i];
+  }
+}
+
+ReplayResult Replayer::run(const Reference& reference, const ReplayOptions& opt) const {
+  const int nv = model_.nv;
+  const double dt = m_->opt.timestep;
+  if (!(opt.controlRate > 0.0) || !(opt.duration >= 0.0))
+    throw std::invalid_argument("replay: control rate must be > 0 and duration >= 0");
+  const double period = 1.0 / opt.controlRate;
+  const long stepsPerControl = std::lround(period / dt);
+  if (stepsPerControl < 1 || std::abs(stepsPerControl * dt - period) > 1e-9 * period)
+    throw std::invalid_argument("replay: the control period " + std::to_string(period) +
+                                " s is not a whole number of MuJoCo steps of " +
+                                std::to_string(dt) + " s");
+  const double controlPeriod = stepsPerControl * dt;
+  const long controls = std::lround(opt.duration / controlPeriod);
+  const auto gain = [&](const VecX& g, double fallback, int i) {
+    if (opt.openLoop) return 0.0;
+    if (g.size() == 0) return fallback;
+    if (g.size() != nv) throw std::invalid_argument("replay: gains must have dim nv");
+    return g[i];
+  };
+  const int floor = mj_name2id(m_, mjOBJ_GEOM, opt.floorGeom.c_str());
+  std::vector<int> feet;
+  for (const std::string& name : opt.footGeoms) {
+    const int g = mj_name2id(m_, mjOBJ_GEOM, name.c_str());
+    if (g < 0) throw std::invalid_argument("replay: no geom named '" + name + "'");
+    feet.push_back(g);
+  }
+
+  DataPtr data = makeData(m_);
+  mjData* d = data.get();
+  mj_resetData(m_, d);
+  VecX qPlan(nv), vPlan(nv), uff(nv), q(nv), v(nv), tau(nv), ff(nv);
+  reference(opt.startTime, qPlan, vPlan, uff);
+  writeState(d, qPlan, vPlan);
+  d->time = opt.startTime;
+  mj_forward(m_, d);
+
+  ReplayResult result;
+  ReplayMetrics& met = result.metrics;
+  met.hasBase = model_.floatingBase;
+  VecX sumSq = VecX::Zero(nv), maxErr = VecX::Zero(nv);
+  double basePosSq = 0, baseRotSq = 0, fbSq = 0, ffSq = 0;
+  long saturated = 0, actuatedSamples = 0;
+  double planX0 = 0, simX0 = 0, planX1 = 0, simX1 = 0;
+  for (long k = 0; k <= controls; ++k) {
+    const double t = opt.startTime + k * controlPeriod;
+    readState(d, q, v);
+    reference(t, qPlan, vPlan, uff);
+    if (qPlan.size() != nv || vPlan.size() != nv || uff.size() != nv)
+      throw std::invalid_argument("replay: the reference returned vectors of wrong dimension");
+
+    // controller: PD + feedforward on the actuated joints, saturated at the effort limits
+    tau.setZero();
+    ff.setZero();
+    for (int i = 0; i < nv; ++i) {
+      if (actuatorOf_[i] < 0) continue;
+      ff[i] = uff[i];
+      double u = uff[i] + gain(opt.kp, opt.kpDefault, i) * (qPlan[i] - q[i]) +
+                 gain(opt.kd, opt.kdDefault, i) * (vPlan[i] - v[i]);
+      const double limit = model_.effortLimit[i];
+      if (opt.saturate && std::isfinite(limit) && std::abs(u) > limit) {
+        u = std::copysign(limit, u);
+        ++saturated;
+      }
+      tau[i] = u;
+      ++actuatedSamples;
+      const double e = qPlan[i] - q[i];
+      sumSq[i] += e * e;
+      maxErr[i] = std::max(maxErr[i], std::abs(e));
+    }
+    fbSq += (tau - ff).squaredNorm();
+    ffSq += ff.squaredNorm();
+
+    // base tracking and the fall verdict
+    if (met.hasBase) {
+      const double pe = (qPlan.head<3>() - q.head<3>()).norm();
+      const double re = rotationAngle(baseRotation(qPlan), baseRotation(q));
+      basePosSq += pe * pe;
+      baseRotSq += re * re;
+      met.basePositionMax = std::max(met.basePositionMax, pe);
+      met.baseOrientationMax = std::max(met.baseOrientationMax, re);
+      if (k == 0) planX0 = qPlan[0], simX0 = q[0];
+      planX1 = qPlan[0];
+      simX1 = q[0];
+      if (!met.fell && q[2] < opt.fallHeight) met.fell = true, met.fellAt = t;
+    }
+    std::vector<bool> touching(feet.size(), false);
+    for (int c = 0; c < d->ncon; ++c) {
+      const int g1 = d->contact[c].geom1, g2 = d->contact[c].geom2;
+      if (floor < 0 || (g1 != floor && g2 != floor)) continue;
+      const int other = g1 == floor ? g2 : g1;
+      const auto it = std::find(feet.begin(), feet.end(), other);
+      if (it != feet.end()) {
+        touching[it - feet.begin()] = true;
+      } else if (!met.fell) {
+        met.fell = true;
+        met.fellAt = t;
+      }
+    }
+    if (opt.recordSamples) {
+      result.samples.push_back({t, qPlan, vPlan, q, v, ff, tau, touching});
+    }
+    ++met.samples;
+    if (k == controls) break;
+
+    // MuJoCo integrates with the control held over the period
+    for (int i = 0; i < nv; ++i) {
+      if (actuatorOf_[i] >= 0) d->ctrl[actuatorOf_[i]] = tau[i];
+    }
+    for (long s = 0; s < stepsPerControl; ++s) mj_step(m_, d);
+  }
+
+  const double n = static_cast<double>(met.samples);
+  double totalSq = 0;
+  int actuatedJoints = 0;
+  for (int i = 0; i < nv; ++i) {
+    if (actuatorOf_[i] < 0) continue;
+    met.joints.push_back({model_.jointName[i], std::sqrt(sumSq[i] / n), maxErr[i]});
+    totalSq += sumSq[i];
+    met.jointMax = std::max(met.jointMax, maxErr[i]);
+    ++actuatedJoints;
+  }
+  if (actuatedJoints > 0) met.jointRms = std::sqrt(totalSq / (n * actuatedJoints));
+  if (met.hasBase) {
+    met.basePositionRms = std::sqrt(basePosSq / n);
+    met.baseOrientationRms = std::sqrt(baseRotSq / n);
+    const double T = controls * controlPeriod;
+    if (T > 0) {
+      met.planForwardSpeed = (planX1 - planX0) / T;
+      met.simForwardSpeed = (simX1 - simX0) / T;
+      met.forwardSpeedError = met.simForwardSpeed - met.planForwardSpeed;
+    }
+  }
+  met.feedbackRatio = ffSq > 0 ? std::sqrt(fbSq / ffSq) : (fbSq > 0 ? HUGE_VAL : 0.0);
+  met.saturatedFraction = actuatedSamples > 0 ? double(saturated) / actuatedSamples : 0.0;
+  return result;
+}
+
+}  // namespace colloco::mj
