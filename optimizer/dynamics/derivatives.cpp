@@ -1,0 +1,353 @@
+#include "colloco/dynamics/derivatives.hpp"
+
+#include "colloco/dynamics/aba.hpp"
+#include "colloco/dynamics/crba.hpp"
+#include "colloco/dynamics/kinematics.hpp"
+#include "colloco/dynamics/rnea.hpp"
+#include "joint.hpp"
+
+namespace colloco {
+
+DerivativeData::DerivativeData(const Model& model) {
+  const int n = model.nbodies;
+  oS.assign(n, Vec6::Zero());
+  ov.assign(n, Vec6::Zero());
+  oa.assign(n, Vec6::Zero());
+  dv.assign(n, Vec6::Zero());
+  da.assign(n, Vec6::Zero());
+  oYcrb.assign(n, Mat6::Zero());
+  oBcrb.assign(n, Mat6::Zero());
+  oF.assign(n, Vec6::Zero());
+  fextWorld.assign(n, Vec6::Zero());
+  // entries between bodies on different branches are never written: they stay zero
+  dtau_dq = MatX::Zero(n, n);
+  dtau_dv = MatX::Zero(n, n);
+  dqdd_dq = MatX::Zero(n, n);
+  dqdd_dv = MatX::Zero(n, n);
+  dqdd_dtau = MatX::Zero(n, n);
+  rhs = RowMatX::Zero(n, 3 * n);
+  momentumSubtree.assign(n, Vec3::Zero());
+}
+
+ContactDerivativeData::ContactDerivativeData(const Model& model, const ContactData& cdata) {
+  const int n = model.nv;
+  const int m = 3 * static_cast<int>(cdata.frames.size());
+  dqdd_dq = MatX::Zero(n, n);
+  dqdd_dv = MatX::Zero(n, n);
+  dqdd_dtau = MatX::Zero(n, n);
+  df_dq = MatX::Zero(m, n);
+  df_dv = MatX::Zero(m, n);
+  df_dtau = MatX::Zero(m, n);
+  dacc_dq = MatX::Zero(m, n);
+  dacc_dv = MatX::Zero(m, n);
+  frameDq = MatX::Zero(6, n);
+  frameDv = MatX::Zero(6, n);
+  frameDa = MatX::Zero(6, n);
+  coupling = MatX::Zero(m, 3 * n);
+  fext.assign(model.nbodies, Vec6::Zero());
+}
+
+namespace {
+
+// Motion cross-product matrix: crossMatrix(m) x = m × x.
+Mat6 crossMatrix(const Vec6& m) {
+  Mat6 X;
+  const Mat3 w = skew(m.head<3>());
+  X.topLeftCorner<3, 3>() = w;
+  X.topRightCorner<3, 3>().setZero();
+  X.bottomLeftCorner<3, 3>() = skew(m.tail<3>());
+  X.bottomRightCorner<3, 3>() = w;
+  return X;
+}
+
+// World-frame kinematics of body i: S_i, v_i, a_i (no gravity) and the offsets dv_i, da_i.
+inline void kinematicsStep(const Model& model, const Data& data, DerivativeData& dd, int i,
+                           double vi, double ai, const Vec6& ag) {
+  const Vec6 S = data.oMi[i].actMotion(data.S[i]);
+  dd.oS[i] = S;
+  const int p = model.parent[i];
+  if (p >= 0) {
+    const Vec6& vp = dd.ov[p];
+    dd.dv[i] = crossMotion(vp, S);
+    dd.ov[i] = vp + S * vi;
+    dd.oa[i] = dd.oa[p] + S * ai + dd.dv[i] * vi;
+    dd.da[i] = crossMotion(dd.oa[p] + ag, S) + crossMotion(vp, dd.dv[i]);
+  } else {
+    dd.dv[i].setZero();
+    dd.ov[i] = S * vi;
+    dd.oa[i] = S * ai;
+    dd.da[i] = crossMotion(ag, S);
+  }
+}
+
+// Forward pass (kinematics, body forces, B_k) and backward pass (subtree sums, τ, ∂τ/∂q, ∂τ/∂v,
+// M) of the RNEA derivatives. The subtree of j turning about S_j is a rigid motion that leaves
+// every scalar τ_i (i in the subtree) unchanged except through what the subtree does not carry:
+// the parent's velocity and acceleration, which change by dv_j and da_j relative to it. Hence
+//   ∂τ_i/∂q_j = S_iᵀ (Ycrb_i da_j + Bcrb_i dv_j)                      (j ancestor of i or i)
+//   ∂τ_i/∂q_j = S_iᵀ (S_j ×* F_j + Ycrb_j da_j + Bcrb_j dv_j)         (i strict ancestor of j)
+// and for the velocities ∂v_k/∂q̇_j = S_j, ∂a_k/∂q̇_j = S_j × v_k + 2 dv_j:
+//   ∂τ_i/∂q̇_j = S_iᵀ (2 Ycrb_i dv_j + Bcrb_i S_j), resp. S_iᵀ (2 Ycrb_j dv_j + Bcrb_j S_j).
+void rneaDerivativePasses(const Model& model, Data& data, DerivativeData& dd,
+                          const Eigen::Ref<const VecX>& q, const Eigen::Ref<const VecX>& v,
+                          const Eigen::Ref<const VecX>& a, const std::vector<Vec6>* fext,
+                          bool updatePlacements) {
+  const int n = model.nbodies;
+  const Vec6 ag = detail::gravityOffset(model);
+  for (int i = 0; i < n; ++i) {
+    if (updatePlacements) detail::updatePlacement(model, data, i, q[i]);
+    kinematicsStep(model, data, dd, i, v[i], a[i], ag);
+    const Inertia I = model.inertia[i].transformedBy(data.oMi[i]);
+    const Vec6& vi = dd.ov[i];
+    const Vec6 h = I * vi;
+    dd.oF[i] = I * Vec6(dd.oa[i] + ag) + crossForce(vi, h);
+    if (fext) dd.oF[i] -= data.oMi[i].actForce((*fext)[i]);
+    Mat6& Y = dd.oYcrb[i];
+    Y = I.matrix();
+    // B = (v×*) I − I (v×) + [h]^f with (v×*) = −(v×)ᵀ, and [h]^f x = x ×* h
+    Mat6& B = dd.oBcrb[i];
+    const Mat6 X = Y * crossMatrix(vi);
+    B = -(X + X.transpose());
+    const Mat3 hn = skew(h.head<3>()), hf = skew(h.tail<3>());
+    B.topLeftCorner<3, 3>() -= hn;
+    B.topRightCorner<3, 3>() -= hf;
+    B.bottomLeftCorner<3, 3>() -= hf;
+  }
+  for (int i = n - 1; i >= 0; --i) {
+    const Vec6& S = dd.oS[i];
+    const Mat6& Y = dd.oYcrb[i];
+    const Mat6& B = dd.oBcrb[i];
+    data.tau[i] = S.dot(dd.oF[i]);
+    const Vec6 r1 = Y * S;              // (S_iᵀ Ycrb_i)ᵀ, Ycrb symmetric
+    const Vec6 r2 = B.transpose() * S;  // (S_iᵀ Bcrb_i)ᵀ
+    for (int j = i; j >= 0; j = model.parent[j]) {
+      dd.dtau_dq(i, j) = r1.dot(dd.da[j]) + r2.dot(dd.dv[j]);
+      dd.dtau_dv(i, j) = 2.0 * r1.dot(dd.dv[j]) + r2.dot(dd.oS[j]);
+      const double mij = r1.dot(dd.oS[j]);
+      data.M(i, j) = mij;
+      data.M(j, i) = mij;
+    }
+    const int p = model.parent[i];
+    if (p < 0) continue;
+    const Vec6 Gq = crossForce(S, dd.oF[i]) + Y * dd.da[i] + B * dd.dv[i];
+    const Vec6 Gv = Y * Vec6(2.0 * dd.dv[i]) + B * S;
+    for (int j = p; j >= 0; j = model.parent[j]) {
+      dd.dtau_dq(j, i) = dd.oS[j].dot(Gq);
+      dd.dtau_dv(j, i) = dd.oS[j].dot(Gv);
+    }
+    dd.oYcrb[p] += Y;
+    dd.oBcrb[p] += B;
+    dd.oF[p] += dd.oF[i];
+  }
+}
+
+// Solves M X = B in place for the rows of B, with the tree-sparse LᵀDL factor H of M
+// (choleskyFactor's packing). Row operations on a row-major B touch contiguous memory.
+void solveRows(const Model& model, const MatX& H, RowMatX& B) {
+  const int n = model.nbodies;
+  for (int i = n - 1; i >= 0; --i) {
+    for (int j = model.parent[i]; j >= 0; j = model.parent[j]) {
+      B.row(j).noalias() -= H(i, j) * B.row(i);
+    }
+  }
+  for (int i = 0; i < n; ++i) B.row(i) *= 1.0 / H(i, i);
+  for (int i = 0; i < n; ++i) {
+    for (int j = model.parent[i]; j >= 0; j = model.parent[j]) {
+      B.row(i).noalias() -= H(i, j) * B.row(j);
+    }
+  }
+}
+
+// rhs = [−∂τ/∂q, −∂τ/∂v, I], then M⁻¹ rhs in place.
+void solveForwardDynamicsRows(const Model& model, const Data& data, DerivativeData& dd) {
+  const int n = model.nv;
+  dd.rhs.leftCols(n) = -dd.dtau_dq;
+  dd.rhs.middleCols(n, n) = -dd.dtau_dv;
+  dd.rhs.rightCols(n).setIdentity();
+  solveRows(model, data.Mfac, dd.rhs);
+}
+
+}  // namespace
+
+void rneaDerivatives(const Model& model, Data& data, DerivativeData& ddata,
+                     const Eigen::Ref<const VecX>& q, const Eigen::Ref<const VecX>& v,
+                     const Eigen::Ref<const VecX>& a, const std::vector<Vec6>* fext) {
+  rneaDerivativePasses(model, data, ddata, q, v, a, fext, true);
+}
+
+void abaDerivatives(const Model& model, Data& data, DerivativeData& ddata,
+                    const Eigen::Ref<const VecX>& q, const Eigen::Ref<const VecX>& v,
+                    const Eigen::Ref<const VecX>& tau, const std::vector<Vec6>* fext) {
+  const int n = model.nv;
+  aba(model, data, q, v, tau, fext);  // q̈ and the placements
+  rneaDerivativePasses(model, data, ddata, q, v, data.qdd, fext, false);
+  choleskyFactor(model, data);
+  solveForwardDynamicsRows(model, data, ddata);
+  ddata.dqdd_dq = ddata.rhs.leftCols(n);
+  ddata.dqdd_dv = ddata.rhs.middleCols(n, n);
+  ddata.dqdd_dtau = ddata.rhs.rightCols(n);
+}
+
+void kinematicsDerivatives(const Model& model, Data& data, DerivativeData& ddata,
+                           const Eigen::Ref<const VecX>& q, const Eigen::Ref<const VecX>& v,
+                           const Eigen::Ref<const VecX>& a) {
+  const Vec6 ag = detail::gravityOffset(model);
+  for (int i = 0; i < model.nbodies; ++i) {
+    detail::updatePlacement(model, data, i, q[i]);
+    kinematicsStep(model, data, ddata, i, v[i], a[i], ag);
+  }
+}
+
+void frameVelocityDerivatives(const Model& model, const Data& data, const DerivativeData& ddata,
+                              int frame, Eigen::Ref<MatX> dv_dq, Eigen::Ref<MatX> dv_dv) {
+  dv_dq.setZero();
+  dv_dv.setZero();
+  const Frame& fr = model.frames[frame];
+  const int b = fr.body;
+  if (b < 0) return;
+  const Vec3 p = data.oMi[b].actPoint(fr.placement.p);
+  const Vec6& vb = ddata.ov[b];
+  const Vec3 wb = vb.head<3>();
+  for (int j = b; j >= 0; j = model.parent[j]) {
+    const int lam = model.parent[j];
+    const Vec6& S = ddata.oS[j];
+    const Vec6 dV = crossMotion(S, lam >= 0 ? Vec6(vb - ddata.ov[lam]) : vb);
+    const Vec3 dp = S.tail<3>() + S.head<3>().cross(p);  // ∂p/∂q_j
+    dv_dq.col(j).head<3>() = dV.head<3>();
+    dv_dq.col(j).tail<3>() = dV.tail<3>() + dV.head<3>().cross(p) + wb.cross(dp);
+    dv_dv.col(j).head<3>() = S.head<3>();
+    dv_dv.col(j).tail<3>() = dp;
+  }
+}
+
+void frameAccelerationDerivatives(const Model& model, const Data& data, const DerivativeData& ddata,
+                                  int frame, Eigen::Ref<MatX> da_dq, Eigen::Ref<MatX> da_dv,
+                                  Eigen::Ref<MatX> da_da) {
+  da_dq.setZero();
+  da_dv.setZero();
+  da_da.setZero();
+  const Frame& fr = model.frames[frame];
+  const int b = fr.body;
+  if (b < 0) return;
+  // p̈ = a_b0 + α_b × p + ω_b × ṗ with ṗ = v_b0 + ω_b × p (world spatial v_b, a_b)
+  const Vec3 p = data.oMi[b].actPoint(fr.placement.p);
+  const Vec6& vb = ddata.ov[b];
+  const Vec6& ab = ddata.oa[b];
+  const Vec3 wb = vb.head<3>(), alpha = ab.head<3>();
+  const Vec3 pd = vb.tail<3>() + wb.cross(p);
+  for (int j = b; j >= 0; j = model.parent[j]) {
+    const int lam = model.parent[j];
+    const Vec6& S = ddata.oS[j];
+    const Vec6 vRel = lam >= 0 ? Vec6(vb - ddata.ov[lam]) : vb;
+    const Vec6 aRel = lam >= 0 ? Vec6(ab - ddata.oa[lam]) : ab;
+    const Vec3 w = S.head<3>();
+    const Vec3 dp = S.tail<3>() + w.cross(p);
+    // with respect to q_j
+    const Vec6 dV = crossMotion(S, vRel);
+    const Vec6 dA = crossMotion(S, aRel) + crossMotion(ddata.dv[j], vRel);
+    const Vec3 dpd = dV.tail<3>() + dV.head<3>().cross(p) + wb.cross(dp);
+    da_dq.col(j).head<3>() = dA.head<3>();
+    da_dq.col(j).tail<3>() = dA.tail<3>() + dA.head<3>().cross(p) + alpha.cross(dp) +
+                             dV.head<3>().cross(pd) + wb.cross(dpd);
+    // with respect to q̇_j: ∂v_b = S_j, ∂a_b = S_j × v_b + 2 dv_j, ∂ṗ = ∂p/∂q_j
+    const Vec6 dAv = crossMotion(S, vb) + 2.0 * ddata.dv[j];
+    da_dv.col(j).head<3>() = dAv.head<3>();
+    da_dv.col(j).tail<3>() = dAv.tail<3>() + dAv.head<3>().cross(p) + w.cross(pd) + wb.cross(dp);
+    da_da.col(j).head<3>() = w;
+    da_da.col(j).tail<3>() = dp;
+  }
+}
+
+void centerOfMassVelocityDerivatives(const Model& model, Data& data, DerivativeData& ddata,
+                                     Eigen::Ref<MatX> dcv_dq, Eigen::Ref<MatX> dcv_dv) {
+  const int n = model.nbodies;
+  centerOfMassJacobian(model, data, dcv_dv);  // also the subtree masses and centres of mass
+  dcv_dq.setZero();
+  if (data.mass <= 0.0) return;
+  // linear momentum of every subtree
+  for (int i = 0; i < n; ++i) {
+    const Inertia& I = model.inertia[i];
+    const Vec3 c = data.oMi[i].actPoint(I.com);
+    const Vec6& vi = ddata.ov[i];
+    ddata.momentumSubtree[i] = I.mass * (vi.tail<3>() + vi.head<3>().cross(c));
+  }
+  for (int i = n - 1; i >= 0; --i) {
+    const int p = model.parent[i];
+    if (p >= 0) ddata.momentumSubtree[p] += ddata.momentumSubtree[i];
+  }
+  // turning subtree j about S_j rotates the part of each point velocity it carries (relative to
+  // the parent's velocity field) and moves its points through the parent's field
+  for (int j = 0; j < n; ++j) {
+    const int lam = model.parent[j];
+    const Vec3 w = ddata.oS[j].head<3>(), u = ddata.oS[j].tail<3>();
+    const double mj = data.massSubtree[j];
+    const Vec3& cj = data.ocomSubtree[j];  // mass-weighted
+    Vec3 col = w.cross(ddata.momentumSubtree[j]);
+    if (lam >= 0) {
+      const Vec3 wl = ddata.ov[lam].head<3>(), vl = ddata.ov[lam].tail<3>();
+      col -= w.cross(mj * vl + wl.cross(cj));
+      col += wl.cross(mj * u + w.cross(cj));
+    }
+    dcv_dq.col(j) = col / data.mass;
+  }
+}
+
+void contactDynamicsDerivatives(const Model& model, Data& data, ContactData& cdata,
+                                DerivativeData& ddata, ContactDerivativeData& cd,
+                                const Eigen::Ref<const VecX>& q, const Eigen::Ref<const VecX>& v,
+                                const Eigen::Ref<const VecX>& tau) {
+  const int n = model.nv;
+  const int k = static_cast<int>(cdata.frames.size());
+  contactDynamics(model, data, cdata, q, v, tau);  // q̈, f, M and its factor, J, M⁻¹Jᵀ, A
+  // inverse dynamics at the solution with the contact forces as body-frame external forces
+  for (auto& f : cd.fext) f.setZero();
+  for (int c = 0; c < k; ++c) {
+    const int frame = cdata.frames[c];
+    cd.fext[model.frames[frame].body] +=
+        pointForceOnBody(model, data, frame, cdata.force.segment<3>(3 * c));
+  }
+  rneaDerivativePasses(model, data, ddata, q, v, data.qdd, &cd.fext, false);
+  // the contact forces keep their world direction, not their body-frame one: −J_cᵀ f_c changes
+  // by J_cᵀ (ω_j × f_c) more than rneaDerivatives assumes, for every joint j above the contact
+  for (int c = 0; c < k; ++c) {
+    const int body = model.frames[cdata.frames[c]].body;
+    const Vec3 f = cdata.force.segment<3>(3 * c);
+    for (int j = body; j >= 0; j = model.parent[j]) {
+      if (model.jointType[j] != JointType::Revolute) continue;
+      const Vec3 wf = ddata.oS[j].head<3>().cross(f);
+      for (int i = body; i >= 0; i = model.parent[i]) {
+        ddata.dtau_dq(i, j) += cdata.J.block<3, 1>(3 * c, i).dot(wf);
+      }
+    }
+    frameAccelerationDerivatives(model, data, ddata, cdata.frames[c], cd.frameDq, cd.frameDv,
+                                 cd.frameDa);
+    cd.dacc_dq.middleRows<3>(3 * c) = cd.frameDq.bottomRows<3>();
+    cd.dacc_dv.middleRows<3>(3 * c) = cd.frameDv.bottomRows<3>();
+  }
+  // Y = M⁻¹ [−∂τ/∂q, −∂τ/∂v, I]
+  solveForwardDynamicsRows(model, data, ddata);
+  if (k == 0) {
+    cd.dqdd_dq = ddata.rhs.leftCols(n);
+    cd.dqdd_dv = ddata.rhs.middleCols(n, n);
+    cd.dqdd_dtau = ddata.rhs.rightCols(n);
+    return;
+  }
+  // df = A⁻¹ ([−∂acc/∂q, −∂acc/∂v, 0] − J Y), dq̈ = Y + M⁻¹ Jᵀ df
+  cd.coupling.leftCols(n) = -cd.dacc_dq;
+  cd.coupling.middleCols(n, n) = -cd.dacc_dv;
+  cd.coupling.rightCols(n).setZero();
+  cd.coupling.noalias() -= cdata.J * ddata.rhs;
+  cdata.A.triangularView<Eigen::Lower>().solveInPlace(cd.coupling);
+  cdata.A.transpose().triangularView<Eigen::Upper>().solveInPlace(cd.coupling);
+  cd.df_dq = cd.coupling.leftCols(n);
+  cd.df_dv = cd.coupling.middleCols(n, n);
+  cd.df_dtau = cd.coupling.rightCols(n);
+  cd.dqdd_dq = ddata.rhs.leftCols(n);
+  cd.dqdd_dq.noalias() += cdata.MinvJt * cd.df_dq;
+  cd.dqdd_dv = ddata.rhs.middleCols(n, n);
+  cd.dqdd_dv.noalias() += cdata.MinvJt * cd.df_dv;
+  cd.dqdd_dtau = ddata.rhs.rightCols(n);
+  cd.dqdd_dtau.noalias() += cdata.MinvJt * cd.df_dtau;
+}
+
+}  // namespace colloco
