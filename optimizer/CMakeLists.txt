@@ -8,10 +8,10 @@ file(GLOB_RECURSE OPTIMIZER_SOURCES CONFIGURE_DEPENDS
   ${CMAKE_CURRENT_SOURCE_DIR}/nlp/*.cpp
   ${CMAKE_CURRENT_SOURCE_DIR}/shooting/*.cpp
   ${CMAKE_CURRENT_SOURCE_DIR}/trajectory/*.cpp
-  ${CMAKE_CURRENT_SOURCE_DIR}/scenario/*.cpp)
+  ${CMAKE_CURRENT_SOURCE_DIR}/util/*.cpp)
 add_library(colloco_optimizer ${OPTIMIZER_SOURCES})
 add_library(colloco::optimizer ALIAS colloco_optimizer)
 target_include_directories(colloco_optimizer PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(colloco_optimizer
-  PUBLIC Eigen3::Eigen nlohmann_json::nlohmann_json
-  PRIVATE urdfdom::urdfdom_model console_bridge::console_bridge yaml-cpp PkgConfig::IPOPT)
+  PUBLIC Eigen3::Eigen nlohmann_json::nlohmann_json yaml-cpp
+  PRIVATE urdfdom::urdfdom_model console_bridge::console_bridge PkgConfig::IPOPT)

@@ -1,0 +1,49 @@
+// First-order dynamics of a muscle-driven skeleton (the paper's kick: 9 states, 5 controls).
+//
+//   x = [q (nv); v (nv); γ (nm)],  u = muscle excitations (nm), in [0, 1]
+//   ẋ = [v;  aba(q, v, τ_muscle(q, v, γ));  b2 (b3 u − γ)]
+//
+// The Jacobian is exact: ∂q̈/∂q = ∂ABA/∂q + M⁻¹ ∂τ/∂q, ∂q̈/∂v = ∂ABA/∂v + M⁻¹ ∂τ/∂v,
+// ∂q̈/∂γ = M⁻¹ ∂τ/∂γ, from the analytic ABA derivatives and the muscle model's derivatives.
+#pragma once
+
+#include <memory>
+
+#include "colloco/dynamics/data.hpp"
+#include "colloco/dynamics/derivatives.hpp"
+#include "colloco/muscle/muscle.hpp"
+#include "colloco/ocp/dynamics.hpp"
+
+namespace colloco {
+
+class MusculoskeletalDynamics : public Dynamics {
+ public:
+  MusculoskeletalDynamics(std::shared_ptr<const Model> model,
+                          std::shared_ptr<const MuscleModel> muscles);
+
+  int nx() const override { return 2 * nv_ + nm_; }
+  int nu() const override { return nm_; }
+  void eval(double t, const CVecRef& x, const CVecRef& u, const CVecRef& p, VecRef xdot) override;
+  void jacobian(double t, const CVecRef& x, const CVecRef& u, const CVecRef& p, VecRef xdot,
+                MatRef Jx, MatRef Ju, MatRef Jp) override;
+
+  /// State names: joint names, then "<joint>_velocity", then "<muscle>_calcium".
+  std::vector<std::string> stateNames() const;
+  /// Control names: "<muscle>_excitation".
+  std::vector<std::string> controlNames() const;
+
+  const Model& model() const { return *model_; }
+  const MuscleModel& muscles() const { return *muscles_; }
+  /// Muscle quantities of the last eval/jacobian call (forces, lengths, torques).
+  const MuscleData& muscleData() const { return md_; }
+
+ private:
+  std::shared_ptr<const Model> model_;
+  std::shared_ptr<const MuscleModel> muscles_;
+  int nv_, nm_;
+  Data data_;
+  DerivativeData ddata_;
+  MuscleData md_;
+};
+
+}  // namespace colloco

@@ -1,0 +1,60 @@
+#include "colloco/muscle/musculoskeletal_dynamics.hpp"
+
+#include "colloco/dynamics/aba.hpp"
+
+namespace colloco {
+
+MusculoskeletalDynamics::MusculoskeletalDynamics(std::shared_ptr<const Model> model,
+                                                 std::shared_ptr<const MuscleModel> muscles)
+    : model_(std::move(model)),
+      muscles_(std::move(muscles)),
+      nv_(model_->nv),
+      nm_(muscles_->size()),
+      data_(*model_),
+      ddata_(*model_),
+      md_(*muscles_) {}
+
+void MusculoskeletalDynamics::eval(double, const CVecRef& x, const CVecRef& u, const CVecRef&,
+                                   VecRef xdot) {
+  const auto q = x.head(nv_), v = x.segment(nv_, nv_), gamma = x.tail(nm_);
+  muscleTorques(*muscles_, md_, q, v, gamma, false);
+  xdot.head(nv_) = v;
+  xdot.segment(nv_, nv_) = aba(*model_, data_, q, v, md_.torque);
+  activationDynamics(*muscles_, u, gamma, xdot.tail(nm_));
+}
+
+void MusculoskeletalDynamics::jacobian(double, const CVecRef& x, const CVecRef& u, const CVecRef&,
+                                       VecRef xdot, MatRef Jx, MatRef Ju, MatRef) {
+  const auto q = x.head(nv_), v = x.segment(nv_, nv_), gamma = x.tail(nm_);
+  muscleTorques(*muscles_, md_, q, v, gamma, true);
+  abaDerivatives(*model_, data_, ddata_, q, v, md_.torque);
+  xdot.head(nv_) = v;
+  xdot.segment(nv_, nv_) = data_.qdd;
+  activationDynamics(*muscles_, u, gamma, xdot.tail(nm_));
+  Jx.setZero();
+  Ju.setZero();
+  const MatX& Minv = ddata_.dqdd_dtau;
+  Jx.block(0, nv_, nv_, nv_).setIdentity();
+  Jx.block(nv_, 0, nv_, nv_) = ddata_.dqdd_dq;
+  Jx.block(nv_, 0, nv_, nv_).noalias() += Minv * md_.dtau_dq;
+  Jx.block(nv_, nv_, nv_, nv_) = ddata_.dqdd_dv;
+  Jx.block(nv_, nv_, nv_, nv_).noalias() += Minv * md_.dtau_dv;
+  Jx.block(nv_, 2 * nv_, nv_, nm_).noalias() = Minv * md_.dtau_dgamma;
+  Jx.block(2 * nv_, 2 * nv_, nm_, nm_).diagonal().setConstant(-muscles_->b2);
+  Ju.block(2 * nv_, 0, nm_, nm_).diagonal().setConstant(muscles_->b2 * muscles_->b3);
+}
+
+std::vector<std::string> MusculoskeletalDynamics::stateNames() const {
+  std::vector<std::string> names = model_->jointName;
+  for (const auto& j : model_->jointName) names.push_back(j + "_velocity");
+  for (const auto& m : muscles_->muscles) names.push_back(m.name + "_calcium");
+  return names;
+}
+
+std::vector<std::string> MusculoskeletalDynamics::controlNames() const {
+  std::vector<std::string> names;
+  for (const auto& m : muscles_->muscles) names.push_back(m.name + "_excitation");
+  return names;
+}
+
+}  // namespace colloco
