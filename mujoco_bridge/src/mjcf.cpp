@@ -155,8 +155,9 @@ class Writer {
     o << "    <light name=\"sun\" directional=\"true\" pos=\"0 0 " << num(center_.z() + 4 * extent_)
       << "\" dir=\"0 0 -1\"/>\n";
     if (opt_.floor) {
-      o << "    <geom name=\"" << escape(opt_.floorName)
-        << "\" type=\"plane\" size=\"0 0 0.05\" material=\"grid\" contype=\"1\" "
+      o << "    <geom name=\"" << escape(opt_.floorName) << "\" type=\"plane\"";
+      if (floorHeight_ != 0.0) o << " pos=\"0 0 " << num(floorHeight_) << "\"";
+      o << " size=\"0 0 0.05\" material=\"grid\" contype=\"1\" "
            "conaffinity=\"0\" condim=\"3\""
         << contactAttributes() << "/>\n";
     }
@@ -232,6 +233,10 @@ class Writer {
     center_ = 0.5 * (lo + hi);
     extent_ = std::max(0.1, 0.5 * (hi - lo).norm());
     radius_ = opt_.visualRadius > 0.0 ? opt_.visualRadius : 0.015 * extent_;
+    // a fixed-base model may hang below z = 0 (e.g. a leg from its pelvis): floor beneath it
+    floorHeight_ = std::isfinite(opt_.floorHeight) ? opt_.floorHeight
+                   : model_.floatingBase           ? 0.0
+                                                   : std::min(0.0, lo.z() - 0.05 * extent_);
   }
 
   std::string contactAttributes() const {
@@ -269,7 +274,8 @@ class Writer {
     const std::string visualClass =
         opt_.linkCollision ? " contype=\"0\" conaffinity=\"1\" condim=\"3\"" + contactAttributes()
                            : std::string(" contype=\"0\" conaffinity=\"0\"");
-    const char* color = kPalette[(b + 1) % (sizeof(kPalette) / sizeof(kPalette[0]))];
+    const int colorIndex = b < 0 ? 0 : b - firstBody() + 1;
+    const char* color = kPalette[colorIndex % (sizeof(kPalette) / sizeof(kPalette[0]))];
     if (opt_.visualGeoms) {
       std::vector<Vec3> ends;
       for (int c = firstBody(); c < model_.nbodies; ++c) {
@@ -379,6 +385,7 @@ class Writer {
   Vec3 center_ = Vec3::Zero();
   double extent_ = 1.0;
   double radius_ = 0.01;
+  double floorHeight_ = 0.0;
 };
 
 }  // namespace

@@ -24,6 +24,18 @@ double rotationAngle(const Mat3& A, const Mat3& B) {
 
 }  // namespace
 
+Reference periodicReference(Reference oneCycle, double startTime, double period, VecX shift) {
+  if (!(period > 0.0)) throw std::invalid_argument("replay: a cycle period must be > 0");
+  return [oneCycle = std::move(oneCycle), startTime, period, shift = std::move(shift)](
+             double t, VecX& q, VecX& v, VecX& uff) {
+    const double c = std::max(0.0, std::floor((t - startTime) / period));
+    oneCycle(t - c * period, q, v, uff);
+    if (shift.size() != q.size())
+      throw std::invalid_argument("replay: the cycle shift must have dim nv");
+    q += c * shift;
+  };
+}
+
 Replayer::Replayer(const Model& model, const mjModel* m) : model_(model), m_(m) {
   if (!m) throw std::invalid_argument("replay: no MuJoCo model");
   for (int i = 0; i < model.nv; ++i) {
@@ -196,6 +208,10 @@ ReplayResult Replayer::run(const Reference& reference, const ReplayOptions& opt)
       met.simForwardSpeed = (simX1 - simX0) / T;
       met.forwardSpeedError = met.simForwardSpeed - met.planForwardSpeed;
     }
+  }
+  if (opt.cyclePeriod > 0.0) {
+    const double end = met.fell ? met.fellAt : opt.startTime + controls * controlPeriod;
+    met.cycles = std::floor((end - opt.startTime) / opt.cyclePeriod + 1e-9);
   }
   met.feedbackRatio = ffSq > 0 ? std::sqrt(fbSq / ffSq) : (fbSq > 0 ? HUGE_VAL : 0.0);
   met.saturatedFraction = actuatedSamples > 0 ? double(saturated) / actuatedSamples : 0.0;

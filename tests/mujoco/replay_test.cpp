@@ -131,6 +131,7 @@ TEST(Replay, RecordedRolloutReplaysFeedforwardOnlyFloatingWithContact) {
   opt.duration = 0.8;
   opt.controlRate = 500;
   opt.openLoop = true;
+  opt.cyclePeriod = 0.2;
   for (const auto& s : mopt.contactSpheres) opt.footGeoms.push_back(s.frame);
   const mj::ReplayResult r1 = replayer.run(rec.reference(), opt);
   const mj::ReplayResult r2 = replayer.run(rec.reference(), opt);
@@ -139,6 +140,8 @@ TEST(Replay, RecordedRolloutReplaysFeedforwardOnlyFloatingWithContact) {
   EXPECT_LT(r1.metrics.baseOrientationMax, 1e-6);
   EXPECT_LT(std::abs(r1.metrics.forwardSpeedError), 1e-6);
   EXPECT_TRUE(bitwiseEqual(r1, r2));
+  EXPECT_FALSE(r1.metrics.fell);  // only the feet can touch the floor here
+  EXPECT_EQ(r1.metrics.cycles, 4.0);
   bool anyContact = false;
   for (const auto& s : r1.samples)
     for (bool c : s.footContact) anyContact = anyContact || c;
@@ -211,6 +214,27 @@ TEST(Replay, SaturatesAtEffortLimits) {
     }
   }
   EXPECT_EQ(r.metrics.saturatedFraction, 1.0);
+}
+
+TEST(Replay, PeriodicReferenceShiftsEachCycle) {
+  const mj::Reference cycle = [](double t, VecX& q, VecX& v, VecX& u) {
+    q = VecX::Constant(7, t);  // a ramp: x advances 0.5 per cycle of 0.5 s
+    v = VecX::Ones(7);
+    u = VecX::Constant(7, 2.0);
+  };
+  VecX shift = VecX::Zero(7);
+  shift[0] = 0.5;
+  const mj::Reference gait = mj::periodicReference(cycle, 1.0, 0.5, shift);
+  VecX q, v, u;
+  gait(1.2, q, v, u);
+  EXPECT_DOUBLE_EQ(q[0], 1.2);
+  gait(1.7, q, v, u);  // cycle 1: 1.2 + 0.5
+  EXPECT_DOUBLE_EQ(q[0], 1.7);
+  EXPECT_DOUBLE_EQ(q[1], 1.2);  // not shifted
+  gait(2.45, q, v, u);          // cycle 2
+  EXPECT_DOUBLE_EQ(q[0], 1.45 + 1.0);
+  EXPECT_DOUBLE_EQ(v[0], 1.0);
+  EXPECT_DOUBLE_EQ(u[0], 2.0);
 }
 
 TEST(Replay, RejectsBadSetups) {

@@ -21,6 +21,7 @@
 //   the joint, ctrlrange = ±effort limit when finite; a light and a camera.
 #pragma once
 
+#include <limits>
 #include <string>
 #include <vector>
 
@@ -48,10 +49,13 @@ struct ContactBox {
 struct MjcfOptions {
   double timestep = 0.001;  ///< [s]
   Integrator integrator = Integrator::Euler;
-  bool useModelGravity = true;               ///< gravity = model.gravity, else `gravity`
-  Vec3 gravity = Vec3(0.0, 0.0, -9.81);      ///< [m/s²], world frame
-  bool floor = true;                         ///< a plane z = 0 that the contact geoms touch
-  std::string floorName = "floor";           ///< geom name of the floor
+  bool useModelGravity = true;           ///< gravity = model.gravity, else `gravity`
+  Vec3 gravity = Vec3(0.0, 0.0, -9.81);  ///< [m/s²], world frame
+  bool floor = true;                     ///< a plane z = 0 that the contact geoms touch
+  std::string floorName = "floor";       ///< geom name of the floor
+  /// Height of the floor plane [m]; NaN: 0 with a floating base, and with a fixed base just below
+  /// the model's lowest point at q = 0 (or 0 if that is higher).
+  double floorHeight = std::numeric_limits<double>::quiet_NaN();
   Vec3 friction = Vec3(1.0, 0.005, 0.0001);  ///< sliding, torsional, rolling (floor and feet)
   Eigen::Vector2d solref = Eigen::Vector2d(0.02, 1.0);  ///< MuJoCo contact solref
   Eigen::Matrix<double, 5, 1> solimp =

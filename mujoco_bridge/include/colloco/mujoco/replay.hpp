@@ -25,6 +25,11 @@ namespace colloco::mj {
 /// unactuated joints are ignored.
 using Reference = std::function<void(double t, VecX& q, VecX& v, VecX& uff)>;
 
+/// A periodic plan repeated: at time t in cycle c = floor((t − startTime) / period), the plan is
+/// oneCycle(startTime + (t − startTime − c·period)) with q shifted by c·shift (dim nv, e.g. the
+/// stride length on base_x); v and u_ff are not shifted. Times before startTime use cycle 0.
+Reference periodicReference(Reference oneCycle, double startTime, double period, VecX shift);
+
 struct ReplayOptions {
   double startTime = 0.0;      ///< plan time at which the replay starts (MuJoCo starts there)
   double duration = 1.0;       ///< simulated time [s]
@@ -37,7 +42,8 @@ struct ReplayOptions {
   double fallHeight = -1e300;  ///< floating base: fell when base_z drops below this [m]
   std::string floorGeom = "floor";     ///< for the fall check and foot contacts
   std::vector<std::string> footGeoms;  ///< geoms allowed to touch the floor; contacts recorded
-  bool recordSamples = true;           ///< keep the time series (ReplayResult::samples)
+  double cyclePeriod = 0.0;   ///< > 0: a periodic gait; ReplayMetrics::cycles counts its cycles
+  bool recordSamples = true;  ///< keep the time series (ReplayResult::samples)
 };
 
 /// One control instant: plan and simulation, dim nv each (native order).
@@ -70,6 +76,7 @@ struct ReplayMetrics {
   bool fell = false;               ///< base below fallHeight or a non-foot geom on the floor
   double fellAt = -1.0;            ///< time of the fall, −1 if none
   int samples = 0;
+  double cycles = 0.0;  ///< cycles completed before the end or the fall (with cyclePeriod > 0)
 };
 
 struct ReplayResult {
