@@ -25,9 +25,15 @@ const VecX& aba(const Model& model, Data& data, const Eigen::Ref<const VecX>& q,
       data.ov[i] = vJ;
       data.c[i].setZero();
     }
-    const Inertia oI = model.inertia[i].transformedBy(oMi);
-    data.IA[i] = oI.matrix();
-    data.pA[i] = crossForce(data.ov[i], oI * data.ov[i]);
+    const Inertia& I = model.inertia[i];
+    if (I.mass > 0.0 || !I.inertiaCom.isZero(0.0)) {
+      const Inertia oI = I.transformedBy(oMi);
+      data.IA[i] = oI.matrix();
+      data.pA[i] = crossForce(data.ov[i], oI * data.ov[i]);
+    } else {  // massless (e.g. the virtual floating-base bodies)
+      data.IA[i].setZero();
+      data.pA[i].setZero();
+    }
     if (fext) data.pA[i] -= oMi.actForce((*fext)[i]);
   }
   // pass 2: articulated-body inertias, leaves to root

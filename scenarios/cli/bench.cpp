@@ -8,9 +8,11 @@
 
 #include "colloco/dynamics/aba.hpp"
 #include "colloco/dynamics/crba.hpp"
+#include "colloco/dynamics/derivatives.hpp"
 #include "colloco/dynamics/rnea.hpp"
 #include "colloco/model/synthetic.hpp"
 #include "colloco/mujoco/handle.hpp"
+#include "colloco/mujoco/mjcf.hpp"
 #include "commands.hpp"
 
 #ifndef COLLOCO_BUILD_TYPE
@@ -51,17 +53,10 @@ struct BenchModel {
   bool floating;
 };
 
-// MuJoCo model of the same robot: its own URDF import with fixed links kept as bodies.
-mj::ModelPtr mujocoFor(const BenchModel& bm) {
-  std::string urdf = bm.urdf;
-  const size_t close = urdf.find('>', urdf.find("<robot"));
-  urdf.insert(close + 1, "<mujoco><compiler fusestatic=\"false\"/></mujoco>");
-  return mj::loadXmlString(urdf, bm.name + ".urdf");
-}
-
 nlohmann::json benchDynamics(const BenchModel& bm) {
   const Model model = loadUrdfString(bm.urdf, {bm.floating}, bm.name);
   Data data(model);
+  DerivativeData ddata(model);
   std::mt19937 rng(1);
   const VecX q = randomVector(rng, model.nv, -1, 1);
   const VecX v = randomVector(rng, model.nv, -1, 1);
@@ -75,23 +70,33 @@ nlohmann::json benchDynamics(const BenchModel& bm) {
   j["aba_us"] = abaUs;
   j["rnea_us"] = microsecondsPerCall([&] { rnea(model, data, q, v, tau); });
   j["crba_us"] = microsecondsPerCall([&] { crba(model, data, q); });
-  if (!bm.floating) {
-    auto m = mujocoFor(bm);
-    m->opt.disableflags |= mjDSBL_CONTACT | mjDSBL_CONSTRAINT;
-    auto d = mj::makeData(m.get());
-    for (int i = 0; i < model.nv; ++i) {
-      const int jnt = mj_name2id(m.get(), mjOBJ_JOINT, model.jointName[i].c_str());
-      d->qpos[m->jnt_qposadr[jnt]] = q[i];
-      d->qvel[m->jnt_dofadr[jnt]] = v[i];
-      d->qfrc_applied[m->jnt_dofadr[jnt]] = tau[i];
-    }
-    const double mjUs = microsecondsPerCall([&] { mj_forward(m.get(), d.get()); });
-    j["mujoco_forward_us"] = mjUs;
-    j["mujoco_forward_over_aba"] = mjUs / abaUs;
-  } else {
-    j["mujoco_forward_us"] = nullptr;
-    j["mujoco_note"] = "floating base: MuJoCo comparison needs the MJCF export";
+  const double derivUs =
+      microsecondsPerCall([&] { abaDerivatives(model, data, ddata, q, v, tau); });
+  j["aba_derivatives_us"] = derivUs;
+  j["aba_derivatives_over_aba"] = derivUs / abaUs;
+
+  // MuJoCo on the MJCF exported from the same model, contacts and constraints disabled
+  mj::MjcfOptions options;
+  options.floor = false;
+  options.visualGeoms = false;
+  auto m = mj::loadXmlString(mj::exportMjcf(model, options), bm.name + ".xml");
+  m->opt.disableflags |= mjDSBL_CONTACT | mjDSBL_CONSTRAINT;
+  auto d = mj::makeData(m.get());
+  for (int i = 0; i < model.nv; ++i) {
+    const int jnt = mj_name2id(m.get(), mjOBJ_JOINT, model.jointName[i].c_str());
+    d->qpos[m->jnt_qposadr[jnt]] = q[i];
+    d->qvel[m->jnt_dofadr[jnt]] = v[i];
+    d->qfrc_applied[m->jnt_dofadr[jnt]] = tau[i];
   }
+  const double mjUs = microsecondsPerCall([&] { mj_forward(m.get(), d.get()); });
+  j["mujoco_forward_us"] = mjUs;
+  j["mujoco_forward_over_aba"] = mjUs / abaUs;
+  const int nx = 2 * m->nv + m->na;
+  std::vector<mjtNum> A(static_cast<size_t>(nx) * nx), B(static_cast<size_t>(nx) * m->nu);
+  const double fdUs = microsecondsPerCall(
+      [&] { mjd_transitionFD(m.get(), d.get(), 1e-6, 0, A.data(), B.data(), nullptr, nullptr); });
+  j["mujoco_transition_fd_us"] = fdUs;
+  j["mujoco_transition_fd_over_aba_derivatives"] = fdUs / derivUs;
   return j;
 }
 
@@ -134,7 +139,10 @@ void addBenchCommand(CLI::App& app, int& exitCode) {
       for (const auto& m : out["models"]) {
         std::cout << m["model"].get<std::string>() << " (" << m["dof"] << " dof): ABA "
                   << m["aba_us"] << " us, RNEA " << m["rnea_us"] << " us, CRBA " << m["crba_us"]
-                  << " us, MuJoCo forward " << m["mujoco_forward_us"] << " us\n";
+                  << " us, MuJoCo forward " << m["mujoco_forward_us"] << " us ("
+                  << m["mujoco_forward_over_aba"] << "x ABA); derivatives "
+                  << m["aba_derivatives_us"] << " us (" << m["aba_derivatives_over_aba"]
+                  << "x ABA), MuJoCo mjd_transitionFD " << m["mujoco_transition_fd_us"] << " us\n";
       }
     }
     exitCode = kOk;

@@ -1,6 +1,7 @@
 // Exact NLP derivatives of the transcription against central differences, and Ipopt's own
 // derivative checker, on every test problem and on a problem that uses every term.
 #include <gtest/gtest.h>
+#include <unistd.h>
 
 #include <cstdio>
 #include <fstream>
@@ -29,7 +30,10 @@ std::vector<double> randomPoint(Transcription& nlp, unsigned seed) {
 // Runs Ipopt's derivative checker (first order) at the initial point; returns the number of
 // errors it reports, or -1 if its summary line is missing from the output file.
 int ipoptDerivativeErrors(SparseNlp& nlp) {
-  const std::string file = ::testing::TempDir() + "colloco_derivative_check.txt";
+  // one file per process and test: ctest runs the tests of this file in parallel processes
+  const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
+  const std::string file = ::testing::TempDir() + "colloco_derivative_check_" +
+                           std::to_string(getpid()) + "_" + info->name() + ".txt";
   SolverOptions opts;
   opts.set("derivative_test", "first-order");
   opts.set("derivative_test_print_all", "no");
