@@ -171,8 +171,13 @@ class Writer {
 
  private:
   // The body index whose MuJoCo body carries native body i (−1: the root body).
-  int mujocoBody(int i) const { return (model_.floatingBase && i < 6) ? -1 : i; }
   int firstBody() const { return model_.floatingBase ? 6 : 0; }
+  // A massless body with one child: MuJoCo rejects massless moving bodies, so its joint moves
+  // into the child's MuJoCo body (several joints in one body compose in order).
+  bool merged(int i) const {
+    return model_.inertia[i].mass == 0.0 && model_.inertia[i].inertiaCom.isZero(0.0) &&
+           model_.children[i].size() == 1;
+  }
 
   void check() {
     if (!(opt_.timestep > 0.0) || !std::isfinite(opt_.timestep)) fail("timestep must be > 0");
@@ -191,13 +196,15 @@ class Writer {
           fail("virtual floating-base body '" + model_.bodyName[k] + "' has other children");
       }
     }
-    for (const Frame& f : model_.frames) {
-      if (f.body >= 0 && mujocoBody(f.body) != f.body && f.body != 5)
-        fail("frame '" + f.name + "' is attached to a virtual floating-base body");
-    }
+    const auto onMergedBody = [&](const std::string& frame) {
+      const int b = model_.frames[model_.frameIndex(frame)].body;
+      return b >= 0 && merged(b);
+    };
     std::set<std::string> sphereFrames;
     for (const ContactSphere& s : opt_.contactSpheres) {
       if (model_.frameIndex(s.frame) < 0) fail("contact sphere on unknown frame '" + s.frame + "'");
+      if (onMergedBody(s.frame))
+        fail("contact sphere on frame '" + s.frame + "' of a massless body");
       if (!sphereFrames.insert(s.frame).second)
         fail("two contact spheres on frame '" + s.frame + "'");
       const double r = s.radius > 0.0 ? s.radius : opt_.contactRadius;
@@ -207,6 +214,7 @@ class Writer {
     std::set<std::string> boxFrames;
     for (const ContactBox& b : opt_.contactBoxes) {
       if (model_.frameIndex(b.frame) < 0) fail("contact box on unknown frame '" + b.frame + "'");
+      if (onMergedBody(b.frame)) fail("contact box on frame '" + b.frame + "' of a massless body");
       if (!boxFrames.insert(b.frame).second) fail("two contact boxes on frame '" + b.frame + "'");
       if (!(b.halfSize.minCoeff() > 0.0) || !b.halfSize.allFinite())
         fail("contact box on '" + b.frame + "' needs positive half sizes");
@@ -252,10 +260,13 @@ class Writer {
          << "\" xyaxes=\"1 0 0 0 1 3\"/>\n";
   }
 
-  void writeJoint(const std::string& indent, int i) {
+  // Joint of native body i; bodyMjoint: pose of body i's frame in the MuJoCo body's frame (q = 0).
+  void writeJoint(const std::string& indent, int i, const SE3& bodyMjoint = SE3()) {
     const bool hinge = model_.jointType[i] == JointType::Revolute;
     out_ << indent << "<joint name=\"" << escape(model_.jointName[i]) << "\" type=\""
-         << (hinge ? "hinge" : "slide") << "\" axis=\"" << vec(model_.axis[i]) << "\"";
+         << (hinge ? "hinge" : "slide") << "\"";
+    if (!bodyMjoint.p.isZero(0.0)) out_ << " pos=\"" << vec(bodyMjoint.p) << "\"";
+    out_ << " axis=\"" << vec(bodyMjoint.R * model_.axis[i]) << "\"";
     const double lo = model_.lowerLimit[i], hi = model_.upperLimit[i];
     if (std::isfinite(lo) || std::isfinite(hi)) {
       // MuJoCo needs both sides; an open side gets a bound the joint can never reach.
@@ -278,10 +289,8 @@ class Writer {
     const char* color = kPalette[colorIndex % (sizeof(kPalette) / sizeof(kPalette[0]))];
     if (opt_.visualGeoms) {
       std::vector<Vec3> ends;
-      for (int c = firstBody(); c < model_.nbodies; ++c) {
-        const int p = model_.parent[c];
-        if ((b < 0 && (p < 0 || mujocoBody(p) < 0)) || (b >= 0 && p == b))
-          ends.push_back(model_.jointPlacement[c].p);
+      for (int c = 0; c < model_.nbodies; ++c) {
+        if (model_.parent[c] == b) ends.push_back(model_.jointPlacement[c].p);
       }
       for (const Frame& f : model_.frames) {
         if (attachedTo(f) == b && f.isLink) ends.push_back(f.placement.p);
@@ -327,36 +336,56 @@ class Writer {
   }
 
   // The MuJoCo body a frame lives on, in writeAttachments' numbering.
-  int attachedTo(const Frame& f) const { return f.body < 0 ? -1 : mujocoBody(f.body); }
+  // (−2: a merged massless body, whose frames move relative to any MuJoCo body: no site.)
+  int attachedTo(const Frame& f) const {
+    if (f.body >= 0 && merged(f.body)) return -2;
+    return f.body;
+  }
 
   void writeRootBody() {
     const std::string indent = "    ";
+    if (model_.floatingBase) {
+      // the virtual bodies are massless with one child: they merge into the root link's body
+      writeBody(indent, 0);
+      return;
+    }
     out_ << indent << "<body name=\"" << escape(model_.rootLink) << "\">\n";
     const std::string inner = indent + "  ";
-    if (model_.floatingBase) {
-      const std::string in = inertial(model_.inertia[5], model_.rootLink);
-      if (!in.empty()) out_ << inner << in << "\n";
-      for (int k = 0; k < 6; ++k) writeJoint(inner, k);
-      writeCamera(inner, "trackcom");
-    } else {
-      const std::string in = inertial(model_.rootInertia, model_.rootLink);
-      if (!in.empty()) out_ << inner << in << "\n";
-    }
+    const std::string in = inertial(model_.rootInertia, model_.rootLink);
+    if (!in.empty()) out_ << inner << in << "\n";
     writeAttachments(inner, -1);
-    for (int c = firstBody(); c < model_.nbodies; ++c) {
-      const int p = model_.parent[c];
-      if (p < 0 || mujocoBody(p) < 0) writeBody(inner, c);
+    for (int c = 0; c < model_.nbodies; ++c) {
+      if (model_.parent[c] < 0) writeBody(inner, c);
     }
     out_ << indent << "</body>\n";
   }
 
-  void writeBody(const std::string& indent, int i) {
+  void writeBody(const std::string& indent, int head) {
+    // the chain of merged massless bodies from `head` down to the body i that carries them
+    std::vector<int> chain{head};
+    SE3 placement = model_.jointPlacement[head];
+    while (merged(chain.back())) {
+      if (chain.size() == 6)  // MuJoCo allows at most six dofs per body
+        fail("massless body '" + model_.bodyName[chain.back()] +
+             "' cannot merge into its child: more than six joints in one MuJoCo body (give it "
+             "mass)");
+      chain.push_back(model_.children[chain.back()][0]);
+      placement = placement * model_.jointPlacement[chain.back()];
+    }
+    const int i = chain.back();
     out_ << indent << "<body name=\"" << escape(model_.bodyName[i]) << "\""
-         << poseAttributes(model_.jointPlacement[i]) << ">\n";
+         << poseAttributes(placement) << ">\n";
     const std::string inner = indent + "  ";
     const std::string in = inertial(model_.inertia[i], model_.bodyName[i]);
     if (!in.empty()) out_ << inner << in << "\n";
-    writeJoint(inner, i);
+    SE3 iMk;  // pose of chain body k's frame in body i's frame at q = 0
+    std::vector<SE3> poses(chain.size());
+    for (size_t k = chain.size(); k-- > 0;) {
+      poses[k] = iMk;
+      iMk = iMk * model_.jointPlacement[chain[k]].inverse();
+    }
+    for (size_t k = 0; k < chain.size(); ++k) writeJoint(inner, chain[k], poses[k]);
+    if (model_.floatingBase && head == 0) writeCamera(inner, "trackcom");
     writeAttachments(inner, i);
     for (int c : model_.children[i]) writeBody(inner, c);
     out_ << indent << "</body>\n";

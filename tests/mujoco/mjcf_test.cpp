@@ -97,6 +97,16 @@ TEST(MjcfExport, ShippedModelsMatchNativeDynamics) {
       UrdfOptions uo;
       uo.floatingBase = floating;
       const Model model = loadUrdf(entry.path().string(), uo);
+      if (floating) {
+        // A massless root link on a floating base (e.g. a slider's rail) would need more than six
+        // joints in one MuJoCo body; the export refuses it with a clear message.
+        try {
+          mj::exportMjcf(model);
+        } catch (const std::invalid_argument& e) {
+          std::printf("not exportable floating: %s (%s)\n", entry.path().c_str(), e.what());
+          continue;
+        }
+      }
       worst.add(compareWithExport(model, rng, 100));
       ++checked;
     }
@@ -112,6 +122,45 @@ TEST(MjcfExport, QuadrupedFloatingBaseMatches) {
   uo.floatingBase = true;
   const Model model = loadUrdfString(quadrupedTreeUrdf(), uo);
   record("quadruped", compareWithExport(model, rng, 200));
+}
+
+// Massless intermediate links (common in URDFs: a hip roll–pitch pair) are rejected by MuJoCo as
+// moving bodies; the export merges their joints into the child body, which must stay exact.
+TEST(MjcfExport, MasslessIntermediateLinksMatch) {
+  const std::string inertia =
+      "<inertial><origin xyz=\"0.05 0.02 -0.1\" rpy=\"0.3 -0.2 0.5\"/><mass value=\"1.3\"/>"
+      "<inertia ixx=\"0.02\" iyy=\"0.015\" izz=\"0.01\" ixy=\"0\" ixz=\"0\" iyz=\"0\"/></inertial>";
+  const auto joint = [](const std::string& name, const std::string& type, const std::string& parent,
+                        const std::string& child, const std::string& xyz, const std::string& rpy,
+                        const std::string& axis) {
+    return "<joint name=\"" + name + "\" type=\"" + type + "\"><parent link=\"" + parent +
+           "\"/><child link=\"" + child + "\"/><origin xyz=\"" + xyz + "\" rpy=\"" + rpy +
+           "\"/><axis xyz=\"" + axis +
+           "\"/><limit lower=\"-2\" upper=\"2\" effort=\"20\" velocity=\"5\"/></joint>";
+  };
+  const std::string urdf =
+      "<robot name=\"massless\"><link name=\"base\">" + inertia + "</link>" +
+      joint("roll", "revolute", "base", "m1", "0.1 -0.05 0", "0.2 0.1 -0.3", "1 0 0") +
+      "<link name=\"m1\"/>" +
+      joint("slide", "prismatic", "m1", "m2", "0 0.03 -0.02", "-0.4 0 0.2", "0.3 0.4 0.8") +
+      "<link name=\"m2\"/>" +
+      joint("pitch", "revolute", "m2", "thigh", "0.02 0 -0.05", "0 0.5 0", "0 1 0") +
+      "<link name=\"thigh\">" + inertia + "</link>" +
+      joint("knee", "revolute", "thigh", "shank", "0 0 -0.3", "0.1 0 0", "0 1 0.2") +
+      "<link name=\"shank\">" + inertia + "</link></robot>";
+  std::mt19937 rng(21);
+  Worst worst;
+  for (bool floating : {false, true}) {
+    UrdfOptions uo;
+    uo.floatingBase = floating;
+    const Model model = loadUrdfString(urdf, uo);
+    SCOPED_TRACE(floating ? "floating" : "fixed");
+    worst.add(compareWithExport(model, rng, 200));
+    const mj::ModelPtr m = mj::loadXmlString(mj::exportMjcf(model), "massless.xml");
+    EXPECT_LT(mj_name2id(m.get(), mjOBJ_BODY, "m1"), 0);  // merged into thigh
+    EXPECT_GE(mj_name2id(m.get(), mjOBJ_SITE, "thigh"), 0);
+  }
+  record("massless_links", worst);
 }
 
 // A floating quadruped with feet, soles, floor and motors, as the replay uses it.

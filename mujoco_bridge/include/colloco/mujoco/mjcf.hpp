@@ -12,6 +12,10 @@
 //   z; base_yaw, base_pitch, base_roll hinges about z, y, x) collapse into the root body, which
 //   carries the six joints in that order: MuJoCo composes several joints of one body in order,
 //   which reproduces the massless virtual bodies exactly (identity placements, zero inertia).
+// - MuJoCo rejects massless moving bodies, so any massless native body with one child (the
+//   floating base's virtual bodies, a URDF's massless intermediate links) is merged into that
+//   child: its joint goes into the child's MuJoCo body with anchor and axis expressed there, which
+//   is exact. Frames on such a body get no site; at most six joints fit in one MuJoCo body.
 // - Inertias: <inertial pos quat mass diaginertia>, principal axes from our own eigen-
 //   decomposition of the body's rotational inertia about its centre of mass (MuJoCo's own
 //   iterative one is less accurate). No geom contributes mass (inertiafromgeom="false").
