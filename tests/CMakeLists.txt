@@ -17,16 +17,19 @@ function(colloco_test_folder folder)
   set(target ${folder}_tests)
   add_executable(${target} ${sources} ${support})
   target_include_directories(${target} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
-  target_link_libraries(${target} PRIVATE colloco::optimizer colloco::mujoco_bridge GTest::gtest_main
+  target_link_libraries(${target} PRIVATE colloco::optimizer colloco::scenarios colloco::mujoco_bridge GTest::gtest_main
     urdfdom::urdfdom_model yaml-cpp)
   target_compile_definitions(${target} PRIVATE ${COLLOCO_TEST_DEFS})
   add_dependencies(${target} colloco)
   gtest_discover_tests(${target} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
 endfunction()
 
-foreach(folder model dynamics muscle collocation cli mujoco scenarios)
+foreach(folder model dynamics muscle collocation cli mujoco scenarios legged)
   colloco_test_folder(${folder})
 endforeach()
+if(TARGET colloco_legged AND TARGET legged_tests)
+  target_link_libraries(legged_tests PRIVATE colloco::legged)
+endif()
 
 if(COLLOCO_BUILD_BENCHMARKS)
   add_subdirectory(benchmarks)

@@ -9,6 +9,8 @@
 #include <chrono>
 #include <cmath>
 #include <limits>
+#include <stdexcept>
+#include <string>
 
 namespace colloco {
 namespace {
@@ -166,6 +168,48 @@ const char* statusName(Ipopt::ApplicationReturnStatus s) {
 }
 
 }  // namespace
+
+std::string setIpoptOptionFromText(SolverOptions& options, const std::string& name,
+                                   const std::string& value) {
+  // one application, only for its table of registered options
+  static const Ipopt::SmartPtr<Ipopt::IpoptApplication> registry = IpoptApplicationFactory();
+  const Ipopt::SmartPtr<const Ipopt::RegisteredOption> option =
+      registry->RegOptions()->GetOption(name);
+  if (!IsValid(option)) return "unknown Ipopt option '" + name + "'";
+  try {
+    switch (option->Type()) {
+      case Ipopt::OT_Number: {
+        size_t used = 0;
+        const double x = std::stod(value, &used);
+        if (used != value.size()) throw std::invalid_argument(value);
+        if (!option->IsValidNumberSetting(x))
+          return "value " + value + " out of range for Ipopt option '" + name + "'";
+        options.numericOptions[name] = x;
+        return "";
+      }
+      case Ipopt::OT_Integer: {
+        size_t used = 0;
+        const int k = std::stoi(value, &used);
+        if (used != value.size()) throw std::invalid_argument(value);
+        if (!option->IsValidIntegerSetting(k))
+          return "value " + value + " out of range for Ipopt option '" + name + "'";
+        options.intOptions[name] = k;
+        return "";
+      }
+      case Ipopt::OT_String:
+        if (!option->IsValidStringSetting(value))
+          return "'" + value + "' is not a valid setting of Ipopt option '" + name + "'";
+        options.stringOptions[name] = value;
+        return "";
+      default:
+        return "Ipopt option '" + name + "' has an unknown type";
+    }
+  } catch (const std::exception&) {
+    return "Ipopt option '" + name + "' expects " +
+           (option->Type() == Ipopt::OT_Integer ? "an integer" : "a number") + ", got '" + value +
+           "'";
+  }
+}
 
 NlpSizes nlpSizes(const SparseNlp& nlp) {
   NlpSizes s;

@@ -11,6 +11,7 @@ int main(int argc, char** argv) {
   int exitCode = kOk;
   addModelCommands(app, exitCode);
   addBenchCommand(app, exitCode);
+  addOptimizeCommand(app, exitCode);
   addPendingCommands(app, exitCode);
   try {
     app.parse(argc, argv);

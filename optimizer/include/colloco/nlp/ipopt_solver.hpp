@@ -67,6 +67,13 @@ struct SolveReport {
 /// Never throws for solver failures: the status says what happened.
 SolveReport solveWithIpopt(SparseNlp& nlp, const SolverOptions& options = {});
 
+/// Adds Ipopt option `name` given as text (e.g. read from an input file) to `options`, with the
+/// type Ipopt registers for it (number, integer or string). Returns an empty string on success,
+/// else why not (unknown option, value of the wrong type or out of range); options is then
+/// unchanged.
+std::string setIpoptOptionFromText(SolverOptions& options, const std::string& name,
+                                   const std::string& value);
+
 /// Counts the sizes of `nlp` (gridPoints left 0).
 NlpSizes nlpSizes(const SparseNlp& nlp);
 

@@ -1,0 +1,51 @@
+// From a Scenario to an OptimalControlProblem, a solve, and the solution document.
+#pragma once
+
+#include <functional>
+#include <memory>
+#include <nlohmann/json.hpp>
+#include <string>
+#include <vector>
+
+#include "colloco/collocation/mesh_refinement.hpp"
+#include "colloco/collocation/transcription.hpp"
+#include "colloco/ocp/problem.hpp"
+#include "colloco/scenario/scenario.hpp"
+
+namespace colloco::scenario {
+
+/// The problem built from a scenario, with the dynamics objects it refers to.
+struct BuiltProblem {
+  OptimalControlProblem problem;
+  std::vector<std::shared_ptr<Dynamics>> dynamics;  ///< per phase
+  std::vector<std::string> stateNames, controlNames;
+  CollocationOptions collocation;  ///< scheme and solver options
+};
+
+/// Builds the single-phase problem of `scenario`. gridOverride > 0 replaces every phase's grid
+/// points. Path bounds default to the URDF limits (positions on q, velocities on v, efforts on
+/// the torque controls); muscle models bound excitations and calcium to [0, 1].
+/// Throws InputFileError for inconsistencies only visible once the model is known.
+BuiltProblem buildProblem(const Scenario& scenario, int gridOverride = 0);
+
+/// The outcome of optimizing a scenario.
+struct ScenarioSolution {
+  CollocationResult result;
+  std::vector<MeshRound> refinementRounds;  ///< empty without mesh refinement
+  double totalWallSeconds = 0.0;            ///< building + all solves
+};
+
+/// Builds and solves (with mesh refinement if the scenario asks for it). `progress`, if set,
+/// receives each Ipopt iteration.
+ScenarioSolution optimizeScenario(const Scenario& scenario, int gridOverride = 0,
+                                  std::function<bool(const IterationInfo&)> progress = {});
+
+/// The solution document: "scenario", "model", "nlp", "solve", "phases", "trajectory", and for
+/// muscle models "muscles" (forces and joint torques at the grid points).
+nlohmann::json solutionJson(const Scenario& scenario, const ScenarioSolution& solution);
+
+/// Writes `doc` to DIR/solution.json atomically (temporary file in DIR, then rename).
+/// Creates DIR if needed. Throws std::runtime_error if it cannot.
+void writeJsonAtomically(const nlohmann::json& doc, const std::string& path);
+
+}  // namespace colloco::scenario

@@ -1,0 +1,47 @@
+// Torque-driven joint-space dynamics of a rigid multibody model.
+//
+//   x = [q (nv); v (nv)],  u = τ on the actuated joints (nu = number of actuated joints)
+//   ẋ = [v;  aba(q, v, S u)]     S: nv × nu selection of the actuated joints
+//
+// Exact Jacobian from the analytic ABA derivatives:
+//   ∂ẋ/∂x = [0 I; ∂q̈/∂q ∂q̈/∂v],   ∂ẋ/∂u = [0; M⁻¹ S].
+#pragma once
+
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "colloco/dynamics/data.hpp"
+#include "colloco/dynamics/derivatives.hpp"
+#include "colloco/model/model.hpp"
+#include "colloco/ocp/dynamics.hpp"
+
+namespace colloco::scenario {
+
+class JointSpaceDynamics : public Dynamics {
+ public:
+  explicit JointSpaceDynamics(std::shared_ptr<const Model> model);
+
+  int nx() const override { return 2 * model_->nv; }
+  int nu() const override { return static_cast<int>(actuated_.size()); }
+  void eval(double t, const CVecRef& x, const CVecRef& u, const CVecRef& p, VecRef xdot) override;
+  void jacobian(double t, const CVecRef& x, const CVecRef& u, const CVecRef& p, VecRef xdot,
+                MatRef Jx, MatRef Ju, MatRef Jp) override;
+
+  /// Joint names, then "<joint>_velocity".
+  std::vector<std::string> stateNames() const;
+  /// Names of the actuated joints, in model order ("<joint>_effort").
+  std::vector<std::string> controlNames() const;
+  /// Model joint index of control i.
+  const std::vector<int>& actuatedJoints() const { return actuated_; }
+  const Model& model() const { return *model_; }
+
+ private:
+  std::shared_ptr<const Model> model_;
+  std::vector<int> actuated_;
+  Data data_;
+  DerivativeData ddata_;
+  VecX tau_;  ///< nv, S u
+};
+
+}  // namespace colloco::scenario

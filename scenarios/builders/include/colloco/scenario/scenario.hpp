@@ -1,0 +1,129 @@
+// A scenario file (YAML): the description of one optimal-motion task on one robot.
+//
+// loadScenario() reads and checks a file strictly: unknown keys, wrong types, unknown joint or
+// muscle names, and infeasible bounds (min > max, a fixed boundary value outside the URDF's
+// limits) are InputFileError with "FILE:LINE: key 'a.b': reason". The schema is documented in
+// scenarios/builders/README.md. Sections that later stages own (`replay`, `validation`,
+// `render`) are kept as opaque YAML maps for them to read.
+#pragma once
+
+#include <yaml-cpp/yaml.h>
+
+#include <map>
+#include <memory>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "colloco/model/model.hpp"
+#include "colloco/muscle/muscle.hpp"
+#include "colloco/util/yaml_reader.hpp"
+
+namespace colloco::scenario {
+
+/// A value that is either fixed (min == max) or bounded in [min, max] (±inf when open).
+struct Range {
+  double min = -std::numeric_limits<double>::infinity();
+  double max = std::numeric_limits<double>::infinity();
+  bool fixed() const { return min == max; }
+};
+
+/// Bounds on named quantities of the state x = [q; v; γ] and of the controls.
+/// Keys are joint names (positions, velocities), muscle names (calcium) or control names
+/// (controls: actuated joint names for torque-driven models, muscle names for muscle models).
+struct StateRanges {
+  std::map<std::string, Range> positions, velocities, calcium;
+};
+
+/// Where in the file a value came from, for errors found after parsing.
+struct SourceMark {
+  std::string file;
+  int line = 0;
+  std::string key;
+  /// "FILE:LINE: key 'KEY': message".
+  std::string message(const std::string& what) const;
+};
+
+enum class Scheme { HermiteSimpson, Trapezoidal };
+
+/// The weights of the objective:  J = time·T + effort·∫uᵀu dt + tracking·∫Σ w_j (q_j − r_j)² dt.
+struct Objective {
+  double time = 0.0;
+  double effort = 0.0;
+  double tracking = 0.0;
+  SourceMark mark;
+};
+
+/// Tracking of a measured joint trajectory (positions by joint name over time).
+struct Tracking {
+  std::string reference;                  ///< resolved path of the CSV or JSON file
+  std::map<std::string, double> weights;  ///< per tracked joint; default 1 for every column
+  double weight = 1.0;                    ///< scales all joint weights
+  double effortWeight = 0.0;              ///< adds effortWeight·∫uᵀu dt
+  bool durationFromReference = false;     ///< phase duration = reference time span
+  // the loaded reference
+  std::vector<double> time;                              ///< increasing, from the file
+  std::map<std::string, std::vector<double>> positions;  ///< per joint, same length as time
+  SourceMark mark;
+};
+
+struct ScenarioPhase {
+  std::string name = "phase";
+  Range duration{1.0, 1.0};
+  double durationGuess = 1.0;
+  int gridPoints = 20;
+  Scheme scheme = Scheme::HermiteSimpson;
+  bool refine = false;            ///< mesh refinement requested
+  double refineTolerance = 1e-6;  ///< max local error
+  int refineMaxRounds = 4;        ///< solves including the first
+  StateRanges initial, final;     ///< boundary conditions
+  StateRanges bounds;             ///< path-bound overrides (default: the URDF's limits)
+  std::map<std::string, Range> controlBounds;  ///< control bound overrides by control name
+  Objective objective;
+  std::optional<Tracking> tracking;
+  SourceMark mark;
+};
+
+struct Solver {
+  /// Ipopt options as given (text); the type comes from Ipopt's registered options.
+  std::map<std::string, std::string> ipopt;
+  /// "limited_memory" (default) or "exact" (only where the NLP supplies second derivatives).
+  std::string hessian = "limited_memory";
+  bool verbose = false;
+};
+
+struct Guess {
+  std::string trajectory;  ///< resolved path of a solution.json / trajectory file, or empty
+  std::map<std::string, double> controls;  ///< constant control guess by control name
+  std::optional<double> allControls;       ///< constant control guess for every control
+  SourceMark mark;
+};
+
+/// A parsed, checked scenario with its model loaded.
+struct Scenario {
+  std::string file;  ///< path of the scenario file as given
+  std::string name;  ///< `name`, or the file's stem
+  std::string description;
+  std::string urdf;     ///< resolved path (relative to the scenario file's folder)
+  std::string muscles;  ///< resolved path, empty if torque-driven
+  bool floatingBase = false;
+  std::shared_ptr<const Model> model;
+  std::shared_ptr<const MuscleModel> muscleModel;  ///< null if torque-driven
+  std::vector<ScenarioPhase> phases;               ///< one for now
+  Solver solver;
+  Guess guess;
+  /// Sections owned by later stages, stored as read (null node when absent).
+  YAML::Node replay, validation, render;
+
+  int nv() const { return model->nv; }
+  int nm() const { return muscleModel ? muscleModel->size() : 0; }
+};
+
+/// Reads and checks `path`; loads the URDF and the muscle file. Throws InputFileError.
+Scenario loadScenario(const std::string& path);
+
+/// Parses a scenario from text; relative paths are resolved against `directory`.
+Scenario parseScenario(const std::string& text, const std::string& file,
+                       const std::string& directory);
+
+}  // namespace colloco::scenario

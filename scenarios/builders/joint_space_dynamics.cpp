@@ -1,0 +1,49 @@
+#include "colloco/scenario/joint_space_dynamics.hpp"
+
+#include "colloco/dynamics/aba.hpp"
+
+namespace colloco::scenario {
+
+JointSpaceDynamics::JointSpaceDynamics(std::shared_ptr<const Model> model)
+    : model_(std::move(model)), data_(*model_), ddata_(*model_), tau_(VecX::Zero(model_->nv)) {
+  for (int i = 0; i < model_->nv; ++i)
+    if (model_->actuated[i]) actuated_.push_back(i);
+}
+
+void JointSpaceDynamics::eval(double, const CVecRef& x, const CVecRef& u, const CVecRef&,
+                              VecRef xdot) {
+  const int nv = model_->nv;
+  for (size_t c = 0; c < actuated_.size(); ++c) tau_[actuated_[c]] = u[c];
+  xdot.head(nv) = x.segment(nv, nv);
+  xdot.tail(nv) = aba(*model_, data_, x.head(nv), x.segment(nv, nv), tau_);
+}
+
+void JointSpaceDynamics::jacobian(double, const CVecRef& x, const CVecRef& u, const CVecRef&,
+                                  VecRef xdot, MatRef Jx, MatRef Ju, MatRef) {
+  const int nv = model_->nv;
+  for (size_t c = 0; c < actuated_.size(); ++c) tau_[actuated_[c]] = u[c];
+  abaDerivatives(*model_, data_, ddata_, x.head(nv), x.segment(nv, nv), tau_);
+  xdot.head(nv) = x.segment(nv, nv);
+  xdot.tail(nv) = data_.qdd;
+  Jx.setZero();
+  Jx.block(0, nv, nv, nv).setIdentity();
+  Jx.block(nv, 0, nv, nv) = ddata_.dqdd_dq;
+  Jx.block(nv, nv, nv, nv) = ddata_.dqdd_dv;
+  Ju.setZero();
+  for (size_t c = 0; c < actuated_.size(); ++c)
+    Ju.block(nv, c, nv, 1) = ddata_.dqdd_dtau.col(actuated_[c]);
+}
+
+std::vector<std::string> JointSpaceDynamics::stateNames() const {
+  std::vector<std::string> names = model_->jointName;
+  for (const auto& j : model_->jointName) names.push_back(j + "_velocity");
+  return names;
+}
+
+std::vector<std::string> JointSpaceDynamics::controlNames() const {
+  std::vector<std::string> names;
+  for (int i : actuated_) names.push_back(model_->jointName[i] + "_effort");
+  return names;
+}
+
+}  // namespace colloco::scenario

@@ -1,0 +1,321 @@
+#include "colloco/legged/trot.hpp"
+
+#include <Eigen/Dense>
+#include <cmath>
+
+#include "colloco/dynamics/kinematics.hpp"
+#include "colloco/dynamics/rnea.hpp"
+#include "colloco/legged/contact_phase.hpp"
+
+namespace colloco::legged {
+
+namespace {
+
+const char* const kLegJoints[3] = {"rotator", "elevator", "knee"};
+
+/// "fl" ↔ "fr", "hl" ↔ "hr" (the leg prefix of a joint or frame name); other names unchanged.
+std::string mirrorName(const std::string& name) {
+  if (name.size() < 2) return name;
+  std::string out = name;
+  if ((name[0] == 'f' || name[0] == 'h') && (name[1] == 'l' || name[1] == 'r') &&
+      (name.size() == 2 || name[2] == '_'))
+    out[1] = name[1] == 'l' ? 'r' : 'l';
+  return out;
+}
+
+std::vector<std::string> feetOf(const std::vector<std::string>& legs) {
+  std::vector<std::string> out;
+  for (const auto& l : legs) out.push_back(l + "_foot");
+  return out;
+}
+
+int requireJoint(const Model& model, const std::string& name) {
+  const int j = model.jointIndex(name);
+  if (j < 0) throw ModelError(model.sourceFile + ": no joint named '" + name + "'");
+  return j;
+}
+
+/// Per-leg inverse kinematics: moves the three joints of `leg` so that its foot reaches the world
+/// point `target` (Gauss–Newton with a small damping, within the joint limits).
+void legInverseKinematics(const Model& model, Data& data, const std::string& leg,
+                          const Vec3& target, VecX& q) {
+  const int foot = model.frameIndex(leg + "_foot");
+  int joints[3];
+  for (int k = 0; k < 3; ++k) joints[k] = requireJoint(model, leg + "_" + kLegJoints[k]);
+  MatX Jp(3, model.nv);
+  for (int it = 0; it < 100; ++it) {
+    forwardKinematics(model, data, q);
+    const Vec3 e = target - framePlacement(model, data, foot).p;
+    if (e.norm() < 1e-12) break;
+    framePointJacobian(model, data, foot, Jp);
+    Eigen::Matrix3d J;
+    for (int k = 0; k < 3; ++k) J.col(k) = Jp.col(joints[k]);
+    const Eigen::Matrix3d H = J.transpose() * J + 1e-8 * Eigen::Matrix3d::Identity();
+    const Vec3 dq = H.ldlt().solve(J.transpose() * e);
+    for (int k = 0; k < 3; ++k) {
+      const int j = joints[k];
+      q[j] = std::min(std::max(q[j] + dq[k], model.lowerLimit[j]), model.upperLimit[j]);
+    }
+  }
+}
+
+}  // namespace
+
+void jointMirrorMap(const Model& model, std::vector<int>& perm, std::vector<double>& sign) {
+  perm.assign(model.nv, 0);
+  sign.assign(model.nv, 1.0);
+  for (int i = 0; i < model.nv; ++i) {
+    const std::string& n = model.jointName[i];
+    perm[i] = requireJoint(model, mirrorName(n));
+    // reflection y → −y: base_y and the rotations about z and x change sign; the legs' joint
+    // axes are mirrored in the URDF, so every leg angle maps with +1 onto its partner's
+    if (n == "base_y" || n == "base_yaw" || n == "base_roll") sign[i] = -1.0;
+  }
+}
+
+TrotProblem buildTrotProblem(const TrotOptions& options) {
+  TrotProblem trot;
+  trot.options = options;
+  UrdfOptions uo;
+  uo.floatingBase = true;
+  auto model = std::make_shared<Model>(loadUrdf(options.urdf, uo));
+  for (const auto& leg : {"fl", "fr", "hl", "hr"}) {
+    for (const char* j : kLegJoints) requireJoint(*model, std::string(leg) + "_" + j);
+    if (model->frameIndex(std::string(leg) + "_foot") < 0)
+      throw ModelError(options.urdf + ": no foot link '" + leg + "_foot'");
+  }
+  trot.model = model;
+  const int nv = model->nv, nx = 2 * nv;
+  const double half = 0.5 * options.period;
+  trot.strideLength = options.speed * options.period;
+  trot.stanceFeet = {feetOf(options.stanceLegs), feetOf(options.swingLegs)};
+  trot.swingFeet = {feetOf(options.swingLegs), feetOf(options.stanceLegs)};
+
+  // mirror maps of state and control
+  std::vector<int> jperm;
+  std::vector<double> jsign;
+  jointMirrorMap(*model, jperm, jsign);
+  trot.mirrorPermutation.resize(nx);
+  trot.mirrorSign.resize(nx);
+  for (int i = 0; i < nv; ++i) {
+    trot.mirrorPermutation[i] = jperm[i];
+    trot.mirrorPermutation[nv + i] = nv + jperm[i];
+    trot.mirrorSign[i] = trot.mirrorSign[nv + i] = jsign[i];
+  }
+  std::vector<int> actuated;
+  for (int i = 0; i < nv; ++i)
+    if (model->actuated[i]) actuated.push_back(i);
+  const int nu = static_cast<int>(actuated.size());
+  for (int c = 0; c < nu; ++c) {
+    const int partner = jperm[actuated[c]];
+    int pc = 0;
+    while (actuated[pc] != partner) ++pc;
+    trot.controlPermutation.push_back(pc);
+    trot.controlSign.push_back(jsign[actuated[c]]);
+  }
+
+  const std::vector<int> stance = frameIndices(*model, trot.stanceFeet[0]);
+  const std::vector<int> swing = frameIndices(*model, trot.swingFeet[0]);
+
+  Phase ph(std::make_shared<ContactPhaseDynamics>(model, stance), "trot_half");
+  for (const auto& j : model->jointName) ph.stateNames.push_back(j);
+  for (const auto& j : model->jointName) ph.stateNames.push_back(j + "_velocity");
+  for (int i : actuated) ph.controlNames.push_back(model->jointName[i] + "_effort");
+  ph.contacts = trot.stanceFeet[0];
+
+  // limits from the URDF; the base is kept within a generous box
+  for (int i = 0; i < nv; ++i) {
+    if (model->actuated[i]) {
+      ph.stateLower[i] = model->lowerLimit[i];
+      ph.stateUpper[i] = model->upperLimit[i];
+      const double vmax = options.velocityLimitScale * model->velocityLimit[i];
+      ph.stateLower[nv + i] = -vmax;
+      ph.stateUpper[nv + i] = vmax;
+    }
+  }
+  const int bz = requireJoint(*model, "base_z");
+  ph.stateLower[bz] = options.footRadius;
+  ph.stateUpper[bz] = 0.3;
+  for (const char* r : {"base_yaw", "base_pitch", "base_roll"}) {
+    const int i = requireJoint(*model, r);
+    ph.stateLower[i] = -0.5;
+    ph.stateUpper[i] = 0.5;
+  }
+  for (int c = 0; c < nu; ++c) {
+    ph.controlLower[c] = -model->effortLimit[actuated[c]];
+    ph.controlUpper[c] = model->effortLimit[actuated[c]];
+  }
+  ph.fixDuration(half);
+  ph.fixInitialState(requireJoint(*model, "base_x"), 0.0);
+  ph.gridPoints = options.gridPoints;
+
+  // stance feet on the ground and at rest at the phase start
+  auto onGround = std::make_shared<FootHeightConstraint>(model, stance, options.footRadius);
+  onGround->upper = onGround->lower;
+  ph.initialConstraints.push_back(onGround);
+  ph.initialConstraints.push_back(std::make_shared<FootVelocityConstraint>(model, stance));
+  // forces and swing clearance at every grid point
+  ph.pathConstraints.push_back(std::make_shared<ContactForceConstraint>(
+      model, stance, options.friction, options.minNormalForce));
+  ph.pathConstraints.push_back(std::make_shared<FootHeightConstraint>(
+      model, swing, options.footRadius, options.clearance, options.clearanceMargin, half));
+  ph.lagrangeCosts.push_back(std::make_shared<ControlEffortCost>(
+      options.effortWeight * Eigen::MatrixXd::Identity(nu, nu)));
+
+  trot.problem.addPhase(std::move(ph));
+  std::vector<double> offset(nx, 0.0);
+  offset[requireJoint(*model, "base_x")] = -0.5 * trot.strideLength;
+  PhaseLinkage link =
+      PhaseLinkage::periodic(0, 0, trot.mirrorPermutation, trot.mirrorSign, offset);
+  link.name = "mirror_periodicity";
+  trot.problem.linkages.push_back(link);
+
+  trot.guess = trotInitialGuess(trot);
+  Phase& p0 = trot.problem.phases[0];
+  p0.guessInitial = trot.guess.phases[0].states.col(0);
+  p0.guessFinal = trot.guess.phases[0].states.rightCols(1);
+  p0.guessControl = trot.guess.phases[0].controls.col(0);
+  p0.guessDuration = half;
+  trot.problem.validate();
+  return trot;
+}
+
+Trajectory trotInitialGuess(const TrotProblem& trot) {
+  const Model& model = *trot.model;
+  const TrotOptions& o = trot.options;
+  const int nv = model.nv, N = o.gridPoints;
+  const double half = 0.5 * o.period, D = trot.strideLength;
+  Data data(model);
+
+  // nominal foot positions: straight legs at q = 0, base at the origin
+  VecX q0 = VecX::Zero(nv);
+  forwardKinematics(model, data, q0);
+  std::vector<std::string> legs = o.stanceLegs;
+  legs.insert(legs.end(), o.swingLegs.begin(), o.swingLegs.end());
+  std::vector<Vec3> nominal;
+  for (const auto& leg : legs)
+    nominal.push_back(framePlacement(model, data, model.frameIndex(leg + "_foot")).p);
+
+  // a crouched seed: front knees behind the hips, hind knees in front
+  VecX seed = VecX::Zero(nv);
+  for (const auto& leg : legs) {
+    const bool front = leg[0] == 'f';
+    seed[model.jointIndex(leg + "_rotator")] = front ? -0.7 : 0.7;
+    seed[model.jointIndex(leg + "_knee")] = 1.4;
+  }
+  const int bx = model.jointIndex("base_x"), bz = model.jointIndex("base_z");
+  auto configuration = [&](double t, VecX& q) {
+    const double s = t / half;
+    q[bx] = 0.5 * D * s;
+    q[bz] = o.bodyHeight;
+    for (size_t k = 0; k < legs.size(); ++k) {
+      const bool inStance = k < o.stanceLegs.size();
+      Vec3 target = nominal[k];
+      target[2] = o.footRadius;
+      if (inStance) {
+        target[0] += 0.25 * D;
+      } else {
+        target[0] += -0.25 * D + D * 0.5 * (1.0 - std::cos(M_PI * s));
+        target[2] += (o.clearance + 0.005) * std::sin(M_PI * s);
+      }
+      legInverseKinematics(model, data, legs[k], target, q);
+    }
+  };
+
+  TrajectoryPhase ph;
+  ph.name = "trot_half";
+  ph.startTime = 0.0;
+  ph.states.resize(2 * nv, N);
+  ph.stateDerivatives.setZero(2 * nv, N);
+  std::vector<int> actuated;
+  for (int i = 0; i < nv; ++i)
+    if (model.actuated[i]) actuated.push_back(i);
+  const int nu = static_cast<int>(actuated.size());
+  ph.controls.resize(nu, N);
+  const std::vector<int> stance = frameIndices(model, trot.stanceFeet[0]);
+  const int k = static_cast<int>(stance.size());
+  MatX Jc(3 * k, nv), Jp(3, nv);
+  VecX q = seed, qa = seed, qb = seed;
+  const double dt = 1e-6;
+  for (int j = 0; j < N; ++j) {
+    const double t = half * j / (N - 1);
+    ph.times.push_back(t);
+    configuration(t, q);
+    qa = q;
+    qb = q;
+    configuration(t + dt, qa);
+    configuration(t - dt, qb);
+    const VecX v = (qa - qb) / (2 * dt);
+    ph.states.col(j) << q, v;
+    ph.stateDerivatives.col(j).head(nv) = v;
+
+    // quasi-static torques: base rows g_b = J_c,bᵀ f (least squares), then τ = g_a − J_c,aᵀ f
+    const VecX g = gravityForces(model, data, q);
+    forwardKinematics(model, data, q);
+    for (int c = 0; c < k; ++c) {
+      framePointJacobian(model, data, stance[c], Jp);
+      Jc.middleRows(3 * c, 3) = Jp;
+    }
+    const MatX Jb = Jc.leftCols(6).transpose();  // 6 × 3k
+    const MatX H = Jb.transpose() * Jb + 1e-6 * MatX::Identity(3 * k, 3 * k);
+    const VecX f = H.ldlt().solve(Jb.transpose() * g.head(6));
+    const VecX tau = g - Jc.transpose() * f;
+    for (int c = 0; c < nu; ++c) ph.controls(c, j) = tau[actuated[c]];
+  }
+  ph.stateNames = trot.problem.phases.empty() ? std::vector<std::string>{}
+                                              : trot.problem.phases[0].stateNames;
+  ph.controlNames = trot.problem.phases.empty() ? std::vector<std::string>{}
+                                                : trot.problem.phases[0].controlNames;
+  ph.contacts = trot.stanceFeet[0];
+  Trajectory guess;
+  guess.phases.push_back(ph);
+  return guess;
+}
+
+Trajectory mirroredCycle(const TrotProblem& trot, const Trajectory& halfCycle) {
+  Trajectory out = halfCycle;
+  const TrajectoryPhase& a = halfCycle.phases.at(0);
+  TrajectoryPhase b = a;
+  const double half = a.duration();
+  const int nx = a.nx(), nu = a.nu();
+  const int bx = trot.model->jointIndex("base_x");
+  b.name = a.name + "_mirror";
+  b.startTime = a.startTime + half;
+  for (auto& t : b.times) t += half;
+  for (int j = 0; j < a.gridPoints(); ++j) {
+    for (int i = 0; i < nx; ++i) {
+      b.states(i, j) = trot.mirrorSign[i] * a.states(trot.mirrorPermutation[i], j);
+      b.stateDerivatives(i, j) =
+          trot.mirrorSign[i] * a.stateDerivatives(trot.mirrorPermutation[i], j);
+    }
+    b.states(bx, j) += 0.5 * trot.strideLength;
+    for (int c = 0; c < nu; ++c)
+      b.controls(c, j) = trot.controlSign[c] * a.controls(trot.controlPermutation[c], j);
+  }
+  b.contacts.clear();
+  for (const auto& c : a.contacts) b.contacts.push_back(mirrorName(c));
+  out.phases.push_back(b);
+  return out;
+}
+
+TrotSolution solveTrot(TrotProblem& trot, const CollocationOptions& options) {
+  CollocationOptions opt = options;
+  auto setDefault = [&](const std::string& name, double value) {
+    if (!opt.solver.numericOptions.count(name)) opt.solver.numericOptions[name] = value;
+  };
+  setDefault("tol", 1e-6);
+  if (!opt.solver.intOptions.count("max_iter")) opt.solver.intOptions["max_iter"] = 1000;
+  if (!opt.solver.stringOptions.count("mu_strategy"))
+    opt.solver.stringOptions["mu_strategy"] = "adaptive";
+  CollocationResult r = solveCollocation(trot.problem, opt, &trot.guess);
+  TrotSolution sol;
+  sol.report = r.report;
+  sol.halfCycle = r.trajectory;
+  if (!sol.halfCycle.phases.empty()) {
+    sol.halfCycle.phases[0].contacts = trot.stanceFeet[0];
+    sol.cycle = mirroredCycle(trot, sol.halfCycle);
+  }
+  return sol;
+}
+
+}  // namespace colloco::legged

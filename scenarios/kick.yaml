@@ -1,0 +1,23 @@
+# Time-optimal kick of the two-joint, five-muscle leg (Stelzer & von Stryk, Section V-B):
+# minimise t_f. 9 states (hip, knee angles and velocities, five calcium concentrations), 5 muscle
+# excitations in [0, 1]. All 9 initial states and 3 final conditions are fixed, so the NLP has
+# the paper's sizes: 10 grid points -> 129 variables, 81 equality constraints; 60 -> 829, 531.
+name: kick
+description: time-optimal instep kick from a backswing to ball impact
+model:
+  urdf: ../models/kick_leg/leg.urdf
+  muscles: ../models/kick_leg/muscles.yaml
+phase:
+  name: swing
+  duration: {min: 0.02, max: 1.0, guess: 0.2}
+  grid: {points: 20, scheme: hermite_simpson}
+  initial:                         # backswing, at rest, muscles at a resting calcium level
+    positions: {hip: -0.35, knee: 1.6}
+    velocities: {hip: 0.0, knee: 0.0}
+    calcium: 0.05
+  final:                           # ball impact: knee nearly straight (internal angle ~163 deg)
+    positions: {hip: 0.5, knee: 0.3}
+    velocities: {hip: 0.0}
+objective: time
+guess:
+  controls: 0.3
