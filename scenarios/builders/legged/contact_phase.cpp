@@ -51,8 +51,8 @@ void ContactPhaseDynamics::jacobian(double, const CVecRef& x, const CVecRef& u, 
                                     VecRef xdot, MatRef Jx, MatRef Ju, MatRef) {
   const int nv = model_->nv;
   for (size_t c = 0; c < actuated_.size(); ++c) tau_[actuated_[c]] = u[c];
-  contactDynamicsDerivatives(*model_, data_, cdata_, ddata_, cddata_, x.head(nv),
-                             x.segment(nv, nv), tau_);
+  contactDynamicsDerivatives(*model_, data_, cdata_, ddata_, cddata_, x.head(nv), x.segment(nv, nv),
+                             tau_);
   xdot.head(nv) = x.segment(nv, nv);
   xdot.tail(nv) = data_.qdd;
   Jx.setZero();
@@ -102,14 +102,13 @@ void ContactForceConstraint::jacobian(double, const CVecRef& x, const CVecRef& u
                                       MatRef Gx, MatRef Gu, MatRef Gp, VecRef) {
   const int nv = model_->nv;
   for (size_t c = 0; c < actuated_.size(); ++c) tau_[actuated_[c]] = u[c];
-  contactDynamicsDerivatives(*model_, data_, cdata_, ddata_, cddata_, x.head(nv),
-                             x.segment(nv, nv), tau_);
+  contactDynamicsDerivatives(*model_, data_, cdata_, ddata_, cddata_, x.head(nv), x.segment(nv, nv),
+                             tau_);
   Gp.setZero();
   // rows of g as combinations of the force rows: d g = C d f with C fixed
   for (size_t k = 0; k < feet_.size(); ++k) {
     const int r = 5 * static_cast<int>(k), fr = 3 * static_cast<int>(k);
-    const double coef[5][3] = {
-        {0, 0, 1}, {-1, 0, mu_}, {1, 0, mu_}, {0, -1, mu_}, {0, 1, mu_}};
+    const double coef[5][3] = {{0, 0, 1}, {-1, 0, mu_}, {1, 0, mu_}, {0, -1, mu_}, {0, 1, mu_}};
     for (int i = 0; i < 5; ++i) {
       auto gq = Gx.row(r + i).head(nv);
       auto gv = Gx.row(r + i).tail(nv);

@@ -165,8 +165,7 @@ TrotProblem buildTrotProblem(const TrotOptions& options) {
   trot.problem.addPhase(std::move(ph));
   std::vector<double> offset(nx, 0.0);
   offset[requireJoint(*model, "base_x")] = -0.5 * trot.strideLength;
-  PhaseLinkage link =
-      PhaseLinkage::periodic(0, 0, trot.mirrorPermutation, trot.mirrorSign, offset);
+  PhaseLinkage link = PhaseLinkage::periodic(0, 0, trot.mirrorPermutation, trot.mirrorSign, offset);
   link.name = "mirror_periodicity";
   trot.problem.linkages.push_back(link);
 
@@ -262,8 +261,8 @@ Trajectory trotInitialGuess(const TrotProblem& trot) {
     const VecX tau = g - Jc.transpose() * f;
     for (int c = 0; c < nu; ++c) ph.controls(c, j) = tau[actuated[c]];
   }
-  ph.stateNames = trot.problem.phases.empty() ? std::vector<std::string>{}
-                                              : trot.problem.phases[0].stateNames;
+  ph.stateNames =
+      trot.problem.phases.empty() ? std::vector<std::string>{} : trot.problem.phases[0].stateNames;
   ph.controlNames = trot.problem.phases.empty() ? std::vector<std::string>{}
                                                 : trot.problem.phases[0].controlNames;
   ph.contacts = trot.stanceFeet[0];

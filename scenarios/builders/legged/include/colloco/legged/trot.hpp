@@ -36,18 +36,18 @@
 namespace colloco::legged {
 
 struct TrotOptions {
-  std::string urdf;              ///< path of the quadruped URDF (models/quadruped/quadruped.urdf)
-  double speed = 0.1;            ///< target average forward speed [m/s]
-  double period = 0.5;           ///< full gait cycle T [s] (two half cycles)
-  int gridPoints = 12;           ///< grid points of the half-cycle phase
-  double bodyHeight = 0.10;      ///< nominal base height of the initial guess [m]
-  double footRadius = 0.01396;   ///< foot sphere radius: stance feet centres at this height [m]
-  double friction = 0.5;         ///< μ of the friction pyramid (conservative vs. the floor's)
-  double minNormalForce = 0.5;   ///< f_min [N]
-  double clearance = 0.015;      ///< h_max, swing-foot clearance at mid-swing [m]
-  double clearanceMargin = 1e-3; ///< allowed dip of the profile at lift-off / touchdown [m]
-  double velocityLimitScale = 1; ///< scales the URDF joint velocity limits (1: as in the URDF)
-  double effortWeight = 1.0;     ///< W = weight · I in ∫ τᵀ W τ dt
+  std::string urdf;               ///< path of the quadruped URDF (models/quadruped/quadruped.urdf)
+  double speed = 0.1;             ///< target average forward speed [m/s]
+  double period = 0.5;            ///< full gait cycle T [s] (two half cycles)
+  int gridPoints = 12;            ///< grid points of the half-cycle phase
+  double bodyHeight = 0.10;       ///< nominal base height of the initial guess [m]
+  double footRadius = 0.01396;    ///< foot sphere radius: stance feet centres at this height [m]
+  double friction = 0.5;          ///< μ of the friction pyramid (conservative vs. the floor's)
+  double minNormalForce = 0.5;    ///< f_min [N]
+  double clearance = 0.015;       ///< h_max, swing-foot clearance at mid-swing [m]
+  double clearanceMargin = 1e-3;  ///< allowed dip of the profile at lift-off / touchdown [m]
+  double velocityLimitScale = 1;  ///< scales the URDF joint velocity limits (1: as in the URDF)
+  double effortWeight = 1.0;      ///< W = weight · I in ∫ τᵀ W τ dt
   /// Leg prefixes and mirror partners: fl ↔ fr, hl ↔ hr; feet are "<leg>_foot".
   std::vector<std::string> stanceLegs = {"fl", "hr"};
   std::vector<std::string> swingLegs = {"fr", "hl"};
@@ -55,10 +55,10 @@ struct TrotOptions {
 
 /// A built trot: the problem, its model and what is needed to read the solution.
 struct TrotProblem {
-  OptimalControlProblem problem;        ///< one phase, the half cycle, with mirror periodicity
-  std::shared_ptr<const Model> model;   ///< floating-base model (18 dof)
+  OptimalControlProblem problem;       ///< one phase, the half cycle, with mirror periodicity
+  std::shared_ptr<const Model> model;  ///< floating-base model (18 dof)
   TrotOptions options;
-  double strideLength = 0.0;            ///< D = speed · period [m]
+  double strideLength = 0.0;  ///< D = speed · period [m]
   /// Contact frames in stance per half cycle: [0] the optimized phase, [1] its mirror.
   std::vector<std::vector<std::string>> stanceFeet;
   std::vector<std::vector<std::string>> swingFeet;
