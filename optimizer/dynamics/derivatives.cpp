@@ -1,6 +1,5 @@
 #include "colloco/dynamics/derivatives.hpp"
 
-#include "colloco/dynamics/aba.hpp"
 #include "colloco/dynamics/crba.hpp"
 #include "colloco/dynamics/kinematics.hpp"
 #include "colloco/dynamics/rnea.hpp"
@@ -15,10 +14,15 @@ DerivativeData::DerivativeData(const Model& model) {
   oa.assign(n, Vec6::Zero());
   dv.assign(n, Vec6::Zero());
   da.assign(n, Vec6::Zero());
+  oI.assign(n, Inertia::Zero());
   oYcrb.assign(n, Mat6::Zero());
   oBcrb.assign(n, Mat6::Zero());
+  oa0.assign(n, Vec6::Zero());
+  oF0.assign(n, Vec6::Zero());
   oF.assign(n, Vec6::Zero());
-  fextWorld.assign(n, Vec6::Zero());
+  YS.assign(n, Vec6::Zero());
+  BtS.assign(n, Vec6::Zero());
+  bias = VecX::Zero(n);
   // entries between bodies on different branches are never written: they stay zero
   dtau_dq = MatX::Zero(n, n);
   dtau_dv = MatX::Zero(n, n);
@@ -49,17 +53,6 @@ ContactDerivativeData::ContactDerivativeData(const Model& model, const ContactDa
 
 namespace {
 
-// Motion cross-product matrix: crossMatrix(m) x = m × x.
-Mat6 crossMatrix(const Vec6& m) {
-  Mat6 X;
-  const Mat3 w = skew(m.head<3>());
-  X.topLeftCorner<3, 3>() = w;
-  X.topRightCorner<3, 3>().setZero();
-  X.bottomLeftCorner<3, 3>() = skew(m.tail<3>());
-  X.bottomRightCorner<3, 3>() = w;
-  return X;
-}
-
 // World-frame kinematics of body i: S_i, v_i, a_i (no gravity) and the offsets dv_i, da_i.
 inline void kinematicsStep(const Model& model, const Data& data, DerivativeData& dd, int i,
                            double vi, double ai, const Vec6& ag) {
@@ -80,48 +73,87 @@ inline void kinematicsStep(const Model& model, const Data& data, DerivativeData&
   }
 }
 
-// Forward pass (kinematics, body forces, B_k) and backward pass (subtree sums, τ, ∂τ/∂q, ∂τ/∂v,
-// M) of the RNEA derivatives. The subtree of j turning about S_j is a rigid motion that leaves
-// every scalar τ_i (i in the subtree) unchanged except through what the subtree does not carry:
-// the parent's velocity and acceleration, which change by dv_j and da_j relative to it. Hence
+inline bool massless(const Inertia& I) {
+  return I.mass <= 0.0 && I.inertiaCom.isZero(0.0);
+}
+
+// B = (v×*) Y − Y (v×) + [h]^f for the 6×6 inertia Y of `I` (world), h = Y v. With
+// (v×*) = −(v×)ᵀ and Y symmetric the first two terms are −(X + Xᵀ), X = Y (v×), computed by
+// 3×3 blocks: Y = [Ya Yb; Ybᵀ m1], v× = [W 0; U W]. [h]^f x = x ×* h.
+inline void velocityProductMatrix(const Inertia& I, const Mat6& Y, const Vec6& v, const Vec6& h,
+                                  Mat6& B) {
+  const Mat3 W = skew(v.head<3>()), U = skew(v.tail<3>());
+  const Mat3 Ya = Y.topLeftCorner<3, 3>(), Yb = Y.topRightCorner<3, 3>();
+  Mat3 X11, X12, X21;
+  X11.noalias() = Ya * W;
+  X11.noalias() += Yb * U;
+  X12.noalias() = Yb * W;
+  X21.noalias() = Yb.transpose() * W;
+  X21 += I.mass * U;
+  const Mat3 X22 = I.mass * W;  // antisymmetric: X22 + X22ᵀ = 0
+  const Mat3 hn = skew(h.head<3>()), hf = skew(h.tail<3>());
+  B.topLeftCorner<3, 3>() = -(X11 + X11.transpose()) - hn;
+  B.topRightCorner<3, 3>() = -(X12 + X21.transpose()) - hf;
+  B.bottomLeftCorner<3, 3>() = -(X21 + X12.transpose()) - hf;
+  B.bottomRightCorner<3, 3>() = -(X22 + X22.transpose());
+}
+
+// The RNEA derivatives in two sweeps pairs. The subtree of j turning about S_j is a rigid motion
+// that leaves every scalar τ_i (i in the subtree) unchanged except through what the subtree does
+// not carry: the parent's velocity and acceleration, which change by dv_j and da_j relative to
+// it. Hence, with subtree sums Ycrb (inertia), Bcrb and F (force):
 //   ∂τ_i/∂q_j = S_iᵀ (Ycrb_i da_j + Bcrb_i dv_j)                      (j ancestor of i or i)
 //   ∂τ_i/∂q_j = S_iᵀ (S_j ×* F_j + Ycrb_j da_j + Bcrb_j dv_j)         (i strict ancestor of j)
 // and for the velocities ∂v_k/∂q̇_j = S_j, ∂a_k/∂q̇_j = S_j × v_k + 2 dv_j:
 //   ∂τ_i/∂q̇_j = S_iᵀ (2 Ycrb_i dv_j + Bcrb_i S_j), resp. S_iᵀ (2 Ycrb_j dv_j + Bcrb_j S_j).
-void rneaDerivativePasses(const Model& model, Data& data, DerivativeData& dd,
-                          const Eigen::Ref<const VecX>& q, const Eigen::Ref<const VecX>& v,
-                          const Eigen::Ref<const VecX>& a, const std::vector<Vec6>* fext,
-                          bool updatePlacements) {
+// Everything but F and da is independent of a: velocityPasses computes it (with M = ∂τ/∂a, ∂τ/∂v
+// and the bias τ(a = 0) in dd.bias), accelerationPasses adds what a changes, so that forward
+// dynamics can solve for q̈ in between.
+void velocityPasses(const Model& model, Data& data, DerivativeData& dd,
+                    const Eigen::Ref<const VecX>& q, const Eigen::Ref<const VecX>& v,
+                    const std::vector<Vec6>* fext, bool updatePlacements) {
   const int n = model.nbodies;
   const Vec6 ag = detail::gravityOffset(model);
   for (int i = 0; i < n; ++i) {
     if (updatePlacements) detail::updatePlacement(model, data, i, q[i]);
-    kinematicsStep(model, data, dd, i, v[i], a[i], ag);
-    const Inertia I = model.inertia[i].transformedBy(data.oMi[i]);
-    const Vec6& vi = dd.ov[i];
-    const Vec6 h = I * vi;
-    dd.oF[i] = I * Vec6(dd.oa[i] + ag) + crossForce(vi, h);
-    if (fext) dd.oF[i] -= data.oMi[i].actForce((*fext)[i]);
-    Mat6& Y = dd.oYcrb[i];
-    Y = I.matrix();
-    // B = (v×*) I − I (v×) + [h]^f with (v×*) = −(v×)ᵀ, and [h]^f x = x ×* h
-    Mat6& B = dd.oBcrb[i];
-    const Mat6 X = Y * crossMatrix(vi);
-    B = -(X + X.transpose());
-    const Mat3 hn = skew(h.head<3>()), hf = skew(h.tail<3>());
-    B.topLeftCorner<3, 3>() -= hn;
-    B.topRightCorner<3, 3>() -= hf;
-    B.bottomLeftCorner<3, 3>() -= hf;
+    const SE3& oMi = data.oMi[i];
+    const Vec6 S = oMi.actMotion(data.S[i]);
+    dd.oS[i] = S;
+    const int p = model.parent[i];
+    if (p >= 0) {
+      const Vec6& vp = dd.ov[p];
+      dd.dv[i] = crossMotion(vp, S);
+      dd.ov[i] = vp + S * v[i];
+      dd.oa0[i] = dd.oa0[p] + dd.dv[i] * v[i];
+    } else {
+      dd.dv[i].setZero();
+      dd.ov[i] = S * v[i];
+      dd.oa0[i].setZero();
+    }
+    const Inertia& Ib = model.inertia[i];
+    if (massless(Ib)) {
+      dd.oI[i] = Inertia::Zero();
+      dd.oYcrb[i].setZero();
+      dd.oBcrb[i].setZero();
+      dd.oF0[i].setZero();
+    } else {
+      const Inertia& I = dd.oI[i] = Ib.transformedBy(oMi);
+      const Vec6& vi = dd.ov[i];
+      const Vec6 h = I * vi;
+      dd.oF0[i] = I * Vec6(dd.oa0[i] + ag) + crossForce(vi, h);
+      dd.oYcrb[i] = I.matrix();
+      velocityProductMatrix(I, dd.oYcrb[i], vi, h, dd.oBcrb[i]);
+    }
+    if (fext) dd.oF0[i] -= oMi.actForce((*fext)[i]);
   }
   for (int i = n - 1; i >= 0; --i) {
     const Vec6& S = dd.oS[i];
     const Mat6& Y = dd.oYcrb[i];
     const Mat6& B = dd.oBcrb[i];
-    data.tau[i] = S.dot(dd.oF[i]);
-    const Vec6 r1 = Y * S;              // (S_iᵀ Ycrb_i)ᵀ, Ycrb symmetric
-    const Vec6 r2 = B.transpose() * S;  // (S_iᵀ Bcrb_i)ᵀ
+    dd.bias[i] = S.dot(dd.oF0[i]);
+    const Vec6 r1 = dd.YS[i] = Y * S;               // (S_iᵀ Ycrb_i)ᵀ, Ycrb symmetric
+    const Vec6 r2 = dd.BtS[i] = B.transpose() * S;  // (S_iᵀ Bcrb_i)ᵀ
     for (int j = i; j >= 0; j = model.parent[j]) {
-      dd.dtau_dq(i, j) = r1.dot(dd.da[j]) + r2.dot(dd.dv[j]);
       dd.dtau_dv(i, j) = 2.0 * r1.dot(dd.dv[j]) + r2.dot(dd.oS[j]);
       const double mij = r1.dot(dd.oS[j]);
       data.M(i, j) = mij;
@@ -129,29 +161,72 @@ void rneaDerivativePasses(const Model& model, Data& data, DerivativeData& dd,
     }
     const int p = model.parent[i];
     if (p < 0) continue;
-    const Vec6 Gq = crossForce(S, dd.oF[i]) + Y * dd.da[i] + B * dd.dv[i];
-    const Vec6 Gv = Y * Vec6(2.0 * dd.dv[i]) + B * S;
-    for (int j = p; j >= 0; j = model.parent[j]) {
-      dd.dtau_dq(j, i) = dd.oS[j].dot(Gq);
-      dd.dtau_dv(j, i) = dd.oS[j].dot(Gv);
-    }
+    Vec6 Gv = B * S;
+    Gv.noalias() += Y * Vec6(2.0 * dd.dv[i]);
+    for (int j = p; j >= 0; j = model.parent[j]) dd.dtau_dv(j, i) = dd.oS[j].dot(Gv);
     dd.oYcrb[p] += Y;
     dd.oBcrb[p] += B;
-    dd.oF[p] += dd.oF[i];
+    dd.oF0[p] += dd.oF0[i];
   }
 }
 
-// Solves M X = B in place for the rows of B, with the tree-sparse LᵀDL factor H of M
-// (choleskyFactor's packing). Row operations on a row-major B touch contiguous memory.
+// Accelerations a: dd.oa, da, oF, data.tau and ∂τ/∂q (after velocityPasses at the same q, v).
+void accelerationPasses(const Model& model, Data& data, DerivativeData& dd,
+                        const Eigen::Ref<const VecX>& a) {
+  const int n = model.nbodies;
+  const Vec6 ag = detail::gravityOffset(model);
+  for (int i = 0; i < n; ++i) {
+    const Vec6& S = dd.oS[i];
+    const int p = model.parent[i];
+    // oF holds the force of the joint accelerations alone: I_i Σ_{j ⪯ i} S_j a_j
+    Vec6 acc = S * a[i];
+    if (p >= 0) {
+      acc += dd.oa[p] - dd.oa0[p];
+      dd.da[i] = crossMotion(dd.oa[p] + ag, S) + crossMotion(dd.ov[p], dd.dv[i]);
+    } else {
+      dd.da[i] = crossMotion(ag, S);
+    }
+    dd.oa[i] = dd.oa0[i] + acc;
+    dd.oF[i] = dd.oI[i] * acc;
+  }
+  for (int i = n - 1; i >= 0; --i) {
+    const Vec6& S = dd.oS[i];
+    const int p = model.parent[i];
+    if (p >= 0) dd.oF[p] += dd.oF[i];
+    dd.oF[i] += dd.oF0[i];
+    const Vec6& F = dd.oF[i];
+    data.tau[i] = S.dot(F);
+    const Vec6& r1 = dd.YS[i];
+    const Vec6& r2 = dd.BtS[i];
+    for (int j = i; j >= 0; j = model.parent[j]) {
+      dd.dtau_dq(i, j) = r1.dot(dd.da[j]) + r2.dot(dd.dv[j]);
+    }
+    if (p < 0) continue;
+    Vec6 Gq = crossForce(S, F);
+    Gq.noalias() += dd.oYcrb[i] * dd.da[i];
+    Gq.noalias() += dd.oBcrb[i] * dd.dv[i];
+    for (int j = p; j >= 0; j = model.parent[j]) dd.dtau_dq(j, i) = dd.oS[j].dot(Gq);
+  }
+}
+
+// Solves M X = B in place for the rows of B = [B1 B2 I] (blocks nv wide), with the tree-sparse
+// LᵀDL factor H of M (choleskyFactor's packing). Row operations on a row-major B touch contiguous
+// memory. In the first sweep row i of B1, B2 is non-zero only in columns < subtreeEnd[i] (the
+// right-hand sides have the sparsity of M) and row i of the identity block only in
+// [i, subtreeEnd[i]); the second sweep fills the rows.
 void solveRows(const Model& model, const MatX& H, RowMatX& B) {
   const int n = model.nbodies;
   for (int i = n - 1; i >= 0; --i) {
+    const int end = model.subtreeEnd[i];
     for (int j = model.parent[i]; j >= 0; j = model.parent[j]) {
-      B.row(j).noalias() -= H(i, j) * B.row(i);
+      const double h = H(i, j);
+      B.row(j).segment(0, end).noalias() -= h * B.row(i).segment(0, end);
+      B.row(j).segment(n, end).noalias() -= h * B.row(i).segment(n, end);
+      B.row(j).segment(2 * n + i, end - i).noalias() -= h * B.row(i).segment(2 * n + i, end - i);
     }
   }
-  for (int i = 0; i < n; ++i) B.row(i) *= 1.0 / H(i, i);
   for (int i = 0; i < n; ++i) {
+    B.row(i) *= 1.0 / H(i, i);
     for (int j = model.parent[i]; j >= 0; j = model.parent[j]) {
       B.row(i).noalias() -= H(i, j) * B.row(j);
     }
@@ -172,16 +247,20 @@ void solveForwardDynamicsRows(const Model& model, const Data& data, DerivativeDa
 void rneaDerivatives(const Model& model, Data& data, DerivativeData& ddata,
                      const Eigen::Ref<const VecX>& q, const Eigen::Ref<const VecX>& v,
                      const Eigen::Ref<const VecX>& a, const std::vector<Vec6>* fext) {
-  rneaDerivativePasses(model, data, ddata, q, v, a, fext, true);
+  velocityPasses(model, data, ddata, q, v, fext, true);
+  accelerationPasses(model, data, ddata, a);
 }
 
 void abaDerivatives(const Model& model, Data& data, DerivativeData& ddata,
                     const Eigen::Ref<const VecX>& q, const Eigen::Ref<const VecX>& v,
                     const Eigen::Ref<const VecX>& tau, const std::vector<Vec6>* fext) {
   const int n = model.nv;
-  aba(model, data, q, v, tau, fext);  // q̈ and the placements
-  rneaDerivativePasses(model, data, ddata, q, v, data.qdd, fext, false);
+  // M, ∂τ/∂v and τ(a = 0), then q̈ = M⁻¹ (τ − τ(a = 0)) with the LᵀDL factor, then ∂τ/∂q at q̈
+  velocityPasses(model, data, ddata, q, v, fext, true);
   choleskyFactor(model, data);
+  data.qdd = tau - ddata.bias;
+  choleskySolve(model, data, data.qdd);
+  accelerationPasses(model, data, ddata, data.qdd);
   solveForwardDynamicsRows(model, data, ddata);
   ddata.dqdd_dq = ddata.rhs.leftCols(n);
   ddata.dqdd_dv = ddata.rhs.middleCols(n, n);
@@ -306,7 +385,8 @@ void contactDynamicsDerivatives(const Model& model, Data& data, ContactData& cda
     cd.fext[model.frames[frame].body] +=
         pointForceOnBody(model, data, frame, cdata.force.segment<3>(3 * c));
   }
-  rneaDerivativePasses(model, data, ddata, q, v, data.qdd, &cd.fext, false);
+  velocityPasses(model, data, ddata, q, v, &cd.fext, false);
+  accelerationPasses(model, data, ddata, data.qdd);
   // the contact forces keep their world direction, not their body-frame one: −J_cᵀ f_c changes
   // by J_cᵀ (ω_j × f_c) more than rneaDerivatives assumes, for every joint j above the contact
   for (int c = 0; c < k; ++c) {

@@ -104,7 +104,9 @@ TEST_P(Derivatives, AbaMatchesFiniteDifferences) {
     for (auto& f : fext) f = test::randomVector(rng, 6, -2, 2);
     const std::vector<Vec6>* fe = trial == 0 ? nullptr : &fext;
     abaDerivatives(model, data, ddata, q, v, tau, fe);
-    EXPECT_LT((data.qdd - aba(model, fdData, q, v, tau, fe)).norm(), 1e-12 * (1 + data.qdd.norm()));
+    // q̈ through the LᵀDL factor of M, against ABA: two algorithms, equal to round-off times the
+    // condition of M (up to 1e4 for these light random links)
+    EXPECT_LT((data.qdd - aba(model, fdData, q, v, tau, fe)).norm(), 1e-10 * (1 + data.qdd.norm()));
     auto qdd = [&](const VecX& x, const VecX& y, const VecX& z) {
       return VecX(aba(model, fdData, x, y, z, fe));
     };

@@ -40,10 +40,15 @@ struct DerivativeData {
   std::vector<Vec6> da;  ///< (a_λ(i) + a_g) × S_i + v_λ(i) × dv_i, the same for accelerations
 
   // RNEA derivative workspace (world frame).
-  std::vector<Mat6> oYcrb;      ///< composite inertia of subtree i
-  std::vector<Mat6> oBcrb;      ///< composite of B_k = (v_k×*) I_k − I_k (v_k×) + [I_k v_k]^f
-  std::vector<Vec6> oF;         ///< force transmitted by joint i (subtree sum), about world origin
-  std::vector<Vec6> fextWorld;  ///< scratch: external forces expressed in the world frame
+  std::vector<Inertia> oI;  ///< inertia of body i, world frame
+  std::vector<Mat6> oYcrb;  ///< composite inertia of subtree i
+  std::vector<Mat6> oBcrb;  ///< composite of B_k = (v_k×*) I_k − I_k (v_k×) + [I_k v_k]^f
+  std::vector<Vec6> oa0;    ///< spatial acceleration of body i at a = 0, world, no gravity
+  std::vector<Vec6> oF0;    ///< subtree force at a = 0 (gravity, velocity products, −fext)
+  std::vector<Vec6> oF;     ///< force transmitted by joint i (subtree sum), about world origin
+  std::vector<Vec6> YS;     ///< Ycrb_i S_i
+  std::vector<Vec6> BtS;    ///< Bcrb_iᵀ S_i
+  VecX bias;                ///< scratch: τ at a = 0, dim nv
 
   // Results of rneaDerivatives (and of abaDerivatives / contactDynamicsDerivatives, which call it).
   MatX dtau_dq;  ///< ∂τ/∂q, nv × nv
@@ -69,8 +74,9 @@ void rneaDerivatives(const Model& model, Data& data, DerivativeData& ddata,
                      const Eigen::Ref<const VecX>& q, const Eigen::Ref<const VecX>& v,
                      const Eigen::Ref<const VecX>& a, const std::vector<Vec6>* fext = nullptr);
 
-/// Forward dynamics q̈ = aba(q, v, τ, fext) into data.qdd and its partial derivatives into
-/// ddata.dqdd_dq = −M⁻¹ ∂τ/∂q|_{a=q̈}, ddata.dqdd_dv = −M⁻¹ ∂τ/∂v|_{a=q̈} and
+/// Forward dynamics q̈ (the same as aba(q, v, τ, fext), here solved as q̈ = M⁻¹ (τ − τ(a = 0))
+/// with the LᵀDL factor) into data.qdd and its partial derivatives into
+/// ddata.dqdd_dq = −M⁻¹ ∂τ/∂q|_{a=q̈}, ddata.dqdd_dv = −M⁻¹ ∂τ/∂v and
 /// ddata.dqdd_dtau = M⁻¹ (each nv × nv). fext as in rneaDerivatives (fixed in body frames).
 /// Also fills everything rneaDerivatives fills (at a = q̈), data.M and its factor data.Mfac.
 void abaDerivatives(const Model& model, Data& data, DerivativeData& ddata,
