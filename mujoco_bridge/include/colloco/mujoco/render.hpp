@@ -1,0 +1,135 @@
+// Offscreen rendering of MuJoCo scenes without a display: an OSMesa context (Mesa's software
+// rasteriser, llvmpipe), MuJoCo's renderer into its offscreen framebuffer, frames read back as
+// top-down RGB24 images.
+//
+// A Renderer draws one mjData (the simulated robot) and optionally a second mjData of the same
+// model (the plan) as a translucent ghost over it or beside it, with a camera that follows the
+// robot at a fixed distance, elevation and azimuth. Optional contact-force arrows.
+//
+// Cost (640×480, 2 cores, llvmpipe): about 25 ms per frame with MuJoCo's defaults (4× multi-
+// sampling, 4096² shadow map, reflections), ~11 ms with offsamples = 0 and shadowSize = 1024,
+// ~5 ms without shadows and reflections. Context creation takes ~0.3 s: create one Renderer and
+// reuse it for all frames. LP_NUM_THREADS sets llvmpipe's threads.
+#pragma once
+
+#include <mujoco/mujoco.h>
+
+#include <array>
+#include <cstdint>
+#include <memory>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+namespace colloco::mj {
+
+/// The offscreen context or MuJoCo's renderer could not be set up or failed.
+class RenderError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+/// An 8-bit RGB image, rows top to bottom, pixel (x, y) at rgb[3 (y width + x) + c].
+struct Image {
+  int width = 0;
+  int height = 0;
+  std::vector<std::uint8_t> rgb;  ///< 3 · width · height bytes
+
+  Image() = default;
+  Image(int w, int h, std::uint8_t fill = 0)
+      : width(w), height(h), rgb(static_cast<size_t>(3) * w * h, fill) {}
+  std::uint8_t* pixel(int x, int y) {
+    return rgb.data() + 3 * (static_cast<size_t>(y) * width + x);
+  }
+  const std::uint8_t* pixel(int x, int y) const {
+    return rgb.data() + 3 * (static_cast<size_t>(y) * width + x);
+  }
+};
+
+/// What the camera looks at and from where. Angles follow MuJoCo's mjvCamera: the viewing
+/// direction is (cos el cos az, cos el sin az, sin el), so azimuth 90° puts the camera on the −y
+/// side looking along +y (a side view of a robot walking along x); elevation < 0 looks down.
+struct CameraOptions {
+  enum class Target {
+    SubtreeCom,  ///< centre of mass of the tracked body's subtree (smooth for walking robots)
+    BodyOrigin,  ///< origin of the tracked body
+    Fixed,       ///< `lookat` below, constant
+  };
+  Target target = Target::SubtreeCom;
+  std::string body;  ///< tracked body; empty: the first body below the world (the root link)
+  /// Keep the look-at height of the first frame after construction / resetCamera(), so a walking
+  /// robot's vertical bobbing does not shake the picture. A tracked body welded to the world (a
+  /// fixed-base robot) holds the whole look-at point of the first frame.
+  bool holdHeight = true;
+  std::array<double, 3> lookat = {0, 0, 0};  ///< Target::Fixed: world point [m]
+  std::array<double, 3> offset = {0, 0, 0};  ///< added to the tracked point [m]
+  /// [m]; <= 0: automatic, from the first frame (after construction / resetCamera()): the
+  /// robot's geoms fill about 70 % of the picture height.
+  double distance = 0.0;
+  double azimuth = 90.0;   ///< [deg]
+  double elevation = -15;  ///< [deg]
+};
+
+struct RenderOptions {
+  int width = 640;                 ///< pixels (even, for H.264 yuv420p)
+  int height = 480;                ///< pixels
+  int offsamples = 4;              ///< multisampling of the offscreen buffer: 0 (fastest) … 8
+  int shadowSize = 4096;           ///< shadow map size [pixels]; with shadows only
+  bool shadows = true;             ///< mjRND_SHADOW
+  bool reflections = true;         ///< mjRND_REFLECTION (reflective floor)
+  bool skybox = true;              ///< mjRND_SKYBOX
+  bool contactForces = false;      ///< arrows of the contact forces (mjVIS_CONTACTFORCE)
+  bool contactPoints = false;      ///< markers at the contact points (mjVIS_CONTACTPOINT)
+  double contactForceScale = 0.0;  ///< arrow length per newton (mjModel vis.map.force); 0: MuJoCo's
+  /// Geom groups drawn (0-5); exportMjcf puts visual capsules in group 1 and sites in group 3.
+  std::array<bool, 6> geomGroups = {true, true, true, false, false, false};
+  /// Ghost (the plan): its geoms' alpha is multiplied by ghostAlpha and their colour mixed with
+  /// ghostTint by ghostTintWeight (0: keep the robot's colours).
+  double ghostAlpha = 0.35;
+  std::array<float, 3> ghostTint = {0.3f, 0.6f, 1.0f};
+  double ghostTintWeight = 0.5;
+  /// Ghost displacement in the world [m]: {0,0,0} draws it over the robot, e.g. {0, 0.5, 0}
+  /// beside it.
+  std::array<double, 3> ghostOffset = {0, 0, 0};
+  int fontScale = 150;  ///< text overlay font: 50, 100, 150, 200, 250 or 300 (% of normal)
+  int maxGeoms = 0;     ///< scene capacity; <= 0: enough for the robot, the ghost and contacts
+  CameraOptions camera;
+};
+
+/// An OSMesa context, a MuJoCo render context and a scene for one model. Not copyable; not
+/// thread-safe (one Renderer per thread). Several Renderers may coexist: each call makes its own
+/// context current.
+class Renderer {
+ public:
+  /// Copies `m` (so that the offscreen size, multisampling and shadow settings can be set on the
+  /// copy: the caller's model is not modified) and creates the contexts. Throws
+  /// std::invalid_argument for bad options and RenderError when the context cannot be created.
+  Renderer(const mjModel* m, const RenderOptions& options = {});
+  ~Renderer();
+  Renderer(const Renderer&) = delete;
+  Renderer& operator=(const Renderer&) = delete;
+
+  /// Renders `d` (the caller has run mj_forward or at least mj_kinematics, and mj_forward when
+  /// contact forces are drawn) and, if `ghost` is not null, the plan `ghost` (mj_kinematics done)
+  /// as a translucent ghost. `label` is written in the top-left corner (e.g. "t = 0.50 s").
+  /// Returns the frame, valid until the next call. Both mjData must belong to the model given to
+  /// the constructor (or one of the same sizes).
+  const Image& render(mjData* d, mjData* ghost = nullptr, const std::string& label = "");
+
+  /// Forgets the held look-at point or height and the automatic distance: the next frame sets
+  /// them again (e.g. before rendering another motion).
+  void resetCamera();
+
+  const RenderOptions& options() const { return options_; }
+  /// The renderer's own copy of the model (its vis settings adjusted).
+  const mjModel* model() const;
+  int width() const { return options_.width; }
+  int height() const { return options_.height; }
+
+ private:
+  struct Impl;
+  RenderOptions options_;
+  std::unique_ptr<Impl> impl_;
+};
+
+}  // namespace colloco::mj
