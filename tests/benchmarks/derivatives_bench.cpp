@@ -12,9 +12,10 @@
 #include <benchmark/benchmark.h>
 
 #include <algorithm>
-#include <chrono>
 #include <cstdio>
+#include <ctime>
 #include <functional>
+#include <memory>
 #include <random>
 #include <string>
 #include <vector>
@@ -72,6 +73,16 @@ struct Fixture {
       d->qvel[m->jnt_dofadr[jnt]] = v[i];
     }
     for (int a = 0; a < m->nu; ++a) d->ctrl[a] = 0.1;
+    // contacts: every link named *_foot (the quadruped's four feet)
+    std::vector<int> feet;
+    for (int k = 0; k < static_cast<int>(model.frames.size()); ++k) {
+      const std::string& name = model.frames[k].name;
+      if (name.size() > 5 && name.compare(name.size() - 5, 5, "_foot") == 0) feet.push_back(k);
+    }
+    if (!feet.empty()) {
+      cdata = std::make_unique<ContactData>(model, feet);
+      cddata = std::make_unique<ContactDerivativeData>(model, *cdata);
+    }
     const int nx = 2 * m->nv + m->na;
     A.assign(static_cast<size_t>(nx) * nx, 0.0);
     B.assign(static_cast<size_t>(nx) * std::max(1, m->nu), 0.0);
@@ -80,6 +91,9 @@ struct Fixture {
   void aba() { colloco::aba(model, data, q, v, tau); }
   void derivatives() { abaDerivatives(model, data, ddata, q, v, tau); }
   void rneaDerivatives() { colloco::rneaDerivatives(model, data, ddata, q, v, tau); }
+  void contactDerivatives() {
+    contactDynamicsDerivatives(model, data, *cdata, ddata, *cddata, q, v, tau);
+  }
   void mujocoFD() {
     mjd_transitionFD(m.get(), d.get(), 1e-6, 0, A.data(), m->nu > 0 ? B.data() : nullptr, nullptr,
                      nullptr);
@@ -88,30 +102,37 @@ struct Fixture {
   Model model;
   Data data;
   DerivativeData ddata;
+  std::unique_ptr<ContactData> cdata;
+  std::unique_ptr<ContactDerivativeData> cddata;
   VecX q, v, tau;
   mj::ModelPtr m;
   mj::DataPtr d;
   std::vector<mjtNum> A, B;
 };
 
-/// Median over batches of the time per call, in microseconds.
+/// Thread CPU time in seconds: on a machine shared with other work, wall-clock time also counts
+/// the time the thread waits for a core.
+double cpuSeconds() {
+  timespec t;
+  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &t);
+  return static_cast<double>(t.tv_sec) + 1e-9 * static_cast<double>(t.tv_nsec);
+}
+
+/// Median over batches of the thread CPU time per call, in microseconds.
 double microsecondsPerCall(const std::function<void()>& fn) {
-  using clock = std::chrono::steady_clock;
   for (int i = 0; i < 200; ++i) fn();
   int batch = 1;
   for (;;) {
-    const auto t0 = clock::now();
+    const double t0 = cpuSeconds();
     for (int i = 0; i < batch; ++i) fn();
-    if (std::chrono::duration<double>(clock::now() - t0).count() > 2e-3 || batch > (1 << 24)) {
-      break;
-    }
+    if (cpuSeconds() - t0 > 2e-3 || batch > (1 << 24)) break;
     batch *= 2;
   }
   std::vector<double> samples;
   for (int b = 0; b < 31; ++b) {
-    const auto t0 = clock::now();
+    const double t0 = cpuSeconds();
     for (int i = 0; i < batch; ++i) fn();
-    samples.push_back(std::chrono::duration<double, std::micro>(clock::now() - t0).count() / batch);
+    samples.push_back((cpuSeconds() - t0) * 1e6 / batch);
   }
   std::nth_element(samples.begin(), samples.begin() + samples.size() / 2, samples.end());
   return samples[samples.size() / 2];
@@ -129,6 +150,18 @@ void printSummary(const std::vector<BenchModel>& models) {
     const double fd = microsecondsPerCall([&] { f.mujocoFD(); });
     std::printf("%-12s %4d %9.3f %11.3f %9.3f %12.2f %10.2f %12.1f\n", bm.name.c_str(), f.model.nv,
                 aba, rneaD, abaD, abaD / aba, fd, fd / abaD);
+  }
+  std::printf(
+      "(thread CPU time per call, median of 31 batches; RNEAd = rneaDerivatives, ABAd = "
+      "abaDerivatives: q̈ and ∂q̈/∂q, ∂q̈/∂v, ∂q̈/∂τ; mjdFD = mjd_transitionFD, forward "
+      "differences)\n");
+  for (const auto& bm : models) {
+    Fixture f(bm);
+    if (!f.cdata) continue;
+    const double aba = microsecondsPerCall([&] { f.aba(); });
+    const double cd = microsecondsPerCall([&] { f.contactDerivatives(); });
+    std::printf("%s: contactDynamicsDerivatives with %d point contacts %.3f us (%.2f x ABA)\n",
+                bm.name.c_str(), static_cast<int>(f.cdata->frames.size()), cd, cd / aba);
   }
   std::fflush(stdout);
 }
@@ -149,6 +182,13 @@ void registerBenchmarks(const std::vector<BenchModel>& models) {
                                    for (auto _ : state) fixture->derivatives();
                                  })
         ->Unit(benchmark::kMicrosecond);
+    if (fixture->cdata) {
+      benchmark::RegisterBenchmark(("ContactDerivatives/" + bm.name).c_str(),
+                                   [fixture](benchmark::State& state) {
+                                     for (auto _ : state) fixture->contactDerivatives();
+                                   })
+          ->Unit(benchmark::kMicrosecond);
+    }
     benchmark::RegisterBenchmark(("MujocoTransitionFD/" + bm.name).c_str(),
                                  [fixture](benchmark::State& state) {
                                    for (auto _ : state) fixture->mujocoFD();
