@@ -108,16 +108,34 @@ ReplayResult Replayer::run(const Reference& reference, const ReplayOptions& opt)
   mjData* d = data.get();
   mj_resetData(m_, d);
   VecX qPlan(nv), vPlan(nv), uff(nv), q(nv), v(nv), tau(nv), ff(nv);
+  VecX qs(nv), vs(nv), tauAct = VecX::Zero(nv);
   reference(opt.startTime, qPlan, vPlan, uff);
+  if (qPlan.size() != nv || vPlan.size() != nv)
+    throw std::invalid_argument("replay: the reference returned vectors of wrong dimension");
   writeState(d, qPlan, vPlan);
   d->time = opt.startTime;
   mj_forward(m_, d);
+  if (opt.actuatorModel) opt.actuatorModel->reset(opt.startTime, qPlan, vPlan);
 
   ReplayResult result;
   ReplayMetrics& met = result.metrics;
   met.hasBase = model_.floatingBase;
+  met.hasContactSchedule = static_cast<bool>(opt.plannedStance);
+  const size_t nFeet = feet.size();
+  // set-up: every buffer the loop writes is sized here, so that the loop does not allocate
+  if (opt.recordSamples) {
+    const VecX zero = VecX::Zero(nv);
+    result.samples.assign(
+        static_cast<size_t>(controls + 1),
+        ReplaySample{0.0, zero, zero, zero, zero, zero, zero, zero, std::vector<bool>(nFeet, false),
+                     std::vector<bool>(nFeet, false)});
+  }
+  std::vector<bool> touching(nFeet, false), planned(nFeet, false), prevOk(nFeet, false);
+  std::vector<long> agree(nFeet, 0), stance(nFeet, 0), plannedCount(nFeet, 0);
+  std::vector<double> slip(nFeet, 0.0);
+  std::vector<Vec3> prevPos(nFeet, Vec3::Zero());
   VecX sumSq = VecX::Zero(nv), maxErr = VecX::Zero(nv);
-  double basePosSq = 0, baseRotSq = 0, fbSq = 0, ffSq = 0;
+  double basePosSq = 0, baseRotSq = 0, fbSq = 0, ffSq = 0, ctrlSq = 0, actSq = 0;
   long saturated = 0, actuatedSamples = 0;
   double planX0 = 0, simX0 = 0, planX1 = 0, simX1 = 0;
   for (long k = 0; k <= controls; ++k) {
@@ -146,8 +164,6 @@ ReplayResult Replayer::run(const Reference& reference, const ReplayOptions& opt)
       sumSq[i] += e * e;
       maxErr[i] = std::max(maxErr[i], std::abs(e));
     }
-    fbSq += (tau - ff).squaredNorm();
-    ffSq += ff.squaredNorm();
 
     // base tracking and the fall verdict
     if (met.hasBase) {
@@ -162,7 +178,7 @@ ReplayResult Replayer::run(const Reference& reference, const ReplayOptions& opt)
       simX1 = q[0];
       if (!met.fell && q[2] < opt.fallHeight) met.fell = true, met.fellAt = t;
     }
-    std::vector<bool> touching(feet.size(), false);
+    std::fill(touching.begin(), touching.end(), false);
     for (int c = 0; c < d->ncon; ++c) {
       const int g1 = d->contact[c].geom1, g2 = d->contact[c].geom2;
       if (floor < 0 || (g1 != floor && g2 != floor)) continue;
@@ -175,17 +191,65 @@ ReplayResult Replayer::run(const Reference& reference, const ReplayOptions& opt)
         met.fellAt = t;
       }
     }
+    // contact schedule and slip: travel between consecutive samples both in planned and actual
+    // stance
+    for (size_t f = 0; f < nFeet; ++f) {
+      planned[f] = opt.plannedStance ? opt.plannedStance(t, static_cast<int>(f)) : false;
+      agree[f] += planned[f] == touching[f];
+      stance[f] += touching[f];
+      plannedCount[f] += planned[f];
+      const Vec3 pos(d->geom_xpos[3 * feet[f]], d->geom_xpos[3 * feet[f] + 1],
+                     d->geom_xpos[3 * feet[f] + 2]);
+      const bool ok = touching[f] && (planned[f] || !opt.plannedStance);
+      if (ok && prevOk[f]) slip[f] += (pos - prevPos[f]).head<2>().norm();
+      prevOk[f] = ok;
+      prevPos[f] = pos;
+    }
+
+    // the actuator model's forces over the coming period (computed in the step loop below);
+    // the last sample keeps the previous period's value
+    if (opt.actuatorModel && k < controls) {
+      opt.actuatorModel->step(t, dt, q, v, tauAct);
+      for (int i = 0; i < nv; ++i) d->qfrc_applied[dofAdr_[i]] = tauAct[i];
+    }
+    for (int i = 0; i < nv; ++i) {
+      if (actuatorOf_[i] < 0) continue;
+      const double fb = tau[i] - ff[i];
+      fbSq += fb * fb;
+      const double f0 = ff[i] + tauAct[i];
+      ffSq += f0 * f0;
+      ctrlSq += tau[i] * tau[i];
+      actSq += tauAct[i] * tauAct[i];
+    }
     if (opt.recordSamples) {
-      result.samples.push_back({t, qPlan, vPlan, q, v, ff, tau, touching});
+      ReplaySample& s = result.samples[static_cast<size_t>(k)];
+      s.t = t;
+      s.qPlan = qPlan;
+      s.vPlan = vPlan;
+      s.q = q;
+      s.v = v;
+      s.tauFeedforward = ff;
+      s.tauApplied = tau;
+      s.tauActuatorModel = tauAct;
+      s.footContact = touching;
+      s.footPlanned = planned;
     }
     ++met.samples;
     if (k == controls) break;
 
-    // MuJoCo integrates with the control held over the period
+    // MuJoCo integrates with the control held over the period; the actuator model runs at every
+    // MuJoCo step on MuJoCo's own state
     for (int i = 0; i < nv; ++i) {
       if (actuatorOf_[i] >= 0) d->ctrl[actuatorOf_[i]] = tau[i];
     }
-    for (long s = 0; s < stepsPerControl; ++s) mj_step(m_, d);
+    for (long s = 0; s < stepsPerControl; ++s) {
+      if (opt.actuatorModel && s > 0) {
+        readState(d, qs, vs);
+        opt.actuatorModel->step(d->time, dt, qs, vs, tauAct);
+        for (int i = 0; i < nv; ++i) d->qfrc_applied[dofAdr_[i]] = tauAct[i];
+      }
+      mj_step(m_, d);
+    }
   }
 
   const double n = static_cast<double>(met.samples);
@@ -214,6 +278,24 @@ ReplayResult Replayer::run(const Reference& reference, const ReplayOptions& opt)
     met.cycles = std::floor((end - opt.startTime) / opt.cyclePeriod + 1e-9);
   }
   met.feedbackRatio = ffSq > 0 ? std::sqrt(fbSq / ffSq) : (fbSq > 0 ? HUGE_VAL : 0.0);
+  if (actuatedSamples > 0) {
+    met.feedbackTorqueRms = std::sqrt(fbSq / actuatedSamples);
+    met.controllerTorqueRms = std::sqrt(ctrlSq / actuatedSamples);
+    met.actuatorModelTorqueRms = std::sqrt(actSq / actuatedSamples);
+  }
+  double agreementSum = 0;
+  for (size_t f = 0; f < nFeet; ++f) {
+    FootTracking ft;
+    ft.geom = opt.footGeoms[f];
+    ft.agreement = agree[f] / n;
+    ft.stanceFraction = stance[f] / n;
+    ft.plannedFraction = plannedCount[f] / n;
+    ft.slip = slip[f];
+    agreementSum += ft.agreement;
+    met.footSlipMax = std::max(met.footSlipMax, ft.slip);
+    met.feet.push_back(ft);
+  }
+  met.contactAgreement = nFeet > 0 ? agreementSum / nFeet : 0.0;
   met.saturatedFraction = actuatedSamples > 0 ? double(saturated) / actuatedSamples : 0.0;
   return result;
 }

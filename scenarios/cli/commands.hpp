@@ -20,6 +20,7 @@ enum ExitCode { kOk = 0, kValidationFailed = 1, kBadInput = 2, kSolverFailure = 
 void addModelCommands(CLI::App& app, int& exitCode);
 void addBenchCommand(CLI::App& app, int& exitCode);
 void addOptimizeCommand(CLI::App& app, int& exitCode);
+void addReplayCommand(CLI::App& app, int& exitCode);
 void addPendingCommands(CLI::App& app, int& exitCode);
 
 /// Reads a whole file; InputError naming the path if it cannot.

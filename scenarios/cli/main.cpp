@@ -12,6 +12,7 @@ int main(int argc, char** argv) {
   addModelCommands(app, exitCode);
   addBenchCommand(app, exitCode);
   addOptimizeCommand(app, exitCode);
+  addReplayCommand(app, exitCode);
   addPendingCommands(app, exitCode);
   try {
     app.parse(argc, argv);

@@ -8,7 +8,6 @@ namespace colloco::cli {
 void addPendingCommands(CLI::App& app, int& exitCode) {
   const char* pending[][2] = {
       {"run", "optimize, replay in MuJoCo, validate, render and report a scenario"},
-      {"replay", "replay a solution in MuJoCo"},
       {"render", "render a replay to video"},
       {"validate", "check a report against a scenario's thresholds"}};
   for (auto& p : pending) {

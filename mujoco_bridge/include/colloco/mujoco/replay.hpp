@@ -6,6 +6,11 @@
 //     τ = sat( u_ff(t) + Kp (q*(t) − q) + Kd (v*(t) − v) ),   sat = clamp to ±effort limit,
 // held constant (zero-order hold) until the next control update. The floating base is never
 // actuated. The reference is a callable, so any plan representation can be replayed.
+//
+// An optional ActuatorModel is part of the plant rather than of the controller (e.g. the kick's
+// muscles): at every MuJoCo step it maps the time and MuJoCo's own q, v to generalized forces
+// τ_act that are applied through qfrc_applied, in addition to the controller's τ. With muscles in
+// the loop the controller's PD part is then the "reserve" torque, reported separately.
 #pragma once
 
 #include <mujoco/mujoco.h>
@@ -24,6 +29,23 @@ namespace colloco::mj {
 /// resized by the callee or already of dim model.nv, native joint order. u_ff entries of
 /// unactuated joints are ignored.
 using Reference = std::function<void(double t, VecX& q, VecX& v, VecX& uff)>;
+
+/// Generalized forces produced by a model of the actuators that runs inside the simulation (e.g.
+/// muscles driven by planned excitations). Stateful: reset() before a run, then step() once per
+/// MuJoCo step, in time order. Implementations should not allocate in step().
+class ActuatorModel {
+ public:
+  virtual ~ActuatorModel() = default;
+  /// Called once at the start time t0 with MuJoCo's initial state (dim nv, native order).
+  virtual void reset(double t0, const VecX& q, const VecX& v) = 0;
+  /// The forces for the step [t, t + dt] from the state at t (dims nv); tau is already of dim nv.
+  /// The model advances its internal state (e.g. calcium) to t + dt.
+  virtual void step(double t, double dt, const VecX& q, const VecX& v, VecX& tau) = 0;
+};
+
+/// The planned contact state of foot k (index into ReplayOptions::footGeoms) at time t: true
+/// when the plan has that foot in stance.
+using ContactSchedule = std::function<bool(double t, int foot)>;
 
 /// A periodic plan repeated: at time t in cycle c = floor((t − startTime) / period), the plan is
 /// oneCycle(startTime + (t − startTime − c·period)) with q shifted by c·shift (dim nv, e.g. the
@@ -44,6 +66,11 @@ struct ReplayOptions {
   std::vector<std::string> footGeoms;  ///< geoms allowed to touch the floor; contacts recorded
   double cyclePeriod = 0.0;   ///< > 0: a periodic gait; ReplayMetrics::cycles counts its cycles
   bool recordSamples = true;  ///< keep the time series (ReplayResult::samples)
+  /// Forces of an in-simulation actuator model (not owned; may be null). With it, u_ff from the
+  /// reference is still added by the controller (pass zero u_ff for a pure reserve controller).
+  ActuatorModel* actuatorModel = nullptr;
+  /// Planned stance per foot geom (may be empty): contact-schedule agreement and foot slip.
+  ContactSchedule plannedStance;
 };
 
 /// One control instant: plan and simulation, dim nv each (native order).
@@ -52,7 +79,18 @@ struct ReplaySample {
   VecX qPlan, vPlan, q, v;
   VecX tauFeedforward;            ///< u_ff on actuated joints, 0 elsewhere
   VecX tauApplied;                ///< after saturation; τ_fb = tauApplied − tauFeedforward
+  VecX tauActuatorModel;          ///< τ_act of the actuator model at t (0 without one)
   std::vector<bool> footContact;  ///< per ReplayOptions::footGeoms: touching the floor
+  std::vector<bool> footPlanned;  ///< per foot: planned stance (false without a schedule)
+};
+
+/// Per foot: contact-schedule agreement and slip.
+struct FootTracking {
+  std::string geom;
+  double agreement = 0.0;  ///< fraction of samples where planned stance/swing = MuJoCo contact
+  double slip = 0.0;  ///< horizontal travel of the geom centre while planned stance and in contact
+  double stanceFraction = 0.0;   ///< fraction of samples in MuJoCo contact
+  double plannedFraction = 0.0;  ///< fraction of samples planned in stance
 };
 
 struct JointTracking {
@@ -71,10 +109,19 @@ struct ReplayMetrics {
   double planForwardSpeed = 0.0;   ///< (x*(T) − x*(0)) / T, base_x [m/s]
   double simForwardSpeed = 0.0;    ///< same for the simulation
   double forwardSpeedError = 0.0;  ///< simForwardSpeed − planForwardSpeed [m/s]
-  double feedbackRatio = 0.0;      ///< ‖τ_fb‖ / ‖τ_ff‖, 2-norms over joints and samples
-  double saturatedFraction = 0.0;  ///< share of (sample, joint) pairs clamped at the limit
-  bool fell = false;               ///< base below fallHeight or a non-foot geom on the floor
-  double fellAt = -1.0;            ///< time of the fall, −1 if none
+  /// ‖τ_fb‖ / ‖τ_ff‖, 2-norms over joints and samples; τ_ff = u_ff + τ_act (the actuator model's
+  /// forces are feedforward: they come from the plan, not from the tracking error)
+  double feedbackRatio = 0.0;
+  double controllerTorqueRms = 0.0;  ///< RMS of the controller's τ over actuated joints, samples
+  double feedbackTorqueRms = 0.0;    ///< RMS of τ_fb = τ − u_ff over actuated joints, samples
+  double actuatorModelTorqueRms = 0.0;  ///< RMS of τ_act over the same joints and samples
+  std::vector<FootTracking> feet;       ///< per ReplayOptions::footGeoms
+  bool hasContactSchedule = false;      ///< plannedStance was given (agreement meaningful)
+  double contactAgreement = 0.0;        ///< mean of the feet's agreement
+  double footSlipMax = 0.0;             ///< largest per-foot slip [m]
+  double saturatedFraction = 0.0;       ///< share of (sample, joint) pairs clamped at the limit
+  bool fell = false;                    ///< base below fallHeight or a non-foot geom on the floor
+  double fellAt = -1.0;                 ///< time of the fall, −1 if none
   int samples = 0;
   double cycles = 0.0;  ///< cycles completed before the end or the fall (with cyclePeriod > 0)
 };

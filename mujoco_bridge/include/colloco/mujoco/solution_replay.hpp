@@ -1,0 +1,182 @@
+// Replaying a saved solution (the solution.json of `colloco optimize`) in MuJoCo: the adapters
+// from a Trajectory to the Replayer's reference, the kick's muscles in the loop, the scenario's
+// `replay` settings, and the report (report.json, timeseries.csv, model.xml).
+//
+// Trajectory layout. States are x = [q (nv); v (nv); γ (nm)] and are matched by name when the
+// trajectory carries state names (joint names, "<joint>_velocity", "<muscle>_calcium", as the
+// scenario builders write them), else by position. Controls are τ of the actuated joints in model
+// order ("<joint>_effort") for torque-driven models, or muscle excitations ("<muscle>_excitation")
+// for muscle models. A trajectory that does not fit the model is a SolutionError.
+//
+// The `replay` map of a scenario file (all keys optional):
+//   replay:
+//     timestep: 0.001          # MuJoCo step [s]
+//     integrator: rk4          # euler | rk4 | implicit
+//     control_rate: 1000       # controller updates per second (a whole number of steps)
+//     gains: {kp: 100, kd: 5}  # numbers, or per-joint maps {hip: 300, knee: 200};
+//                              # or {frequency: 30, damping_ratio: 1}: kp = ω² M_ii(q*(0)),
+//                              # kd = 2 ζ ω M_ii(q*(0)) from the native mass matrix
+//     saturate: true           # clamp the controller's τ at the URDF effort limits
+//     muscles: in_loop         # muscle models: in_loop (muscles driven by the planned excitations
+//                              # act on MuJoCo's state, PD is the reserve) or torque (the planned
+//                              # muscle torques τ(q*, v*, γ*) as feedforward)
+//     cycles: 1                # periodic plans: cycles to replay
+//     periodic: {period: 0.5, shift: {base_x: 0.1}}   # the plan is one cycle of this period,
+//                              # repeated with q shifted by `shift` per cycle
+//     feet: [fl_foot, fr_foot] # contact spheres at these frames (default: every frame named in
+//                              # the trajectory's phase contacts)
+//     foot_radius: 0.02        # [m]
+//     fall_height: 0.05        # floating base: fell when base_z drops below [m]
+//     contact: {friction: [1, 0.005, 0.0001], solref: [0.02, 1], solimp: [0.9, 0.95, 0.001, 0.5,
+//     2]} compare_open_loop: true  # also replay feedforward only and report its joint errors
+#pragma once
+
+#include <yaml-cpp/yaml.h>
+
+#include <memory>
+#include <nlohmann/json.hpp>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include "colloco/model/model.hpp"
+#include "colloco/mujoco/mjcf.hpp"
+#include "colloco/mujoco/replay.hpp"
+#include "colloco/muscle/muscle.hpp"
+#include "colloco/trajectory/trajectory.hpp"
+
+namespace colloco::mj {
+
+/// A solution that cannot be replayed: malformed file, NaN, or a plan for another model. The
+/// message names the file (when known) and the field.
+class SolutionError : public std::invalid_argument {
+ public:
+  using std::invalid_argument::invalid_argument;
+};
+
+/// Rows of one trajectory phase for the model's quantities (−1: absent).
+struct TrajectoryLayout {
+  std::vector<int> q, v;          ///< state rows of q_i, v_i, dim nv
+  std::vector<int> gamma;         ///< state rows of γ_m, dim nm (empty: torque-driven)
+  std::vector<int> controlJoint;  ///< torque-driven: joint of control c (dim nu), else empty
+  std::vector<int> excitation;    ///< muscle-driven: control row of muscle m (dim nm)
+};
+
+/// The layout of `phase` for `model` (and `muscles`, null if torque-driven); throws
+/// SolutionError when the phase does not fit (dimensions, unknown names).
+TrajectoryLayout trajectoryLayout(const Model& model, const MuscleModel* muscles,
+                                  const TrajectoryPhase& phase);
+
+/// What the reference's u_ff is for a muscle-driven plan.
+enum class MuscleFeedforward {
+  None,          ///< u_ff = 0 (the muscles act through a MuscleActuator)
+  PlannedTorque  ///< u_ff = muscle torques at the planned state τ(q*, v*, γ*)
+};
+
+/// Reference for the Replayer from a trajectory: q*, v* from the states (cubic Hermite), u_ff
+/// from the controls on the actuated joints (torque-driven) or per `feedforward` (muscles).
+/// The trajectory and models are copied/shared into the callable. Throws SolutionError when the
+/// trajectory does not fit the model.
+Reference trajectoryReference(std::shared_ptr<const Model> model, const Trajectory& trajectory,
+                              std::shared_ptr<const MuscleModel> muscles = nullptr,
+                              MuscleFeedforward feedforward = MuscleFeedforward::None);
+
+/// The kick's muscles in the loop: calcium γ integrated from the planned excitations u(t)
+/// (γ̇ = b2 (b3 u − γ), exact for u linear over each step: with s = u̇,
+/// γ(t+h) = b3 (u(t+h) − s/b2) + (γ(t) − b3 (u(t) − s/b2)) e^{−b2 h}), and joint torques
+/// τ = τ_active + τ_passive = muscleTorques(q, v, γ) from MuJoCo's own q, v. γ starts at the
+/// plan's γ*(t0). No heap allocation in step().
+class MuscleActuator : public ActuatorModel {
+ public:
+  MuscleActuator(std::shared_ptr<const Model> model, std::shared_ptr<const MuscleModel> muscles,
+                 const Trajectory& trajectory);
+  void reset(double t0, const VecX& q, const VecX& v) override;
+  void step(double t, double dt, const VecX& q, const VecX& v, VecX& tau) override;
+  /// Current calcium concentrations (dim nm).
+  const VecX& gamma() const { return gamma_; }
+  /// Largest |γ − γ*(t)| seen since reset (after each step, against the plan at t + dt).
+  double maxCalciumDeviation() const { return maxGammaDev_; }
+
+ private:
+  void excitation(double t, VecX& u);
+  std::shared_ptr<const Model> model_;
+  std::shared_ptr<const MuscleModel> muscles_;
+  Trajectory trajectory_;
+  std::vector<TrajectoryLayout> layouts_;  ///< per phase
+  MuscleData md_;
+  VecX gamma_, u0_, u1_, x_, uPhase_;
+  double maxGammaDev_ = 0.0;
+};
+
+/// A solution file as read: the document and its trajectory.
+struct SolutionDocument {
+  std::string file;
+  nlohmann::json doc;
+  Trajectory trajectory;
+  std::string scenarioFile;  ///< "scenario.file", empty if absent
+  std::string urdf;          ///< "model.urdf", empty if absent
+  std::string musclesFile;   ///< "model.muscles_file", empty if absent
+  bool floatingBase = false;
+  std::vector<std::string> joints;  ///< "model.joints", empty if absent
+};
+
+/// Reads and checks a solution file (JSON object with a "trajectory"; NaN or null values, wrong
+/// types and missing fields are SolutionError naming the file and the field).
+SolutionDocument loadSolutionFile(const std::string& path);
+
+/// Everything a replay needs.
+struct SolutionReplayInput {
+  std::string name;  ///< used in the report ("scenario")
+  std::shared_ptr<const Model> model;
+  std::shared_ptr<const MuscleModel> muscles;  ///< null: torque-driven
+  Trajectory trajectory;
+  std::vector<std::string> solutionJoints;  ///< joint names the solution declares (may be empty)
+  YAML::Node replay;                        ///< the scenario's `replay` map (null: defaults)
+  std::string configFile;                   ///< file of `replay`, for messages
+};
+
+/// The model (and muscles) named in the solution's "model" section, loaded from the URDF and
+/// muscle files it gives. Throws SolutionError when they are missing or unusable.
+SolutionReplayInput inputFromSolution(const SolutionDocument& solution);
+
+struct SolutionReplayOptions {
+  int cycles = 0;         ///< > 0 overrides replay.cycles (periodic plans)
+  bool openLoop = false;  ///< feedforward only (and muscles, for the kick)
+  bool recordTimeseries = true;
+};
+
+/// The result of replaySolution.
+struct SolutionReplay {
+  nlohmann::json report;  ///< {"scenario", "model", "replay": {...}}
+  std::string mjcf;       ///< the exported model.xml
+  std::string timeseriesCsv;
+  ReplayResult result;  ///< the run behind the report
+};
+
+/// The MJCF options and replay options that `input.replay` describes (InputFileError naming the
+/// file and key for a bad value).
+struct ReplaySetup {
+  MjcfOptions mjcf;
+  ReplayOptions replay;
+  bool musclesInLoop = true;
+  bool compareOpenLoop = true;
+  int cycles = 1;
+  double period = 0.0;  ///< > 0: periodic plan of this period
+  VecX shift;           ///< per-cycle shift of q (dim nv)
+};
+ReplaySetup replaySetup(const SolutionReplayInput& input, const SolutionReplayOptions& options);
+
+/// Checks the input (joint names against the model, trajectory layout, NaN), exports the MJCF,
+/// replays and measures. The "replay" object holds joint_rms_rad, joint_max_rad, fell, cycles,
+/// base_position_rms_m and base_orientation_rms_rad (null without floating base),
+/// forward_speed_error and contact_agreement (null where not applicable), feedback_ratio,
+/// "joints" (per joint), "feet", and for muscle models "muscles" (reserve and muscle torque RMS
+/// and their ratio). Throws SolutionError (bad solution) or InputFileError (bad replay map).
+SolutionReplay replaySolution(const SolutionReplayInput& input,
+                              const SolutionReplayOptions& options = {});
+
+/// Writes DIR/model.xml, DIR/report.json (replay.report, 1-space indented) and
+/// DIR/timeseries.csv, each atomically; creates DIR. Throws std::runtime_error naming the path.
+void writeReplayOutputs(const std::string& dir, const SolutionReplay& replay);
+
+}  // namespace colloco::mj

@@ -1,0 +1,655 @@
+#include "colloco/mujoco/solution_replay.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <iomanip>
+#include <sstream>
+
+#include "colloco/dynamics/crba.hpp"
+#include "colloco/dynamics/data.hpp"
+#include "colloco/util/yaml_reader.hpp"
+
+namespace colloco::mj {
+
+namespace fs = std::filesystem;
+using nlohmann::json;
+
+namespace {
+
+int findName(const std::vector<std::string>& names, const std::string& name) {
+  const auto it = std::find(names.begin(), names.end(), name);
+  return it == names.end() ? -1 : static_cast<int>(it - names.begin());
+}
+
+std::string joined(const std::vector<std::string>& names) {
+  std::string s;
+  for (const auto& n : names) s += (s.empty() ? "" : ", ") + n;
+  return s;
+}
+
+json number(double x) {
+  return std::isfinite(x) ? json(x) : json(nullptr);
+}
+
+// The phase of `trajectory` containing t and its state / control, into preallocated buffers.
+struct PhaseCursor {
+  const Trajectory* trajectory = nullptr;
+  int phase(double t) const {
+    const int p = trajectory->phaseAt(t);
+    return std::clamp(p, 0, static_cast<int>(trajectory->phases.size()) - 1);
+  }
+};
+
+}  // namespace
+
+TrajectoryLayout trajectoryLayout(const Model& model, const MuscleModel* muscles,
+                                  const TrajectoryPhase& ph) {
+  const int nv = model.nv, nm = muscles ? muscles->size() : 0;
+  const std::string where = "trajectory phase '" + ph.name + "'";
+  TrajectoryLayout L;
+  if (ph.nx() != 2 * nv + nm)
+    throw SolutionError(where + " has " + std::to_string(ph.nx()) + " states, the model needs " +
+                        std::to_string(2 * nv + nm) + " (" + std::to_string(nv) + " joints" +
+                        (nm ? ", " + std::to_string(nm) + " muscles" : std::string()) + ")");
+  const bool named = !ph.stateNames.empty();
+  if (named && static_cast<int>(ph.stateNames.size()) != ph.nx())
+    throw SolutionError(where + ": state_names has the wrong length");
+  const auto stateRow = [&](const std::string& name, int fallback) {
+    if (!named) return fallback;
+    const int r = findName(ph.stateNames, name);
+    if (r < 0)
+      throw SolutionError(where + " has no state '" + name +
+                          "' (its states: " + joined(ph.stateNames) + ")");
+    return r;
+  };
+  for (int i = 0; i < nv; ++i) {
+    L.q.push_back(stateRow(model.jointName[i], i));
+    L.v.push_back(stateRow(model.jointName[i] + "_velocity", nv + i));
+  }
+  for (int m = 0; m < nm; ++m)
+    L.gamma.push_back(stateRow(muscles->muscles[m].name + "_calcium", 2 * nv + m));
+
+  const bool cnamed = !ph.controlNames.empty();
+  if (cnamed && static_cast<int>(ph.controlNames.size()) != ph.nu())
+    throw SolutionError(where + ": control_names has the wrong length");
+  if (muscles) {
+    if (ph.nu() != nm)
+      throw SolutionError(where + " has " + std::to_string(ph.nu()) +
+                          " controls, the muscle model has " + std::to_string(nm) + " muscles");
+    for (int m = 0; m < nm; ++m) {
+      int r = m;
+      if (cnamed) {
+        r = findName(ph.controlNames, muscles->muscles[m].name + "_excitation");
+        if (r < 0) r = findName(ph.controlNames, muscles->muscles[m].name);
+        if (r < 0)
+          throw SolutionError(where + " has no control for muscle '" + muscles->muscles[m].name +
+                              "' (its controls: " + joined(ph.controlNames) + ")");
+      }
+      L.excitation.push_back(r);
+    }
+  } else {
+    std::vector<int> actuated;
+    for (int i = 0; i < nv; ++i)
+      if (model.actuated[i]) actuated.push_back(i);
+    if (ph.nu() != static_cast<int>(actuated.size()))
+      throw SolutionError(where + " has " + std::to_string(ph.nu()) + " controls, the model has " +
+                          std::to_string(actuated.size()) + " actuated joints");
+    L.controlJoint.assign(ph.nu(), -1);
+    for (int c = 0; c < ph.nu(); ++c) {
+      int j = actuated[c];
+      if (cnamed) {
+        std::string n = ph.controlNames[c];
+        const std::string suffix = "_effort";
+        if (n.size() > suffix.size() &&
+            n.compare(n.size() - suffix.size(), suffix.size(), suffix) == 0)
+          n.resize(n.size() - suffix.size());
+        j = model.jointIndex(n);
+        if (j < 0 || !model.actuated[j])
+          throw SolutionError(where + ": control '" + ph.controlNames[c] +
+                              "' is not an actuated joint of the model");
+      }
+      L.controlJoint[c] = j;
+    }
+  }
+  return L;
+}
+
+Reference trajectoryReference(std::shared_ptr<const Model> model, const Trajectory& trajectory,
+                              std::shared_ptr<const MuscleModel> muscles,
+                              MuscleFeedforward feedforward) {
+  if (trajectory.phases.empty()) throw SolutionError("the trajectory has no phases");
+  struct State {
+    std::shared_ptr<const Model> model;
+    std::shared_ptr<const MuscleModel> muscles;
+    Trajectory trajectory;
+    std::vector<TrajectoryLayout> layouts;
+    MuscleFeedforward feedforward;
+    std::unique_ptr<MuscleData> md;
+    VecX x, u, gamma;
+  };
+  auto s = std::make_shared<State>();
+  s->model = std::move(model);
+  s->muscles = std::move(muscles);
+  s->trajectory = trajectory;
+  s->feedforward = feedforward;
+  int maxX = 0, maxU = 0;
+  for (const auto& ph : s->trajectory.phases) {
+    s->layouts.push_back(trajectoryLayout(*s->model, s->muscles.get(), ph));
+    maxX = std::max(maxX, ph.nx());
+    maxU = std::max(maxU, ph.nu());
+  }
+  s->x.resize(maxX);
+  s->u.resize(maxU);
+  if (s->muscles) {
+    s->md = std::make_unique<MuscleData>(*s->muscles);
+    s->gamma.resize(s->muscles->size());
+  }
+  return [s](double t, VecX& q, VecX& v, VecX& uff) {
+    const int nv = s->model->nv;
+    q.resize(nv);
+    v.resize(nv);
+    uff.resize(nv);
+    const int p = PhaseCursor{&s->trajectory}.phase(t);
+    const TrajectoryPhase& ph = s->trajectory.phases[p];
+    const TrajectoryLayout& L = s->layouts[p];
+    auto x = s->x.head(ph.nx());
+    ph.state(t, x);
+    for (int i = 0; i < nv; ++i) {
+      q[i] = x[L.q[i]];
+      v[i] = x[L.v[i]];
+    }
+    uff.setZero();
+    if (!s->muscles) {
+      auto u = s->u.head(ph.nu());
+      ph.control(t, u);
+      for (int c = 0; c < ph.nu(); ++c) uff[L.controlJoint[c]] = u[c];
+    } else if (s->feedforward == MuscleFeedforward::PlannedTorque) {
+      for (int m = 0; m < s->muscles->size(); ++m) s->gamma[m] = x[L.gamma[m]];
+      muscleTorques(*s->muscles, *s->md, q, v, s->gamma, false);
+      uff = s->md->torque;
+    }
+  };
+}
+
+MuscleActuator::MuscleActuator(std::shared_ptr<const Model> model,
+                               std::shared_ptr<const MuscleModel> muscles,
+                               const Trajectory& trajectory)
+    : model_(std::move(model)),
+      muscles_(std::move(muscles)),
+      trajectory_(trajectory),
+      md_(*muscles_) {
+  if (trajectory_.phases.empty()) throw SolutionError("the trajectory has no phases");
+  int maxX = 0, maxU = 0;
+  for (const auto& ph : trajectory_.phases) {
+    layouts_.push_back(trajectoryLayout(*model_, muscles_.get(), ph));
+    maxX = std::max(maxX, ph.nx());
+    maxU = std::max(maxU, ph.nu());
+  }
+  const int nm = muscles_->size();
+  gamma_ = VecX::Zero(nm);
+  u0_ = VecX::Zero(nm);
+  u1_ = VecX::Zero(nm);
+  x_ = VecX::Zero(maxX);
+  uPhase_ = VecX::Zero(maxU);
+}
+
+void MuscleActuator::excitation(double t, VecX& u) {
+  const int p = PhaseCursor{&trajectory_}.phase(t);
+  const TrajectoryPhase& ph = trajectory_.phases[p];
+  auto up = uPhase_.head(ph.nu());
+  ph.control(t, up);
+  for (int m = 0; m < muscles_->size(); ++m)
+    u[m] = std::clamp(up[layouts_[p].excitation[m]], 0.0, 1.0);
+}
+
+void MuscleActuator::reset(double t0, const VecX&, const VecX&) {
+  const int p = PhaseCursor{&trajectory_}.phase(t0);
+  const TrajectoryPhase& ph = trajectory_.phases[p];
+  auto x = x_.head(ph.nx());
+  ph.state(t0, x);
+  for (int m = 0; m < muscles_->size(); ++m) gamma_[m] = x[layouts_[p].gamma[m]];
+  maxGammaDev_ = 0.0;
+}
+
+void MuscleActuator::step(double t, double dt, const VecX& q, const VecX& v, VecX& tau) {
+  muscleTorques(*muscles_, md_, q, v, gamma_, false);
+  tau = md_.torque;
+  // exact calcium update for u linear over [t, t + dt]
+  excitation(t, u0_);
+  excitation(t + dt, u1_);
+  const double b2 = muscles_->b2, b3 = muscles_->b3, decay = std::exp(-b2 * dt);
+  for (int m = 0; m < muscles_->size(); ++m) {
+    const double slope = (u1_[m] - u0_[m]) / dt;
+    const double p0 = b3 * (u0_[m] - slope / b2), p1 = b3 * (u1_[m] - slope / b2);
+    gamma_[m] = p1 + (gamma_[m] - p0) * decay;
+  }
+  const int p = PhaseCursor{&trajectory_}.phase(t + dt);
+  const TrajectoryPhase& ph = trajectory_.phases[p];
+  auto x = x_.head(ph.nx());
+  ph.state(t + dt, x);
+  for (int m = 0; m < muscles_->size(); ++m)
+    maxGammaDev_ = std::max(maxGammaDev_, std::abs(gamma_[m] - x[layouts_[p].gamma[m]]));
+}
+
+// ---- solution files ------------------------------------------------------------------------
+
+SolutionDocument loadSolutionFile(const std::string& path) {
+  SolutionDocument s;
+  s.file = path;
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw SolutionError(path + ": cannot read the solution file");
+  try {
+    s.doc = json::parse(in);
+  } catch (const json::exception& e) {
+    throw SolutionError(path + ": not a JSON document: " + e.what());
+  }
+  if (!s.doc.is_object() || !s.doc.contains("trajectory"))
+    throw SolutionError(path + ": not a solution file (expected an object with \"trajectory\")");
+  try {
+    s.trajectory = Trajectory::fromJson(s.doc.at("trajectory"));
+  } catch (const std::exception& e) {
+    throw SolutionError(path + ": trajectory: " + e.what());
+  }
+  try {
+    if (s.doc.contains("scenario") && s.doc["scenario"].is_object() &&
+        s.doc["scenario"].contains("file"))
+      s.scenarioFile = s.doc["scenario"]["file"].get<std::string>();
+    if (s.doc.contains("model")) {
+      const json& m = s.doc.at("model");
+      if (!m.is_object()) throw SolutionError(path + ": \"model\" must be an object");
+      if (m.contains("urdf")) s.urdf = m["urdf"].get<std::string>();
+      if (m.contains("muscles_file")) s.musclesFile = m["muscles_file"].get<std::string>();
+      if (m.contains("floating_base")) s.floatingBase = m["floating_base"].get<bool>();
+      if (m.contains("joints")) s.joints = m["joints"].get<std::vector<std::string>>();
+    }
+  } catch (const json::exception& e) {
+    throw SolutionError(path + ": model or scenario information: " + e.what());
+  }
+  return s;
+}
+
+SolutionReplayInput inputFromSolution(const SolutionDocument& sol) {
+  SolutionReplayInput in;
+  in.name = sol.doc.contains("scenario") && sol.doc["scenario"].is_object()
+                ? sol.doc["scenario"].value("name", fs::path(sol.file).stem().string())
+                : fs::path(sol.file).stem().string();
+  in.trajectory = sol.trajectory;
+  in.solutionJoints = sol.joints;
+  if (sol.urdf.empty())
+    throw SolutionError(sol.file +
+                        ": the solution names no model (\"model.urdf\"); give --scenario");
+  if (!fs::is_regular_file(sol.urdf))
+    throw SolutionError(sol.file + ": model.urdf '" + sol.urdf + "' not found; give --scenario");
+  try {
+    UrdfOptions uo;
+    uo.floatingBase = sol.floatingBase;
+    auto model = std::make_shared<const Model>(loadUrdf(sol.urdf, uo));
+    in.model = model;
+    if (!sol.musclesFile.empty())
+      in.muscles = std::make_shared<const MuscleModel>(loadMuscles(sol.musclesFile, *model));
+  } catch (const std::exception& e) {
+    throw SolutionError(sol.file + ": cannot load its model: " + e.what());
+  }
+  return in;
+}
+
+// ---- the replay map --------------------------------------------------------------------------
+
+ReplaySetup replaySetup(const SolutionReplayInput& input, const SolutionReplayOptions& options) {
+  const Model& model = *input.model;
+  const int nv = model.nv;
+  ReplaySetup s;
+  s.mjcf.integrator = Integrator::RK4;
+  s.replay.openLoop = options.openLoop;
+  s.shift = VecX::Zero(nv);
+  // default feet: every contact frame of the plan
+  std::vector<std::string> feet;
+  for (const auto& ph : input.trajectory.phases)
+    for (const auto& c : ph.contacts)
+      if (findName(feet, c) < 0) feet.push_back(c);
+  double footRadius = 0.02;
+  std::string gainsMode = "default";
+  VecX kp = VecX::Constant(nv, s.replay.kpDefault), kd = VecX::Constant(nv, s.replay.kdDefault);
+  double frequency = 0, damping = 1;
+
+  if (input.replay && !input.replay.IsNull()) {
+    const YamlNode r(input.replay, input.configFile, "replay");
+    r.expectKeys({"timestep", "integrator", "control_rate", "gains", "saturate", "muscles",
+                  "cycles", "periodic", "feet", "foot_radius", "fall_height", "contact",
+                  "compare_open_loop"});
+    s.mjcf.timestep = r.number("timestep", s.mjcf.timestep);
+    if (!(s.mjcf.timestep > 0)) r.at("timestep").fail("must be > 0");
+    if (r.has("integrator")) {
+      const std::string i = r.string("integrator");
+      if (i == "euler")
+        s.mjcf.integrator = Integrator::Euler;
+      else if (i == "rk4")
+        s.mjcf.integrator = Integrator::RK4;
+      else if (i == "implicit")
+        s.mjcf.integrator = Integrator::Implicit;
+      else
+        r.at("integrator").fail("expected euler, rk4 or implicit");
+    }
+    s.replay.controlRate = r.number("control_rate", 1.0 / s.mjcf.timestep);
+    if (!(s.replay.controlRate > 0)) r.at("control_rate").fail("must be > 0");
+    s.replay.saturate = r.boolean("saturate", true);
+    if (r.has("muscles")) {
+      const std::string m = r.string("muscles");
+      if (m != "in_loop" && m != "torque") r.at("muscles").fail("expected in_loop or torque");
+      s.musclesInLoop = m == "in_loop";
+    }
+    s.cycles = r.integer("cycles", 1);
+    if (s.cycles < 1) r.at("cycles").fail("must be >= 1");
+    if (r.has("gains")) {
+      const YamlNode g = r.at("gains");
+      g.expectKeys({"kp", "kd", "frequency", "damping_ratio"});
+      if (g.has("frequency")) {
+        gainsMode = "mass_scaled";
+        frequency = g.number("frequency");
+        damping = g.number("damping_ratio", 1.0);
+        if (!(frequency > 0) || !(damping >= 0))
+          g.fail("frequency must be > 0, damping_ratio >= 0");
+        if (g.has("kp") || g.has("kd")) g.fail("give either kp/kd or frequency/damping_ratio");
+      }
+      const auto read = [&](const char* key, VecX& out) {
+        if (!g.has(key)) return;
+        gainsMode = "given";
+        const YamlNode k = g.at(key);
+        if (k.isScalar()) {
+          out.setConstant(k.asNumber());
+        } else {
+          for (const auto& joint : k.keys()) {
+            const int j = model.jointIndex(joint);
+            if (j < 0) k.at(joint).fail("unknown joint '" + joint + "'");
+            out[j] = k.number(joint);
+          }
+        }
+        if ((out.array() < 0).any() || !out.allFinite()) k.fail("gains must be finite and >= 0");
+      };
+      read("kp", kp);
+      read("kd", kd);
+    }
+    if (r.has("periodic")) {
+      const YamlNode p = r.at("periodic");
+      p.expectKeys({"period", "shift"});
+      s.period = p.number("period");
+      if (!(s.period > 0)) p.at("period").fail("must be > 0");
+      if (p.has("shift")) {
+        const YamlNode sh = p.at("shift");
+        for (const auto& joint : sh.keys()) {
+          const int j = model.jointIndex(joint);
+          if (j < 0) sh.at(joint).fail("unknown joint '" + joint + "'");
+          s.shift[j] = sh.number(joint);
+        }
+      }
+    }
+    if (r.has("feet")) {
+      feet.clear();
+      for (const YamlNode& f : r.at("feet").elements()) {
+        const std::string name = f.asString();
+        if (model.frameIndex(name) < 0) f.fail("unknown frame '" + name + "'");
+        feet.push_back(name);
+      }
+    }
+    footRadius = r.number("foot_radius", footRadius);
+    if (!(footRadius > 0)) r.at("foot_radius").fail("must be > 0");
+    s.replay.fallHeight = r.number("fall_height", s.replay.fallHeight);
+    if (r.has("contact")) {
+      const YamlNode c = r.at("contact");
+      c.expectKeys({"friction", "solref", "solimp"});
+      const auto vec = [&](const char* key, auto& out, size_t n) {
+        if (!c.has(key)) return;
+        const std::vector<double> x = c.at(key).asNumbers();
+        if (x.size() != n) c.at(key).fail("expected " + std::to_string(n) + " numbers");
+        for (size_t i = 0; i < n; ++i) out[static_cast<int>(i)] = x[i];
+      };
+      vec("friction", s.mjcf.friction, 3);
+      vec("solref", s.mjcf.solref, 2);
+      vec("solimp", s.mjcf.solimp, 5);
+    }
+    s.compareOpenLoop = r.boolean("compare_open_loop", true);
+  } else {
+    s.replay.controlRate = 1.0 / s.mjcf.timestep;
+  }
+  if (options.cycles > 0) s.cycles = options.cycles;
+  for (const auto& f : feet) {
+    if (model.frameIndex(f) < 0)
+      throw SolutionError("the plan's contact '" + f + "' is not a frame of the model");
+    s.mjcf.contactSpheres.push_back({f, footRadius});
+  }
+  s.replay.footGeoms = feet;
+  if (gainsMode == "mass_scaled") {
+    Data data(model);
+    VecX q0(nv), v0(nv), u0(nv);
+    trajectoryReference(input.model, input.trajectory, input.muscles)(input.trajectory.startTime(),
+                                                                      q0, v0, u0);
+    const VecX Mii = crba(model, data, q0).diagonal();
+    kp = frequency * frequency * Mii;
+    kd = 2.0 * damping * frequency * Mii;
+  }
+  s.replay.kp = kp;
+  s.replay.kd = kd;
+  return s;
+}
+
+// ---- the replay and its report ---------------------------------------------------------------
+
+namespace {
+
+json metricsJson(const Model& model, const ReplayMetrics& met, bool periodicOrContacts) {
+  json r;
+  r["joint_rms_rad"] = number(met.jointRms);
+  r["joint_max_rad"] = number(met.jointMax);
+  r["fell"] = met.fell;
+  r["fell_at_s"] = met.fell ? json(met.fellAt) : json(nullptr);
+  r["cycles"] = met.cycles;
+  r["base_position_rms_m"] = met.hasBase ? number(met.basePositionRms) : json(nullptr);
+  r["base_position_max_m"] = met.hasBase ? number(met.basePositionMax) : json(nullptr);
+  r["base_orientation_rms_rad"] = met.hasBase ? number(met.baseOrientationRms) : json(nullptr);
+  r["base_orientation_max_rad"] = met.hasBase ? number(met.baseOrientationMax) : json(nullptr);
+  r["plan_forward_speed_mps"] = met.hasBase ? number(met.planForwardSpeed) : json(nullptr);
+  r["sim_forward_speed_mps"] = met.hasBase ? number(met.simForwardSpeed) : json(nullptr);
+  r["forward_speed_error"] =
+      met.hasBase && periodicOrContacts ? number(met.forwardSpeedError) : json(nullptr);
+  r["contact_agreement"] =
+      met.hasContactSchedule && !met.feet.empty() ? number(met.contactAgreement) : json(nullptr);
+  r["foot_slip_max_m"] = met.feet.empty() ? json(nullptr) : number(met.footSlipMax);
+  r["feedback_ratio"] = number(met.feedbackRatio);
+  r["feedback_torque_rms"] = number(met.feedbackTorqueRms);
+  r["controller_torque_rms"] = number(met.controllerTorqueRms);
+  r["saturated_fraction"] = met.saturatedFraction;
+  r["samples"] = met.samples;
+  json joints = json::array();
+  for (const auto& j : met.joints) {
+    const int i = model.jointIndex(j.joint);
+    joints.push_back({{"name", j.joint},
+                      {"rms", number(j.rms)},
+                      {"max", number(j.max)},
+                      {"unit", model.jointType[i] == JointType::Prismatic ? "m" : "rad"}});
+  }
+  r["joints"] = joints;
+  json feet = json::array();
+  for (const auto& f : met.feet)
+    feet.push_back({{"geom", f.geom},
+                    {"agreement", met.hasContactSchedule ? number(f.agreement) : json(nullptr)},
+                    {"slip_m", number(f.slip)},
+                    {"stance_fraction", f.stanceFraction},
+                    {"planned_stance_fraction",
+                     met.hasContactSchedule ? json(f.plannedFraction) : json(nullptr)}});
+  r["feet"] = feet;
+  return r;
+}
+
+std::string timeseriesCsv(const Model& model, const ReplayOptions& opt, const ReplayResult& res,
+                          bool actuatorModel) {
+  std::ostringstream o;
+  o << std::setprecision(10);
+  o << "t";
+  std::vector<int> act;
+  for (int i = 0; i < model.nv; ++i) {
+    const std::string& n = model.jointName[i];
+    o << ',' << n << "_plan," << n << "_sim," << n << "_velocity_plan," << n << "_velocity_sim";
+    if (model.actuated[i]) {
+      o << ',' << n << "_tau_ff," << n << "_tau";
+      if (actuatorModel) o << ',' << n << "_tau_actuator";
+    }
+  }
+  for (const auto& f : opt.footGeoms) o << ',' << f << "_contact," << f << "_planned";
+  o << '\n';
+  for (const auto& s : res.samples) {
+    o << s.t;
+    for (int i = 0; i < model.nv; ++i) {
+      o << ',' << s.qPlan[i] << ',' << s.q[i] << ',' << s.vPlan[i] << ',' << s.v[i];
+      if (model.actuated[i]) {
+        o << ',' << s.tauFeedforward[i] << ',' << s.tauApplied[i];
+        if (actuatorModel) o << ',' << s.tauActuatorModel[i];
+      }
+    }
+    for (size_t f = 0; f < s.footContact.size(); ++f)
+      o << ',' << int(s.footContact[f]) << ',' << int(s.footPlanned[f]);
+    o << '\n';
+  }
+  return o.str();
+}
+
+}  // namespace
+
+SolutionReplay replaySolution(const SolutionReplayInput& input,
+                              const SolutionReplayOptions& options) {
+  if (!input.model) throw SolutionError("replay: no model");
+  const Model& model = *input.model;
+  const Trajectory& traj = input.trajectory;
+  if (!input.solutionJoints.empty() && input.solutionJoints != model.jointName)
+    throw SolutionError("the solution is for a model with joints [" + joined(input.solutionJoints) +
+                        "], but the model '" + model.name + "' has [" + joined(model.jointName) +
+                        "]");
+  try {
+    traj.validate();
+  } catch (const std::invalid_argument& e) {
+    throw SolutionError(std::string("trajectory: ") + e.what());
+  }
+  if (traj.phases.empty()) throw SolutionError("the trajectory has no phases");
+  for (const auto& ph : traj.phases) trajectoryLayout(model, input.muscles.get(), ph);
+
+  ReplaySetup setup = replaySetup(input, options);
+  const bool muscles = static_cast<bool>(input.muscles);
+  const bool inLoop = muscles && setup.musclesInLoop;
+
+  SolutionReplay out;
+  out.mjcf = exportMjcf(model, setup.mjcf);
+  const ModelPtr m = loadXmlString(out.mjcf, "model.xml");
+  const Replayer replayer(model, m.get());
+
+  // the plan: one pass, or `cycles` cycles of a periodic plan
+  Reference reference = trajectoryReference(
+      input.model, traj, input.muscles,
+      muscles && !inLoop ? MuscleFeedforward::PlannedTorque : MuscleFeedforward::None);
+  const double t0 = traj.startTime(), planDuration = traj.endTime() - t0;
+  ReplayOptions& ro = setup.replay;
+  ro.startTime = t0;
+  ro.recordSamples = true;
+  const double controlPeriod =
+      std::lround(1.0 / ro.controlRate / m->opt.timestep) * m->opt.timestep;
+  const bool periodic = setup.period > 0;
+  double period = periodic ? setup.period : planDuration;
+  if (periodic) {
+    if (setup.period > planDuration + 1e-9)
+      throw SolutionError("replay.periodic.period " + std::to_string(setup.period) +
+                          " s is longer than the plan (" + std::to_string(planDuration) + " s)");
+    reference = periodicReference(reference, t0, setup.period, setup.shift);
+    ro.duration = setup.cycles * setup.period;
+  } else {
+    ro.duration = planDuration;
+  }
+  if (controlPeriod > 0)
+    ro.duration = std::floor(ro.duration / controlPeriod + 1e-9) * controlPeriod;
+  ro.cyclePeriod = periodic ? period : std::max(ro.duration, 1e-12);
+  // planned contacts by phase (periodic: within the cycle)
+  const bool hasSchedule = [&] {
+    for (const auto& ph : traj.phases)
+      if (!ph.contacts.empty()) return true;
+    return false;
+  }();
+  if (hasSchedule && !ro.footGeoms.empty()) {
+    const std::vector<std::string> feet = ro.footGeoms;
+    ro.plannedStance = [traj, feet, t0, periodic, period](double t, int foot) {
+      double tc = t;
+      if (periodic) tc = t0 + std::fmod(std::max(0.0, t - t0), period);
+      const int p = std::clamp(traj.phaseAt(tc), 0, static_cast<int>(traj.phases.size()) - 1);
+      const auto& c = traj.phases[p].contacts;
+      return std::find(c.begin(), c.end(), feet[foot]) != c.end();
+    };
+  }
+  std::unique_ptr<MuscleActuator> actuator;
+  if (inLoop) {
+    actuator = std::make_unique<MuscleActuator>(input.model, input.muscles, traj);
+    ro.actuatorModel = actuator.get();
+  }
+  out.result = replayer.run(reference, ro);
+  const ReplayMetrics& met = out.result.metrics;
+
+  json r = metricsJson(model, met, periodic || hasSchedule);
+  r["open_loop"] = ro.openLoop;
+  r["mode"] = !muscles ? "torque" : (inLoop ? "muscles_in_loop" : "muscle_torque_feedforward");
+  r["duration_s"] = ro.duration;
+  r["plan_duration_s"] = planDuration;
+  r["periodic"] = periodic;
+  r["cycles_requested"] = periodic ? setup.cycles : 1;
+  r["period_s"] = period;
+  r["timestep_s"] = m->opt.timestep;
+  r["control_rate_hz"] = ro.controlRate;
+  json gains = json::object();
+  for (int i = 0; i < model.nv; ++i)
+    if (model.actuated[i])
+      gains[model.jointName[i]] = {{"kp", ro.openLoop ? 0.0 : ro.kp[i]},
+                                   {"kd", ro.openLoop ? 0.0 : ro.kd[i]}};
+  r["gains"] = gains;
+  if (inLoop) {
+    const double reserve = met.controllerTorqueRms, muscle = met.actuatorModelTorqueRms;
+    r["muscles"] = {
+        {"reserve_torque_rms_nm", number(reserve)},
+        {"muscle_torque_rms_nm", number(muscle)},
+        {"reserve_to_muscle_ratio", muscle > 0 ? number(reserve / muscle) : json(nullptr)},
+        {"calcium_max_deviation", number(actuator->maxCalciumDeviation())}};
+    r["reserve_torque_rms_nm"] = number(reserve);
+    r["muscle_torque_rms_nm"] = number(muscle);
+    r["reserve_to_muscle_ratio"] = muscle > 0 ? number(reserve / muscle) : json(nullptr);
+  }
+  // the same replay without feedback, for comparison
+  if (!ro.openLoop && setup.compareOpenLoop) {
+    ReplayOptions open = ro;
+    open.openLoop = true;
+    open.recordSamples = false;
+    std::unique_ptr<MuscleActuator> openActuator;
+    if (inLoop) {
+      openActuator = std::make_unique<MuscleActuator>(input.model, input.muscles, traj);
+      open.actuatorModel = openActuator.get();
+    }
+    const ReplayMetrics om = replayer.run(reference, open).metrics;
+    r["open_loop_joint_rms_rad"] = number(om.jointRms);
+    r["open_loop_joint_max_rad"] = number(om.jointMax);
+    r["open_loop_fell"] = om.fell;
+  }
+  out.report["scenario"] = input.name;
+  out.report["model"] = {{"name", model.name},
+                         {"joints", model.jointName},
+                         {"floating_base", model.floatingBase},
+                         {"muscles", muscles}};
+  out.report["replay"] = r;
+  if (options.recordTimeseries) out.timeseriesCsv = timeseriesCsv(model, ro, out.result, inLoop);
+  return out;
+}
+
+void writeReplayOutputs(const std::string& dir, const SolutionReplay& replay) {
+  std::error_code ec;
+  fs::create_directories(dir, ec);
+  if (ec) throw std::runtime_error("cannot create directory " + dir + ": " + ec.message());
+  const fs::path d(dir);
+  writeFileAtomically((d / "model.xml").string(), replay.mjcf);
+  writeFileAtomically((d / "timeseries.csv").string(), replay.timeseriesCsv);
+  writeFileAtomically((d / "report.json").string(), replay.report.dump(1) + "\n");
+}
+
+}  // namespace colloco::mj
