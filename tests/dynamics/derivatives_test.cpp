@@ -157,8 +157,15 @@ TEST_P(Derivatives, FrameKinematicsMatchFiniteDifferences) {
         test::relativeError(dav, centralDifference([&](const VecX& x) { return acc(q, x, a); }, v)),
         kTolerance)
         << model.frames[frame].name;
+    // position: ∂p/∂q is the point Jacobian (linear rows of the frame Jacobian)
+    auto position = [&](const VecX& x) {
+      forwardKinematics(model, fdData, x);
+      return VecX(framePlacement(model, fdData, frame).p);
+    };
+    const MatX dp = centralDifference(position, q);
     forwardKinematics(model, fdData, q);
     frameJacobian(model, fdData, frame, J);
+    EXPECT_LT(test::relativeError(J.bottomRows(3), dp), kTolerance) << model.frames[frame].name;
     EXPECT_LT(test::relativeError(dvv, J), 1e-14);
     EXPECT_LT(test::relativeError(daa, J), 1e-14);
   }
@@ -171,9 +178,16 @@ TEST_P(Derivatives, FrameKinematicsMatchFiniteDifferences) {
     return VecX(Jcom * v);
   };
   EXPECT_LT(test::relativeError(dcq, centralDifference(comVelocity, q)), kTolerance);
+  auto comPosition = [&](const VecX& x) {
+    forwardKinematics(model, fdData, x);
+    centerOfMass(model, fdData);
+    return VecX(fdData.com);
+  };
+  const MatX dc = centralDifference(comPosition, q);
   forwardKinematics(model, fdData, q);
   centerOfMassJacobian(model, fdData, Jcom);
   EXPECT_LT(test::relativeError(dcv, Jcom), 1e-14);
+  EXPECT_LT(test::relativeError(Jcom, dc), kTolerance);
 }
 
 // A floating tree with one contact on each of up to two leaves on different branches.
