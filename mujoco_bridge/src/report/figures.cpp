@@ -168,7 +168,9 @@ FigureFiles plotFigure(const std::string& basePath, const Figure& figure,
   const fs::path parent = base.has_parent_path() ? base.parent_path() : fs::path(".");
   const fs::path dir = parent / ("." + base.filename().string() + ".tmp." + uniqueSuffix());
   std::error_code ec;
-  if (!fs::create_directories(dir, ec) || ec)
+  if (!fs::is_directory(parent, ec))
+    throw FigureError(basePath + ": the folder " + parent.string() + " does not exist");
+  if (!fs::create_directory(dir, ec) || ec)
     throw FigureError(basePath + ": cannot create a temporary folder in " + parent.string() +
                       (ec ? ": " + ec.message() : std::string()));
   struct Cleanup {
