@@ -1,13 +1,16 @@
 // Exact first derivatives of the dynamics: RNEA, ABA (forward dynamics), contact dynamics, frame
 // kinematics and the centre of mass.
 //
-// Method (Carpentier & Mansard 2018, "Analytical derivatives of rigid body dynamics algorithms"):
-// one forward pass computes, in the world frame, the joint axes S_j, velocities v_i and
-// accelerations a_i of every body; one backward pass accumulates subtree sums (composite inertia,
-// a composite "velocity-product" matrix and the transmitted force) from which every entry of
-// ∂τ/∂q and ∂τ/∂v with i an ancestor of j or j an ancestor of i follows by two 6-vector dot
-// products. The other entries are structurally zero. Cost O(n·d), d the depth of the tree.
-// Forward dynamics: ∂q̈/∂x = −M⁻¹ ∂τ/∂x at a = q̈, solved with the tree-sparse LᵀDL factor of M.
+// Method (after Carpentier & Mansard 2018, "Analytical derivatives of rigid body dynamics
+// algorithms", RSS): a forward pass computes, in the world frame, the joint axes S_j, velocities
+// v_i and accelerations a_i of every body; a backward pass accumulates subtree sums (composite
+// inertia, a composite "velocity-product" matrix and the transmitted force) from which every
+// entry of ∂τ/∂q and ∂τ/∂v with i an ancestor of j or j an ancestor of i follows by two 6-vector
+// dot products; the other entries are structurally zero. What does not depend on the
+// accelerations (M, ∂τ/∂v, the bias) comes from one pass pair, ∂τ/∂q from a second, lighter one,
+// so that forward dynamics solves q̈ in between. Cost O(n·d), d the depth of the tree.
+// Forward dynamics: ∂q̈/∂x = −M⁻¹ ∂τ/∂x at a = q̈ and ∂q̈/∂τ = M⁻¹, all three solved at once, row
+// by row, with the tree-sparse LᵀDL factor of M (O(n²·d)).
 //
 // Every argument q, v, a, tau has dimension model.nv. Matrices are nv columns wide, rows indexed
 // like the output (nv for generalized quantities). Frame and centre-of-mass quantities are
@@ -131,7 +134,9 @@ struct ContactDerivativeData {
 ///   M q̈ − J_cᵀ f_c = τ − C v − g,   J_c q̈ + J̇_c v = 0
 /// at the solution: [M −J_cᵀ; J_c 0] [dq̈; df] = −[∂τ_rnea/∂x; ∂(J_c q̈ + J̇_c v)/∂x] for
 /// x = q, v (τ_rnea with the contact forces as external forces held fixed in world axes), and
-/// [I; 0] for x = τ. Also fills what contactDynamics and rneaDerivatives (at a = q̈) fill.
+/// [I; 0] for x = τ. Also fills what contactDynamics and rneaDerivatives (at a = q̈) fill;
+/// ddata.dtau_dq then holds ∂τ_rnea/∂q with the contact forces fixed in world axes.
+/// Throws ContactError like contactDynamics.
 void contactDynamicsDerivatives(const Model& model, Data& data, ContactData& cdata,
                                 DerivativeData& ddata, ContactDerivativeData& cddata,
                                 const Eigen::Ref<const VecX>& q, const Eigen::Ref<const VecX>& v,
