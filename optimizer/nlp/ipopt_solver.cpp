@@ -5,6 +5,8 @@
 #include <IpSolveStatistics.hpp>
 #include <IpTNLP.hpp>
 
+#include <time.h>
+
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -16,6 +18,12 @@ namespace colloco {
 namespace {
 
 using Clock = std::chrono::steady_clock;
+
+double threadCpuSeconds() {
+  timespec ts{};
+  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
+  return static_cast<double>(ts.tv_sec) + 1e-9 * static_cast<double>(ts.tv_nsec);
+}
 
 double maxViolation(const SparseNlp& nlp, const std::vector<double>& x, const double* g,
                     const std::vector<double>& xl, const std::vector<double>& xu,
@@ -224,6 +232,7 @@ NlpSizes nlpSizes(const SparseNlp& nlp) {
 
 SolveReport solveWithIpopt(SparseNlp& nlp, const SolverOptions& options) {
   const auto start = Clock::now();
+  const double cpuStart = threadCpuSeconds();
   SolveReport report;
   report.sizes = nlpSizes(nlp);
 
@@ -265,6 +274,7 @@ SolveReport solveWithIpopt(SparseNlp& nlp, const SolverOptions& options) {
   report.converged =
       status == Ipopt::Solve_Succeeded || status == Ipopt::Solved_To_Acceptable_Level;
   report.wallSeconds = std::chrono::duration<double>(Clock::now() - start).count();
+  report.cpuSeconds = threadCpuSeconds() - cpuStart;
   return report;
 }
 

@@ -295,6 +295,7 @@ nlohmann::json solutionJson(const Scenario& sc, const ScenarioSolution& sol) {
                   {"converged", rep.converged},
                   {"iterations", rep.iterations},
                   {"wall_s", rep.wallSeconds},
+                  {"cpu_s", rep.cpuSeconds},
                   {"total_wall_s", sol.totalWallSeconds},
                   {"objective", number(rep.objective)},
                   {"constraint_violation", number(rep.constraintViolation)}};

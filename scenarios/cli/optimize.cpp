@@ -18,6 +18,7 @@ struct OptimizeArgs {
   std::string scenario;
   std::string out;
   int grid = 0;
+  int repeat = 1;
   bool quiet = false;
 };
 
@@ -36,8 +37,16 @@ int runOptimize(const OptimizeArgs& args) {
       return true;
     };
   }
-  const scenario::ScenarioSolution sol = scenario::optimizeScenario(sc, args.grid, progress);
+  scenario::ScenarioSolution sol = scenario::optimizeScenario(sc, args.grid, progress);
   if (live) std::fprintf(stderr, "\n");
+  // timing runs: keep the fastest solve (the first one pays one-off library set-up costs)
+  for (int k = 1; k < args.repeat; ++k) {
+    scenario::ScenarioSolution again = scenario::optimizeScenario(sc, args.grid);
+    if (!args.quiet)
+      std::cout << "  repeat " << k << ": " << again.result.report.wallSeconds * 1e3 << " ms wall, "
+                << again.result.report.cpuSeconds * 1e3 << " ms CPU\n";
+    if (again.result.report.wallSeconds < sol.result.report.wallSeconds) sol = std::move(again);
+  }
 
   const std::string path = (std::filesystem::path(outDir) / "solution.json").string();
   scenario::writeJsonAtomically(scenario::solutionJson(sc, sol), path);
@@ -45,8 +54,8 @@ int runOptimize(const OptimizeArgs& args) {
   const SolveReport& r = sol.result.report;
   if (!args.quiet) {
     std::cout << sc.name << ": " << r.status << " after " << r.iterations << " iterations, "
-              << std::setprecision(4) << r.wallSeconds * 1e3 << " ms; objective "
-              << std::setprecision(8) << r.objective << "; duration "
+              << std::setprecision(4) << r.wallSeconds * 1e3 << " ms (" << r.cpuSeconds * 1e3
+              << " ms CPU); objective " << std::setprecision(8) << r.objective << "; duration "
               << sol.result.trajectory.endTime() - sol.result.trajectory.startTime() << " s\n"
               << "  NLP: " << r.sizes.variables << " variables, " << r.sizes.equalityConstraints
               << " equality and " << r.sizes.inequalityConstraints << " inequality constraints, "
@@ -70,6 +79,9 @@ void addOptimizeCommand(CLI::App& app, int& exitCode) {
   sub->add_option("scenario", args->scenario, "scenario file (YAML)")->required();
   sub->add_option("--grid", args->grid, "grid points of every phase (overrides the file)");
   sub->add_option("--out", args->out, "output directory (default renders/<scenario name>)");
+  sub->add_option("--repeat", args->repeat,
+                  "solve K times and keep the fastest (timing; default 1)")
+      ->check(CLI::PositiveNumber);
   sub->add_flag("--quiet", args->quiet, "print nothing but errors");
   sub->callback([args, &exitCode] {
     try {

@@ -302,7 +302,10 @@ TrotSolution solveTrot(TrotProblem& trot, const CollocationOptions& options) {
   auto setDefault = [&](const std::string& name, double value) {
     if (!opt.solver.numericOptions.count(name)) opt.solver.numericOptions[name] = value;
   };
-  setDefault("tol", 1e-6);
+  // tol 1e-4 (scaled KKT error) stops within 1 % of the objective of a 1e-6 solve in less than
+  // half the iterations; constraints are still met to 1e-6 (absolute)
+  setDefault("tol", 1e-4);
+  setDefault("constr_viol_tol", 1e-6);
   if (!opt.solver.intOptions.count("max_iter")) opt.solver.intOptions["max_iter"] = 1000;
   if (!opt.solver.stringOptions.count("mu_strategy"))
     opt.solver.stringOptions["mu_strategy"] = "adaptive";

@@ -57,6 +57,7 @@ struct SolveReport {
   double objective = 0.0;
   double constraintViolation = 0.0;  ///< max over rows and bounds of the violation at x
   double wallSeconds = 0.0;
+  double cpuSeconds = 0.0;  ///< CPU time of the calling thread (robust on a loaded machine)
   NlpSizes sizes;
   std::vector<double> x;            ///< last iterate (length n), also when not converged
   std::vector<double> multipliers;  ///< constraint multipliers (length m), if available

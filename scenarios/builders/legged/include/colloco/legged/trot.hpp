@@ -92,7 +92,7 @@ struct TrotSolution {
 };
 
 /// Solves the trot from trot.guess with Ipopt (options.solver passes through; defaults:
-/// tol 1e-6, limited-memory Hessian, max_iter 1000, mu_strategy adaptive).
+/// tol 1e-4, constr_viol_tol 1e-6, limited-memory Hessian, max_iter 1000, mu_strategy adaptive).
 TrotSolution solveTrot(TrotProblem& trot, const CollocationOptions& options = {});
 
 /// The full cycle from a solved half: phase 1 = P x(t − T/2) + D/2 on base_x, mirrored controls.

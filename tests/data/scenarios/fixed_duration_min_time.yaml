@@ -1,0 +1,7 @@
+# bad input: minimum time with a fixed duration
+model: {urdf: ../../../models/examples/slider.urdf}
+phase:
+  duration: 1.0
+  initial: {positions: {slide: 0.0}, velocities: {slide: 0.0}}
+  final: {positions: {slide: 0.5}, velocities: {slide: 0.0}}
+objective: time
