@@ -2,9 +2,12 @@
 // constraints, and its replay in MuJoCo for ten cycles.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
+#include <fstream>
 #include <random>
 #include <regex>
 
@@ -43,7 +46,37 @@ Solved& solved() {
   static Solved* s = [] {
     auto* out = new Solved{buildTrotProblem(defaultOptions()), {}, 0.0};
     const auto t0 = std::chrono::steady_clock::now();
-    out->sol = solveTrot(out->trot);
+    // COLLOCO_TROT_IPOPT="name=value;name=value" passes Ipopt options (experiments)
+    CollocationOptions opt;
+    if (const char* env = std::getenv("COLLOCO_TROT_IPOPT")) {
+      std::string all = env;
+      size_t pos = 0;
+      while (pos < all.size()) {
+        size_t end = all.find(';', pos);
+        if (end == std::string::npos) end = all.size();
+        const std::string item = all.substr(pos, end - pos);
+        const size_t eq = item.find('=');
+        if (eq != std::string::npos) {
+          const std::string err =
+              setIpoptOptionFromText(opt.solver, item.substr(0, eq), item.substr(eq + 1));
+          if (!err.empty())
+            std::printf("[trot] ignored option %s: %s\n", item.c_str(), err.c_str());
+        }
+        pos = end + 1;
+      }
+      opt.solver.verbose = std::getenv("COLLOCO_TROT_VERBOSE") != nullptr;
+    }
+    // COLLOCO_TROT_CACHE=file: reuse a solved half cycle (replay experiments)
+    const char* cache = std::getenv("COLLOCO_TROT_CACHE");
+    if (cache && std::ifstream(cache).good()) {
+      out->sol.halfCycle = Trajectory::load(cache);
+      out->sol.cycle = mirroredCycle(out->trot, out->sol.halfCycle);
+      out->sol.report.converged = true;
+      out->sol.report.status = "cached";
+      return out;
+    }
+    out->sol = solveTrot(out->trot, opt);
+    if (cache) out->sol.halfCycle.save(cache);
     out->seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     const NlpSizes& z = out->sol.report.sizes;
     std::printf(
@@ -230,6 +263,160 @@ TEST(TrotConstraints, NlpDerivativesMatchCentralDifferences) {
 TEST(TrotSolve, ConvergesFromTheDefaultGuess) {
   Solved& s = solved();
   EXPECT_TRUE(s.sol.report.converged) << s.sol.report.status;
+}
+
+double envOr(const char* name, double fallback) {
+  const char* v = std::getenv(name);
+  return v ? std::atof(v) : fallback;
+}
+
+// The solved plan meets its constraints at every grid point to Ipopt's tolerance
+// (constr_viol_tol 1e-6): friction pyramid and unilateral forces, swing clearance, limits,
+// stance feet on the ground at rest, mirror periodicity.
+TEST(TrotSolve, PlanSatisfiesItsConstraints) {
+  Solved& s = solved();
+  ASSERT_TRUE(s.sol.report.converged);
+  const double tol = 1e-6;
+  Phase& ph = s.trot.problem.phases[0];
+  const TrajectoryPhase& tp = s.sol.halfCycle.phases[0];
+  Eigen::VectorXd p(0);
+  double worst = 0.0;
+  auto check = [&](PointConstraint& c, int j) {
+    Eigen::VectorXd g(c.size());
+    c.eval(tp.times[j] - tp.times[0], tp.states.col(j), tp.controls.col(j), p, g);
+    for (int r = 0; r < c.size(); ++r) {
+      const double v = std::max(c.lower[r] - g[r], g[r] - c.upper[r]);
+      worst = std::max(worst, v);
+      EXPECT_LE(v, tol) << c.name() << " row " << r << " node " << j;
+    }
+  };
+  for (int j = 0; j < tp.gridPoints(); ++j)
+    for (auto& c : ph.pathConstraints) check(*c, j);
+  for (auto& c : ph.initialConstraints) check(*c, 0);
+  for (int j = 0; j < tp.gridPoints(); ++j) {
+    for (int i = 0; i < tp.nx(); ++i) {
+      EXPECT_GE(tp.states(i, j), ph.stateLower[i] - tol) << ph.stateNames[i];
+      EXPECT_LE(tp.states(i, j), ph.stateUpper[i] + tol) << ph.stateNames[i];
+    }
+    for (int c = 0; c < tp.nu(); ++c) {
+      EXPECT_GE(tp.controls(c, j), ph.controlLower[c] - tol) << ph.controlNames[c];
+      EXPECT_LE(tp.controls(c, j), ph.controlUpper[c] + tol) << ph.controlNames[c];
+    }
+  }
+  // mirror periodicity and the forward advance: the full cycle ends at its start + stride
+  const Trajectory& cyc = s.sol.cycle;
+  const Eigen::VectorXd x0 = cyc.phases[0].states.col(0);
+  const Eigen::VectorXd xT = cyc.phases[1].states.rightCols(1);
+  const int bx = s.trot.model->jointIndex("base_x");
+  for (int i = 0; i < tp.nx(); ++i) {
+    const double shift = i == bx ? s.trot.strideLength : 0.0;
+    EXPECT_NEAR(xT[i], x0[i] + shift, tol) << ph.stateNames[i];
+  }
+  double fzMin = 1e9, fzMax = 0, peakTau = 0, ratio = 0;
+  auto forces = std::dynamic_pointer_cast<ContactForceConstraint>(ph.pathConstraints[0]);
+  for (int j = 0; j < tp.gridPoints(); ++j) {
+    Eigen::VectorXd g(forces->size());
+    forces->eval(0, tp.states.col(j), tp.controls.col(j), p, g);
+    for (int k = 0; k < 2; ++k) {
+      const Vec3 f = forces->forces().segment<3>(3 * k);
+      fzMin = std::min(fzMin, f[2]);
+      fzMax = std::max(fzMax, f[2]);
+      ratio = std::max(ratio, std::max(std::abs(f[0]), std::abs(f[1])) / f[2]);
+    }
+    peakTau = std::max(peakTau, tp.controls.col(j).cwiseAbs().maxCoeff());
+  }
+  std::printf(
+      "[trot] worst constraint violation %.2e; f_z in [%.3f, %.3f] N, max |f_t|/f_z %.3f, "
+      "peak |tau| %.3f N m\n",
+      worst, fzMin, fzMax, ratio, peakTau);
+}
+
+// Ten and more cycles in MuJoCo on the MJCF exported from the same model, contact spheres at
+// the feet, PD + feedforward. Thresholds of issue 8.
+TEST(TrotReplay, TenCyclesInMujoco) {
+  Solved& s = solved();
+  ASSERT_TRUE(s.sol.report.converged);
+  const Model& model = *s.trot.model;
+  const int nv = model.nv;
+  const double period = s.trot.options.period;
+  const std::vector<std::string> feet = {"fl_foot", "fr_foot", "hl_foot", "hr_foot"};
+
+  mj::MjcfOptions mo;
+  mo.timestep = envOr("COLLOCO_TROT_DT", 0.0005);
+  mo.integrator = mj::Integrator::Euler;
+  for (const auto& f : feet) mo.contactSpheres.push_back({f, s.trot.options.footRadius});
+  mo.friction = Vec3(1.0, 0.005, 0.0001);
+  mo.solref = Eigen::Vector2d(envOr("COLLOCO_TROT_SOLREF", 0.005), 1.0);
+  std::string xml = mj::exportMjcf(model, mo);
+  // MuJoCo's soft friction lets a loaded sphere creep; noslip iterations remove the creep (the
+  // plan assumes sticking feet)
+  const int noslip = static_cast<int>(envOr("COLLOCO_TROT_NOSLIP", 10));
+  if (noslip > 0)
+    xml = std::regex_replace(xml, std::regex("<option "),
+                             "<option noslip_iterations=\"" + std::to_string(noslip) + "\" ");
+  const mj::ModelPtr m = mj::loadXmlString(xml, "quadruped.xml");
+  mj::Replayer replayer(model, m.get());
+
+  const Trajectory& cyc = s.sol.cycle;
+  std::vector<int> actuated;
+  for (int i = 0; i < nv; ++i)
+    if (model.actuated[i]) actuated.push_back(i);
+  const mj::Reference oneCycle = [&](double t, VecX& q, VecX& v, VecX& uff) {
+    const Eigen::VectorXd x = cyc.state(t);
+    const Eigen::VectorXd u = cyc.control(t);
+    q = x.head(nv);
+    v = x.tail(nv);
+    uff = VecX::Zero(nv);
+    for (size_t c = 0; c < actuated.size(); ++c) uff[actuated[c]] = u[c];
+  };
+  VecX shift = VecX::Zero(nv);
+  shift[model.jointIndex("base_x")] = s.trot.strideLength;
+  const mj::Reference gait = mj::periodicReference(oneCycle, 0.0, period, shift);
+
+  mj::ReplayOptions ro;
+  const double cycles = 11;
+  ro.duration = cycles * period;
+  ro.controlRate = envOr("COLLOCO_TROT_RATE", 1000);
+  ro.kpDefault = envOr("COLLOCO_TROT_KP", 3.0);
+  ro.kdDefault = envOr("COLLOCO_TROT_KD", 0.03);
+  ro.fallHeight = 0.5 * s.trot.options.bodyHeight;
+  ro.footGeoms = feet;
+  ro.cyclePeriod = period;
+  const mj::ReplayResult r = replayer.run(gait, ro);
+  const mj::ReplayMetrics& met = r.metrics;
+
+  // base-height RMS and contact agreement (plan schedule vs. MuJoCo's foot contacts)
+  const int bz = model.jointIndex("base_z");
+  double hSq = 0;
+  long agree = 0, total = 0;
+  for (const auto& smp : r.samples) {
+    hSq += std::pow(smp.qPlan[bz] - smp.q[bz], 2);
+    const double tc = std::fmod(smp.t, period);
+    const int phase = tc < 0.5 * period ? 0 : 1;
+    for (size_t k = 0; k < feet.size(); ++k) {
+      const auto& st = s.trot.stanceFeet[phase];
+      const bool planned = std::find(st.begin(), st.end(), feet[k]) != st.end();
+      agree += planned == static_cast<bool>(smp.footContact[k]);
+      ++total;
+    }
+  }
+  const double heightRms = std::sqrt(hSq / r.samples.size());
+  const double contactAgreement = static_cast<double>(agree) / total;
+  const double speedError = std::abs(met.forwardSpeedError) / std::abs(met.planForwardSpeed);
+  std::printf(
+      "[trot replay] cycles %.2f, fell %d (at %.3f s), joint_rms_rad %.4f (max %.4f), "
+      "forward speed plan %.4f sim %.4f (error %.1f %%), contact_agreement %.3f, "
+      "base_height_rms %.4f m, base position rms %.4f m, orientation rms %.4f rad, feedback "
+      "ratio %.2f, saturated %.3f\n",
+      met.cycles, met.fell, met.fellAt, met.jointRms, met.jointMax, met.planForwardSpeed,
+      met.simForwardSpeed, 100 * speedError, contactAgreement, heightRms, met.basePositionRms,
+      met.baseOrientationRms, met.feedbackRatio, met.saturatedFraction);
+  EXPECT_GE(met.cycles, 10.0);
+  EXPECT_FALSE(met.fell);
+  EXPECT_LE(met.jointRms, 0.05);
+  EXPECT_LE(speedError, 0.10);
+  EXPECT_GE(contactAgreement, 0.90);
+  EXPECT_LE(heightRms, 0.01);
 }
 
 }  // namespace
