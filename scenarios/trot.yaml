@@ -1,0 +1,78 @@
+# Quadruped trot (issue 8): whole-body, 18-dof floating base, diagonal pairs in stance.
+#
+# DRAFT — the multi-phase legged YAML reader is not wired yet; today the same problem is built
+# in C++ by colloco::legged::buildTrotProblem(TrotOptions) (scenarios/builders/legged/), whose
+# fields these keys mirror one to one. Keys:
+#
+#   model.urdf             URDF path, relative to the repository root; loaded with a floating base
+#   model.feet             contact frames (the foot-sphere centres) and the sphere radius [m]
+#   gait.type              "trot": one half-cycle phase optimized, the other half is its mirror
+#   gait.period            full cycle T [s], fixed (half-cycle phase duration T/2)
+#   gait.speed             target average forward speed [m/s]; stride D = speed * period,
+#                          enforced as base_x(T/2) = base_x(0) + D/2 through the mirror linkage
+#   gait.phases            per phase: name, stance feet (holonomic point contacts), grid points
+#   gait.mirror            leg pairs swapped by the left/right mirror, and the coordinates whose
+#                          sign flips (position and velocity)
+#   constraints.friction   mu of the linearized friction pyramid |f_x|, |f_y| <= mu f_z
+#   constraints.min_normal_force   f_z >= this [N]
+#   constraints.clearance  swing feet z >= r + h(t), h = height sin(pi t/(T/2)) - margin (1 - sin)
+#   constraints.touchdown  "zero_velocity" (no impact model): stance feet at z = r with zero
+#                          velocity at the phase start; zero contact acceleration keeps them
+#   constraints.velocity_limit_scale   multiplies the URDF joint velocity limits
+#   objective              effort: integral of tau' W tau, W = weight * I
+#   guess                  "default": standing pose at body_height, base_x linear, per-foot IK,
+#                          gravity compensation split over the stance feet (least squares)
+#   solver                 Ipopt options passed through
+#   replay                 MuJoCo replay (PD + feedforward) and the acceptance thresholds; the
+#                          ctest TrotReplay.TenCyclesInMujoco checks the same numbers
+name: trot
+model:
+  urdf: models/quadruped/quadruped.urdf
+  floating_base: true
+  feet:
+    frames: [fl_foot, fr_foot, hl_foot, hr_foot]
+    radius: 0.01396
+gait:
+  type: trot
+  period: 0.5
+  speed: 0.1
+  phases:
+    - name: trot_half
+      stance: [fl_foot, hr_foot]
+      grid_points: 12
+  mirror:
+    pairs: [[fl, fr], [hl, hr]]
+    flip: [base_y, base_yaw, base_roll]
+constraints:
+  friction: 0.5
+  min_normal_force: 0.5
+  clearance: {height: 0.015, margin: 0.001}
+  touchdown: zero_velocity
+  velocity_limit_scale: 1.0
+objective:
+  type: effort
+  weight: 1.0
+guess:
+  type: default
+  body_height: 0.10
+solver:
+  tol: 1e-4
+  constr_viol_tol: 1e-6
+  mu_strategy: adaptive
+  max_iter: 1000
+replay:
+  cycles: 11
+  timestep: 0.0005
+  control_rate: 1000
+  kp: 3.0
+  kd: 0.03
+  floor_friction: [1.0, 0.005, 0.0001]
+  solref: [0.005, 1.0]
+  noslip_iterations: 10
+  thresholds:
+    cycles_min: 10
+    fell: false
+    joint_rms_rad_max: 0.05
+    forward_speed_error_max: 0.10
+    contact_agreement_min: 0.90
+    base_height_rms_max: 0.01
