@@ -9,6 +9,7 @@
 #include <nlohmann/json.hpp>
 
 #include "colloco/dynamics/kinematics.hpp"
+#include "support/alloc_counter.hpp"
 #include "support/run_command.hpp"
 
 namespace colloco {
@@ -106,6 +107,35 @@ TEST(MuscleActuator, CalciumExactAndTorquesFromTheMuscleModel) {
     const double exact = particular + (0.1 - b3 * (a - s / b2)) * std::exp(-b2 * t);
     EXPECT_NEAR(act.gamma()[m], exact, 1e-12) << mm->muscles[m].name;
   }
+}
+
+// The replay loop does not allocate: the operator-new allocations of a run (set-up only) do not
+// depend on its length, with the muscles in the loop and the trajectory reference. (The counter
+// sees operator new only, not Eigen's malloc; the loop's Eigen buffers are sized before it.)
+TEST(MuscleActuator, ReplayLoopDoesNotAllocate) {
+  auto model = std::make_shared<const Model>(loadUrdf(kModels + "/kick_leg/leg.urdf"));
+  auto mm =
+      std::make_shared<const MuscleModel>(loadMuscles(kModels + "/kick_leg/muscles.yaml", *model));
+  const int nm = mm->size();
+  MatX x = MatX::Zero(4 + nm, 2), u = MatX::Constant(nm, 2, 0.3);
+  x.row(1).setConstant(1.0);
+  Trajectory traj;
+  traj.phases.push_back(phase({}, {}, x, u));
+  const mj::ModelPtr m = mj::loadXmlString(mj::exportMjcf(*model), "leg.xml");
+  const mj::Replayer replayer(*model, m.get());
+  const mj::Reference ref = mj::trajectoryReference(model, traj, mm);
+  mj::MuscleActuator act(model, mm, traj);
+  mj::ReplayOptions opt;
+  opt.actuatorModel = &act;
+  opt.recordSamples = false;  // recorded samples are allocated up front, one per control instant
+  const auto allocations = [&](double duration) {
+    opt.duration = duration;
+    test::AllocationGuard guard;
+    replayer.run(ref, opt);
+    return guard.count();
+  };
+  allocations(0.01);  // warm-up (lazy one-time allocations)
+  EXPECT_EQ(allocations(0.1), allocations(0.5));
 }
 
 // A floating-base quadruped planned to stand still on all four feet: contacts agree, feet do not
