@@ -21,3 +21,16 @@ phase:
 objective: time
 guess:
   controls: 0.3
+# Replay in MuJoCo with the muscles in the loop: the bridge integrates the calcium from the
+# planned excitations and applies the muscle torques at MuJoCo's own state; PD torques are the
+# reserve (reported separately from the muscle torques).
+replay:
+  timestep: 0.0005
+  integrator: rk4
+  control_rate: 1000
+  gains: {frequency: 30, damping_ratio: 1}
+  muscles: in_loop
+validation:
+  joint_rms_rad: {max: 0.01}
+  fell: {equals: false}
+  reserve_to_muscle_ratio: {max: 0.1}
