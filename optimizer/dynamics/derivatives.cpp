@@ -23,6 +23,8 @@ DerivativeData::DerivativeData(const Model& model) {
   YS.assign(n, Vec6::Zero());
   BtS.assign(n, Vec6::Zero());
   bias = VecX::Zero(n);
+  ancestorRows.assign(n, 0);
+  ancestorCoefficients = VecX::Zero(n);
   // entries between bodies on different branches are never written: they stay zero
   dtau_dq = MatX::Zero(n, n);
   dtau_dv = MatX::Zero(n, n);
@@ -214,7 +216,8 @@ void accelerationPasses(const Model& model, Data& data, DerivativeData& dd,
 // memory. In the first sweep row i of B1, B2 is non-zero only in columns < subtreeEnd[i] (the
 // right-hand sides have the sparsity of M) and row i of the identity block only in
 // [i, subtreeEnd[i]); the second sweep fills the rows.
-void solveRows(const Model& model, const MatX& H, RowMatX& B) {
+void solveRows(const Model& model, const MatX& H, RowMatX& B, std::vector<int>& rows,
+               VecX& coefficients) {
   const int n = model.nbodies;
   for (int i = n - 1; i >= 0; --i) {
     const int end = model.subtreeEnd[i];
@@ -225,10 +228,29 @@ void solveRows(const Model& model, const MatX& H, RowMatX& B) {
       B.row(j).segment(2 * n + i, end - i).noalias() -= h * B.row(i).segment(2 * n + i, end - i);
     }
   }
+  // row i = row i / D_i − Σ_{j ancestor of i} L_ij row j, eight columns at a time in registers
+  using Chunk = Eigen::Array<double, 8, 1>;
+  const int width = static_cast<int>(B.cols());
   for (int i = 0; i < n; ++i) {
-    B.row(i) *= 1.0 / H(i, i);
-    for (int j = model.parent[i]; j >= 0; j = model.parent[j]) {
-      B.row(i).noalias() -= H(i, j) * B.row(j);
+    int m = 0;
+    for (int j = model.parent[i]; j >= 0; j = model.parent[j], ++m) {
+      rows[m] = j;
+      coefficients[m] = H(i, j);
+    }
+    const double dinv = 1.0 / H(i, i);
+    double* out = B.row(i).data();
+    int c = 0;
+    for (; c + 8 <= width; c += 8) {
+      Chunk acc = dinv * Eigen::Map<const Chunk>(out + c);
+      for (int k = 0; k < m; ++k) {
+        acc -= coefficients[k] * Eigen::Map<const Chunk>(B.row(rows[k]).data() + c);
+      }
+      Eigen::Map<Chunk>(out + c) = acc;
+    }
+    for (; c < width; ++c) {
+      double acc = dinv * out[c];
+      for (int k = 0; k < m; ++k) acc -= coefficients[k] * B(rows[k], c);
+      out[c] = acc;
     }
   }
 }
@@ -239,7 +261,7 @@ void solveForwardDynamicsRows(const Model& model, const Data& data, DerivativeDa
   dd.rhs.leftCols(n) = -dd.dtau_dq;
   dd.rhs.middleCols(n, n) = -dd.dtau_dv;
   dd.rhs.rightCols(n).setIdentity();
-  solveRows(model, data.Mfac, dd.rhs);
+  solveRows(model, data.Mfac, dd.rhs, dd.ancestorRows, dd.ancestorCoefficients);
 }
 
 }  // namespace

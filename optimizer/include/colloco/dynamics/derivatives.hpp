@@ -64,6 +64,8 @@ struct DerivativeData {
   MatX dqdd_dtau;  ///< ∂q̈/∂τ = M⁻¹, nv × nv (symmetric)
 
   RowMatX rhs;  ///< scratch, nv × 3 nv: right-hand sides of M X = B, solved row-wise
+  std::vector<int> ancestorRows;      ///< scratch for the solve, dim nv
+  VecX ancestorCoefficients;          ///< scratch for the solve, dim nv
   std::vector<Vec3> momentumSubtree;  ///< scratch: linear momentum of subtree i, world
 };
 
