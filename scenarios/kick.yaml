@@ -34,3 +34,7 @@ validation:
   joint_rms_rad: {max: 0.01}
   fell: {equals: false}
   reserve_to_muscle_ratio: {max: 0.1}
+render:
+  speed: 0.1          # the kick lasts about 0.23 s: show it ten times slower
+  snapshots: 6
+  camera: {azimuth: 90, elevation: -5, distance: 1.4}

@@ -21,6 +21,7 @@ void addModelCommands(CLI::App& app, int& exitCode);
 void addBenchCommand(CLI::App& app, int& exitCode);
 void addOptimizeCommand(CLI::App& app, int& exitCode);
 void addReplayCommand(CLI::App& app, int& exitCode);
+void addRunCommand(CLI::App& app, int& exitCode);
 void addPendingCommands(CLI::App& app, int& exitCode);
 
 /// Reads a whole file; InputError naming the path if it cannot.

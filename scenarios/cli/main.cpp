@@ -13,6 +13,7 @@ int main(int argc, char** argv) {
   addBenchCommand(app, exitCode);
   addOptimizeCommand(app, exitCode);
   addReplayCommand(app, exitCode);
+  addRunCommand(app, exitCode);
   addPendingCommands(app, exitCode);
   try {
     app.parse(argc, argv);

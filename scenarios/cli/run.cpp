@@ -1,0 +1,387 @@
+// `colloco run SCENARIO.yaml [--out DIR] [--grid N] [--no-render] [--quiet | --verbose]`:
+// optimize → save the solution → replay in MuJoCo → validate → render → report.
+//
+// Outputs in DIR (default renders/<scenario name>), each written atomically: solution.json,
+// model.xml, timeseries.csv, report.json, video.mp4, filmstrip.png, figures/*.png|svg and
+// report.html. Exit codes: 0 validation passed, 1 validation failed, 2 bad input, 3 the solver
+// did not converge (solution.json is still written, marked not converged).
+#include <unistd.h>
+
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <iostream>
+
+#include "colloco/mujoco/filmstrip.hpp"
+#include "colloco/mujoco/solution_replay.hpp"
+#include "colloco/mujoco/video.hpp"
+#include "colloco/report/figures.hpp"
+#include "colloco/report/html.hpp"
+#include "colloco/scenario/builder.hpp"
+#include "colloco/scenario/scenario.hpp"
+#include "commands.hpp"
+#include "validation.hpp"
+
+namespace colloco::cli {
+
+namespace {
+
+namespace fs = std::filesystem;
+
+struct RunArgs {
+  std::string scenario, out;
+  int grid = 0;
+  bool noRender = false, quiet = false, verbose = false;
+};
+
+/// One live line per stage on a terminal, plain log lines otherwise.
+class Progress {
+ public:
+  Progress(bool quiet, bool verbose) : quiet_(quiet), verbose_(verbose), tty_(isatty(2) != 0) {}
+  /// A transient status line (overwritten on a terminal; only with --verbose in logs).
+  void update(const std::string& line) {
+    if (quiet_) return;
+    if (tty_) {
+      std::fprintf(stderr, "\r\033[K%s", line.c_str());
+      std::fflush(stderr);
+      live_ = true;
+    } else if (verbose_) {
+      std::fprintf(stderr, "%s\n", line.c_str());
+    }
+  }
+  /// A stage result, kept in the output.
+  void done(const std::string& line) {
+    if (quiet_) return;
+    if (tty_ && live_) std::fprintf(stderr, "\r\033[K");
+    live_ = false;
+    std::fprintf(stderr, "%s\n", line.c_str());
+  }
+  double elapsed() const {
+    return std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count();
+  }
+
+ private:
+  bool quiet_, verbose_, tty_, live_ = false;
+  std::chrono::steady_clock::time_point start_ = std::chrono::steady_clock::now();
+};
+
+std::string fmt(const char* format, double a) {
+  char buf[128];
+  std::snprintf(buf, sizeof(buf), format, a);
+  return buf;
+}
+
+/// The scenario's `render` map (all keys optional).
+struct RenderSettings {
+  int width = 640, height = 480, fps = 30, snapshots = 6;
+  bool ghost = true, contactForces = false;
+  double distance = 0.0, azimuth = 90.0, elevation = -15.0;
+  double speed = 1.0;  ///< playback speed: 0.1 shows a fast motion ten times slower
+  bool enabled = true;
+};
+
+RenderSettings renderSettings(const scenario::Scenario& sc) {
+  RenderSettings s;
+  if (!sc.render || sc.render.IsNull()) return s;
+  const YamlNode r(sc.render, sc.file, "render");
+  r.expectKeys({"enabled", "width", "height", "fps", "speed", "snapshots", "ghost",
+                "contact_forces", "camera"});
+  s.enabled = r.boolean("enabled", true);
+  s.width = r.integer("width", s.width);
+  s.height = r.integer("height", s.height);
+  s.fps = r.integer("fps", s.fps);
+  s.snapshots = r.integer("snapshots", s.snapshots);
+  s.speed = r.number("speed", s.speed);
+  if (!(s.speed > 0.0 && s.speed <= 10.0))
+    r.at("speed").fail("expected a playback speed in (0, 10]");
+  s.ghost = r.boolean("ghost", s.ghost);
+  s.contactForces = r.boolean("contact_forces", s.contactForces);
+  if (s.width < 16 || s.width > 4096 || s.width % 2)
+    r.at("width").fail("expected an even width in 16..4096");
+  if (s.height < 16 || s.height > 4096 || s.height % 2) {
+    r.at("height").fail("expected an even height in 16..4096");
+  }
+  if (s.fps < 1 || s.fps > 240) r.at("fps").fail("expected frames per second in 1..240");
+  if (s.snapshots < 1 || s.snapshots > 24) r.at("snapshots").fail("expected 1..24 snapshots");
+  if (r.has("camera")) {
+    const YamlNode c = r.at("camera");
+    c.expectKeys({"distance", "azimuth", "elevation"});
+    s.distance = c.number("distance", s.distance);
+    s.azimuth = c.number("azimuth", s.azimuth);
+    s.elevation = c.number("elevation", s.elevation);
+  }
+  return s;
+}
+
+/// Figures of the replay (and, for muscle models, the paper's Figs. 1–3, 10, 11) into DIR/figures.
+std::vector<report::FigureRef> writeFigures(const fs::path& dir, const Model& model,
+                                            const MuscleModel* muscles,
+                                            const mj::ReplayResult& replay,
+                                            const Trajectory& plan) {
+  fs::create_directories(dir);
+  std::vector<report::FigureRef> refs;
+  auto add = [&](const std::string& name, const report::Figure& fig, const std::string& caption) {
+    report::plotFigure((dir / name).string(), fig);
+    refs.push_back({"figures/" + name + ".png", caption});
+  };
+  // joint angles and tracking error from the replay samples
+  std::vector<std::string> joints;
+  std::vector<int> index;
+  for (int i = 0; i < model.nv; ++i) {
+    if (model.actuated[i]) {
+      joints.push_back(model.jointName[i]);
+      index.push_back(i);
+    }
+  }
+  std::vector<double> t;
+  std::vector<std::vector<double>> qPlan(joints.size()), qSim(joints.size()), err(joints.size());
+  for (const auto& s : replay.samples) {
+    t.push_back(s.t);
+    for (size_t k = 0; k < joints.size(); ++k) {
+      qPlan[k].push_back(s.qPlan[index[k]]);
+      qSim[k].push_back(s.q[index[k]]);
+      err[k].push_back(s.qPlan[index[k]] - s.q[index[k]]);
+    }
+  }
+  if (!t.empty() && !joints.empty()) {
+    add("joints",
+        report::planVersusSimulation("Joint positions: plan (dashed) and MuJoCo", joints, t, qPlan,
+                                     t, qSim, "rad or m"),
+        "Joint positions, plan against the MuJoCo replay");
+    add("tracking_error",
+        report::timeSeries("Tracking error q* − q", joints, t, err, "error [rad or m]"),
+        "Tracking error over time");
+  }
+  // controls of the plan
+  std::vector<double> pt;
+  std::vector<std::string> controlNames;
+  std::vector<std::vector<double>> controls;
+  for (const auto& ph : plan.phases) {
+    if (controlNames.empty()) {
+      controlNames = ph.controlNames;
+      controls.resize(ph.nu());
+    }
+    if (ph.nu() != static_cast<int>(controls.size())) continue;
+    for (int j = 0; j < ph.gridPoints(); ++j) {
+      pt.push_back(ph.times[j]);
+      for (int c = 0; c < ph.nu(); ++c) controls[c].push_back(ph.controls(c, j));
+    }
+  }
+  if (!pt.empty() && !controls.empty()) {
+    if (controlNames.size() != controls.size()) {
+      controlNames.clear();
+      for (size_t c = 0; c < controls.size(); ++c) controlNames.push_back("u" + std::to_string(c));
+    }
+    add("controls", report::timeSeries("Planned controls", controlNames, pt, controls, "u"),
+        "Planned controls");
+  }
+  if (muscles && !plan.phases.empty()) {
+    const auto& ph = plan.phases.front();
+    add("fig1_force_velocity", report::paperForceVelocity(), "Fig. 1: force–velocity relation");
+    add("fig2_tension_length", report::paperTensionLength(muscles->c1, muscles->c2),
+        "Fig. 2: tension–length relation");
+    add("fig3_activation", report::paperActivationDynamics(muscles->b1, muscles->b2, muscles->b3),
+        "Fig. 3: activation dynamics");
+    const int hip = model.jointIndex("hip"), knee = model.jointIndex("knee");
+    if (hip >= 0 && knee >= 0 && ph.nx() >= 2 * model.nv + muscles->size()) {
+      std::vector<double> hipPlan, kneePlan, hipSim, kneeSim;
+      for (int j = 0; j < ph.gridPoints(); ++j) {
+        hipPlan.push_back(ph.states(hip, j));
+        kneePlan.push_back(ph.states(knee, j));
+      }
+      for (const auto& s : replay.samples) {
+        hipSim.push_back(s.q[hip]);
+        kneeSim.push_back(s.q[knee]);
+      }
+      add("fig10_kick_angles",
+          report::paperKickAngles(ph.times, hipPlan, kneePlan, t, hipSim, kneeSim),
+          "Fig. 10: hip and knee angles of the kick");
+      std::vector<std::string> names;
+      std::vector<std::vector<double>> u(muscles->size()), gamma(muscles->size());
+      for (int m = 0; m < muscles->size(); ++m) {
+        names.push_back(muscles->muscles[m].name);
+        for (int j = 0; j < ph.gridPoints(); ++j) {
+          u[m].push_back(ph.controls(m, j));
+          gamma[m].push_back(ph.states(2 * model.nv + m, j));
+        }
+      }
+      add("fig11_excitation_calcium", report::paperExcitationCalcium(names, ph.times, u, gamma),
+          "Fig. 11: muscle excitations and calcium concentrations");
+    }
+  }
+  return refs;
+}
+
+/// Metrics table of the report page from the validation checks.
+std::vector<report::MetricRow> metricRows(const nlohmann::json& validation) {
+  std::vector<report::MetricRow> rows;
+  for (const auto& c : validation.value("checks", nlohmann::json::array())) {
+    report::MetricRow row;
+    row.name = c["name"].get<std::string>();
+    row.passed = c["passed"].get<bool>();
+    const auto& v = c["value"];
+    if (v.is_number()) row.value = v.get<double>();
+    if (v.is_boolean()) row.value = v.get<bool>() ? 1.0 : 0.0;
+    const auto& lim = c["limit"];
+    if (lim.contains("max")) {
+      row.limit = lim["max"].get<double>();
+      row.comparison = "≤";
+    } else if (lim.contains("min")) {
+      row.limit = lim["min"].get<double>();
+      row.comparison = "≥";
+    } else if (lim.contains("max_abs")) {
+      row.limit = lim["max_abs"].get<double>();
+      row.comparison = "|·| ≤";
+    } else if (lim.contains("equals")) {
+      row.limit = lim["equals"].get<bool>() ? 1.0 : 0.0;
+      row.comparison = "=";
+    }
+    rows.push_back(row);
+  }
+  return rows;
+}
+
+int runScenario(const RunArgs& args) {
+  Progress progress(args.quiet, args.verbose);
+  const scenario::Scenario sc = scenario::loadScenario(args.scenario);
+  const RenderSettings render = renderSettings(sc);
+  const fs::path outDir = args.out.empty() ? fs::path("renders") / sc.name : fs::path(args.out);
+  fs::create_directories(outDir);
+
+  // 1. optimize
+  progress.update(sc.name + ": optimizing…");
+  const scenario::ScenarioSolution sol =
+      scenario::optimizeScenario(sc, args.grid, [&](const IterationInfo& it) {
+        progress.update(sc.name + ": optimize iteration " + std::to_string(it.iteration) +
+                        fmt("  objective %.6g", it.objective) +
+                        fmt("  infeasibility %.2e", it.primalInfeasibility) +
+                        fmt("  %.2f s", it.elapsedSeconds));
+        return true;
+      });
+  const nlohmann::json solution = scenario::solutionJson(sc, sol);
+  const fs::path solutionPath = outDir / "solution.json";
+  scenario::writeJsonAtomically(solution, solutionPath.string());
+  const auto& r = sol.result.report;
+  progress.done(sc.name + ": optimize " + r.status + " after " + std::to_string(r.iterations) +
+                " iterations" + fmt(", %.3f s", r.wallSeconds) +
+                fmt(", objective %.6g", r.objective) + "; NLP " +
+                std::to_string(r.sizes.variables) + " variables, " +
+                std::to_string(r.sizes.equalityConstraints) + " equalities");
+  nlohmann::json report;
+  report["scenario"] = {{"name", sc.name}, {"file", sc.file}};
+  report["nlp"] = solution["nlp"];
+  report["solve"] = solution["solve"];
+  if (!solution["solve"]["converged"].get<bool>()) {
+    scenario::writeJsonAtomically(report, (outDir / "report.json").string());
+    std::cerr << "colloco run: the solver did not converge (Ipopt status " << r.status
+              << "); the last iterate is in " << solutionPath.string() << "\n";
+    return kSolverFailure;
+  }
+
+  // 2. replay in MuJoCo
+  progress.update(sc.name + ": replaying in MuJoCo…");
+  const mj::SolutionDocument doc = mj::loadSolutionFile(solutionPath.string());
+  mj::SolutionReplayInput input = mj::inputFromSolution(doc);
+  input.name = sc.name;
+  input.replay = sc.replay;
+  input.configFile = sc.file;
+  mj::SolutionReplay replay = mj::replaySolution(input);
+  for (auto it = report.begin(); it != report.end(); ++it) replay.report[it.key()] = it.value();
+  const nlohmann::json& rep = replay.report["replay"];
+  progress.done(sc.name + ": replay" + fmt(" joint RMS %.3g rad", rep.value("joint_rms_rad", NAN)) +
+                fmt(", max %.3g rad", rep.value("joint_max_rad", NAN)) +
+                (rep.value("fell", false) ? ", FELL" : ", did not fall"));
+
+  // 3. validate
+  bool passed = true;
+  if (sc.validation && !sc.validation.IsNull()) {
+    const YamlNode v(sc.validation, sc.file, "validation");
+    replay.report["validation"] = validateReplay(rep, v);
+    passed = replay.report["validation"]["passed"].get<bool>();
+    for (const auto& c : replay.report["validation"]["checks"]) {
+      progress.done(std::string("  ") + (c["passed"].get<bool>() ? "pass  " : "FAIL  ") +
+                    c["name"].get<std::string>() + " = " + c["value"].dump() + "  " +
+                    c["limit"].dump());
+    }
+  } else {
+    replay.report["validation"] = {{"passed", true}, {"checks", nlohmann::json::array()}};
+  }
+  mj::writeReplayOutputs(outDir.string(), replay);
+
+  // 4. render
+  if (!args.noRender && render.enabled) {
+    auto m = mj::loadXmlString(replay.mjcf, "model.xml");
+    const auto frames = mj::replayFrames(replay.result, render.fps / render.speed);
+    mj::ReplayVideoOptions vo;
+    vo.render.width = render.width;
+    vo.render.height = render.height;
+    vo.render.contactForces = render.contactForces;
+    vo.render.camera.azimuth = render.azimuth;
+    vo.render.camera.elevation = render.elevation;
+    if (render.distance > 0) vo.render.camera.distance = render.distance;
+    vo.video.fps = render.fps;
+    vo.ghost = render.ghost;
+    vo.progress = [&](int done, int total) {
+      progress.update(sc.name + ": rendering frame " + std::to_string(done) + " / " +
+                      std::to_string(total));
+    };
+    const int n =
+        mj::writeReplayVideo((outDir / "video.mp4").string(), *input.model, m.get(), frames, vo);
+    mj::ReplayFilmstripOptions fo;
+    fo.snapshots = render.snapshots;
+    fo.ghost = render.ghost;
+    fo.render.camera = vo.render.camera;
+    mj::writeReplayFilmstrip((outDir / "filmstrip.png").string(), *input.model, m.get(), frames,
+                             fo);
+    progress.update(sc.name + ": drawing figures…");
+    const auto figures = writeFigures(outDir / "figures", *input.model, input.muscles.get(),
+                                      replay.result, doc.trajectory);
+    report::ReportPage page;
+    page.title = "colloco: " + sc.name;
+    page.subtitle = sc.description.empty() ? sc.file : sc.description + " (" + sc.file + ")";
+    page.passed = passed;
+    page.metrics = metricRows(replay.report["validation"]);
+    page.facts = {{"NLP variables", std::to_string(r.sizes.variables)},
+                  {"equality constraints", std::to_string(r.sizes.equalityConstraints)},
+                  {"inequality constraints", std::to_string(r.sizes.inequalityConstraints)},
+                  {"grid points", std::to_string(r.sizes.gridPoints)},
+                  {"Ipopt status", r.status},
+                  {"iterations", std::to_string(r.iterations)},
+                  {"solve time", fmt("%.3f s", r.wallSeconds)},
+                  {"objective", fmt("%.6g", r.objective)}};
+    page.video = "video.mp4";
+    page.filmstrip = "filmstrip.png";
+    page.figures = figures;
+    report::writeReportHtml((outDir / "report.html").string(), page);
+    replay.report["render"] = {{"video", "video.mp4"},    {"frames", n},
+                               {"fps", render.fps},       {"width", render.width},
+                               {"height", render.height}, {"filmstrip", "filmstrip.png"},
+                               {"html", "report.html"},   {"figures", nlohmann::json::array()}};
+    for (const auto& f : figures) replay.report["render"]["figures"].push_back(f.path);
+    scenario::writeJsonAtomically(replay.report, (outDir / "report.json").string());
+    progress.done(sc.name + ": rendered " + std::to_string(n) + " frames, filmstrip, " +
+                  std::to_string(figures.size()) + " figures, report.html");
+  }
+  progress.done(sc.name + (passed ? ": validation passed" : ": VALIDATION FAILED") + " (" +
+                outDir.string() + fmt(", %.1f s)", progress.elapsed()));
+  return passed ? kOk : kValidationFailed;
+}
+
+}  // namespace
+
+void addRunCommand(CLI::App& app, int& exitCode) {
+  auto args = std::make_shared<RunArgs>();
+  auto* sub = app.add_subcommand(
+      "run", "optimize, replay in MuJoCo, validate, render and report a scenario");
+  sub->add_option("scenario", args->scenario, "scenario file (YAML)")->required();
+  sub->add_option("--out", args->out, "output directory (default renders/<scenario name>)");
+  sub->add_option("--grid", args->grid, "grid points (overrides the scenario)")
+      ->check(CLI::Range(2, 100000));
+  sub->add_flag("--no-render", args->noRender, "skip the video, filmstrip, figures and page");
+  sub->add_flag("--quiet", args->quiet, "no progress output");
+  sub->add_flag("--verbose", args->verbose, "progress lines also when not on a terminal");
+  sub->callback([args, &exitCode] { exitCode = runScenario(*args); });
+}
+
+}  // namespace colloco::cli
