@@ -71,9 +71,7 @@ TEST(Filmstrip, ReadmePreviewIsSmallAndRoundTrips) {
 </mujoco>)";
   mj::ModelPtr m = mj::loadXmlString(xml, "robot.xml");
   mj::DataPtr d = mj::makeData(m.get());
-  mj::RenderOptions ro;
-  ro.width = 320;
-  ro.height = 240;
+  mj::RenderOptions ro = mj::RenderOptions::highQuality(320, 240);
   ro.fontScale = 100;
   mj::Renderer renderer(m.get(), ro);
   std::vector<mj::Image> shots;

@@ -50,10 +50,9 @@ Image readPng(const std::string& path, const std::string& ffmpeg = "ffmpeg");
 
 struct ReplayFilmstripOptions {
   int snapshots = 6;  ///< evenly spaced in time, first and last frame included
+  /// Stills: MuJoCo's full quality (multisampling, shadows, reflections) at 320×240.
   RenderOptions render = [] {
-    RenderOptions o;
-    o.width = 320;
-    o.height = 240;
+    RenderOptions o = RenderOptions::highQuality(320, 240);
     o.fontScale = 100;
     return o;
   }();

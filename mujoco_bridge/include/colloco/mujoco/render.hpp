@@ -6,10 +6,11 @@
 // model (the plan) as a translucent ghost over it or beside it, with a camera that follows the
 // robot at a fixed distance, elevation and azimuth. Optional contact-force arrows.
 //
-// Cost (640×480, 2 cores, llvmpipe): about 25 ms per frame with MuJoCo's defaults (4× multi-
-// sampling, 4096² shadow map, reflections), ~11 ms with offsamples = 0 and shadowSize = 1024,
-// ~5 ms without shadows and reflections. Context creation takes ~0.3 s: create one Renderer and
-// reuse it for all frames. LP_NUM_THREADS sets llvmpipe's threads.
+// Cost (640×480, 2 cores, llvmpipe; see render_bench): about 25 ms per frame with MuJoCo's
+// defaults (4× multisampling, 4096² shadow map, reflections), ~11 ms with offsamples = 0 and
+// shadowSize = 1024, ~5 ms without shadows and reflections (RenderOptions' defaults). Context
+// creation takes ~0.3 s: create one Renderer and reuse it for all frames. LP_NUM_THREADS sets
+// llvmpipe's threads.
 #pragma once
 
 #include <mujoco/mujoco.h>
@@ -70,13 +71,17 @@ struct CameraOptions {
   double elevation = -15;  ///< [deg]
 };
 
+/// The defaults are the fast settings that keep rendering plus H.264 encoding of 640×480 above
+/// 30 frames/s on 2 cores (no multisampling, shadows or reflections: ~35–45 fps measured by
+/// render_bench, against ~6 fps with MuJoCo's own defaults); highQuality() is for stills such as
+/// the filmstrip, where time does not matter.
 struct RenderOptions {
   int width = 640;                 ///< pixels (even, for H.264 yuv420p)
   int height = 480;                ///< pixels
-  int offsamples = 4;              ///< multisampling of the offscreen buffer: 0 (fastest) … 8
-  int shadowSize = 4096;           ///< shadow map size [pixels]; with shadows only
-  bool shadows = true;             ///< mjRND_SHADOW
-  bool reflections = true;         ///< mjRND_REFLECTION (reflective floor)
+  int offsamples = 0;              ///< multisampling of the offscreen buffer: 0 (fastest) … 8
+  int shadowSize = 1024;           ///< shadow map size [pixels]; with shadows only
+  bool shadows = false;            ///< mjRND_SHADOW (one extra pass per light: the dominant cost)
+  bool reflections = false;        ///< mjRND_REFLECTION (reflective floor)
   bool skybox = true;              ///< mjRND_SKYBOX
   bool contactForces = false;      ///< arrows of the contact forces (mjVIS_CONTACTFORCE)
   bool contactPoints = false;      ///< markers at the contact points (mjVIS_CONTACTPOINT)
@@ -94,6 +99,18 @@ struct RenderOptions {
   int fontScale = 150;  ///< text overlay font: 50, 100, 150, 200, 250 or 300 (% of normal)
   int maxGeoms = 0;     ///< scene capacity; <= 0: enough for the robot, the ghost and contacts
   CameraOptions camera;
+
+  /// MuJoCo's own quality: 4× multisampling, 4096² shadow map, shadows and reflections.
+  static RenderOptions highQuality(int width = 640, int height = 480) {
+    RenderOptions o;
+    o.width = width;
+    o.height = height;
+    o.offsamples = 4;
+    o.shadowSize = 4096;
+    o.shadows = true;
+    o.reflections = true;
+    return o;
+  }
 };
 
 /// An OSMesa context, a MuJoCo render context and a scene for one model. Not copyable; not

@@ -1,0 +1,136 @@
+// Rendering plus H.264 encoding throughput at 640×480 (the product's video path): the kick leg
+// with the plan ghost, frames piped to ffmpeg (libx264 veryfast), for several quality settings.
+//
+//   render_bench [--frames N] [--width W] [--height H]
+//
+// Prints frames per second for rendering alone and for rendering + encoding. llvmpipe's thread
+// count comes from LP_NUM_THREADS (default: the number of cores). Refuses Debug builds.
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <cstring>
+#include <filesystem>
+#include <string>
+#include <vector>
+
+#include "colloco/model/model.hpp"
+#include "colloco/mujoco/handle.hpp"
+#include "colloco/mujoco/mjcf.hpp"
+#include "colloco/mujoco/render.hpp"
+#include "colloco/mujoco/video.hpp"
+
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+struct Config {
+  const char* name;
+  int offsamples, shadowSize;
+  bool shadows, reflections;
+};
+
+double seconds(Clock::time_point a, Clock::time_point b) {
+  return std::chrono::duration<double>(b - a).count();
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  using namespace colloco;
+  const std::string buildType = COLLOCO_BUILD_TYPE;
+  std::printf("render_bench: build type %s\n", buildType.c_str());
+  if (buildType == "Debug" || buildType.empty()) {
+    std::fprintf(stderr,
+                 "render_bench: refusing to report timings of a %s build; configure with "
+                 "-DCMAKE_BUILD_TYPE=Release\n",
+                 buildType.empty() ? "unspecified" : buildType.c_str());
+    return 2;
+  }
+  int frames = 150, width = 640, height = 480;
+  for (int i = 1; i + 1 < argc; i += 2) {
+    if (!std::strcmp(argv[i], "--frames"))
+      frames = std::atoi(argv[i + 1]);
+    else if (!std::strcmp(argv[i], "--width"))
+      width = std::atoi(argv[i + 1]);
+    else if (!std::strcmp(argv[i], "--height"))
+      height = std::atoi(argv[i + 1]);
+    else {
+      std::fprintf(stderr, "usage: render_bench [--frames N] [--width W] [--height H]\n");
+      return 2;
+    }
+  }
+  if (frames < 1 || width < 2 || height < 2) {
+    std::fprintf(stderr, "render_bench: bad arguments\n");
+    return 2;
+  }
+  const char* lp = std::getenv("LP_NUM_THREADS");
+  std::printf("%d frames of %dx%d, LP_NUM_THREADS=%s\n", frames, width, height,
+              lp ? lp : "(unset)");
+
+  const Model model = loadUrdf(std::string(COLLOCO_MODELS_DIR) + "/kick_leg/leg.urdf");
+  mj::MjcfOptions mo;
+  mo.visualRadius = 0.03;
+  mo.offscreenWidth = width;
+  mo.offscreenHeight = height;
+  const mj::ModelPtr m = mj::loadXmlString(mj::exportMjcf(model, mo), "leg.xml");
+  const mj::DataPtr sim = mj::makeData(m.get()), plan = mj::makeData(m.get());
+  auto pose = [&](int k) {
+    const double t = k / 30.0;
+    sim->qpos[0] = 0.8 * std::sin(2 * t);
+    sim->qpos[1] = 0.6 * (1 - std::cos(3 * t));
+    plan->qpos[0] = sim->qpos[0] + 0.05;
+    plan->qpos[1] = sim->qpos[1] - 0.05;
+    mj_forward(m.get(), sim.get());
+    mj_kinematics(m.get(), plan.get());
+  };
+
+  const Config configs[] = {
+      {"highQuality: 4x MSAA, 4096 shadow, reflections", 4, 4096, true, true},
+      {"offsamples 4, shadow 1024", 4, 1024, true, true},
+      {"offsamples 0, shadow 1024", 0, 1024, true, true},
+      {"offsamples 0, shadow 1024, no reflections", 0, 1024, true, false},
+      {"offsamples 0, shadow 512, no reflections", 0, 512, true, false},
+      {"defaults: offsamples 0, no shadows/reflections", 0, 1024, false, false},
+  };
+  const std::string out =
+      (std::filesystem::temp_directory_path() / "colloco_render_bench.mp4").string();
+  std::printf("%-48s %12s %14s %16s\n", "settings", "context [s]", "render [fps]",
+              "render+h264 [fps]");
+  for (const Config& c : configs) {
+    mj::RenderOptions ro;
+    ro.width = width;
+    ro.height = height;
+    ro.offsamples = c.offsamples;
+    ro.shadowSize = c.shadowSize;
+    ro.shadows = c.shadows;
+    ro.reflections = c.reflections;
+    const auto t0 = Clock::now();
+    mj::Renderer renderer(m.get(), ro);
+    pose(0);
+    renderer.render(sim.get(), plan.get(), "t = 0.00 s");  // warm-up: shaders, shadow map
+    const auto t1 = Clock::now();
+    char label[32];
+    for (int k = 0; k < frames; ++k) {
+      pose(k);
+      std::snprintf(label, sizeof(label), "t = %.2f s", k / 30.0);
+      renderer.render(sim.get(), plan.get(), label);
+    }
+    const auto t2 = Clock::now();
+    {
+      mj::VideoWriter video(out, width, height);
+      for (int k = 0; k < frames; ++k) {
+        pose(k);
+        std::snprintf(label, sizeof(label), "t = %.2f s", k / 30.0);
+        video.write(renderer.render(sim.get(), plan.get(), label));
+      }
+      video.finish();
+    }
+    const auto t3 = Clock::now();
+    std::printf("%-48s %12.2f %14.1f %16.1f\n", c.name, seconds(t0, t1), frames / seconds(t1, t2),
+                frames / seconds(t2, t3));
+    std::fflush(stdout);
+  }
+  std::filesystem::remove(out);
+  return 0;
+}
