@@ -23,3 +23,5 @@ tracking:
   effort_weight: 0.01              # on int u'u dt
 guess:
   controls: 0.2
+solver:
+  ipopt: {tol: 1.0e-6}             # same RMS to 4 digits as 1e-8, in 293 instead of 664 iterations

@@ -6,6 +6,9 @@
 #include <IpTNLP.hpp>
 
 #include <time.h>
+#if defined(__GLIBC__)
+#include <malloc.h>
+#endif
 
 #include <algorithm>
 #include <chrono>
@@ -176,6 +179,14 @@ const char* statusName(Ipopt::ApplicationReturnStatus s) {
 }
 
 }  // namespace
+
+void keepFreedMemoryForReuse() {
+#if defined(__GLIBC__)
+  mallopt(M_MMAP_THRESHOLD, 256 << 20);  // serve blocks up to 256 MB from the heap, not mmap
+  mallopt(M_TRIM_THRESHOLD, 512 << 20);  // give memory back only above 512 MB free at the top
+  mallopt(M_TOP_PAD, 16 << 20);          // grow the heap in 16 MB steps
+#endif
+}
 
 std::string setIpoptOptionFromText(SolverOptions& options, const std::string& name,
                                    const std::string& value) {

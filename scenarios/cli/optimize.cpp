@@ -7,6 +7,7 @@
 #include <iomanip>
 #include <iostream>
 
+#include "colloco/nlp/ipopt_solver.hpp"
 #include "colloco/scenario/builder.hpp"
 #include "commands.hpp"
 
@@ -23,6 +24,7 @@ struct OptimizeArgs {
 };
 
 int runOptimize(const OptimizeArgs& args) {
+  keepFreedMemoryForReuse();
   const scenario::Scenario sc = scenario::loadScenario(args.scenario);
   if (args.grid != 0 && args.grid < 2) throw InputError("--grid: a grid needs at least 2 points");
   const std::string outDir = args.out.empty() ? "renders/" + sc.name : args.out;

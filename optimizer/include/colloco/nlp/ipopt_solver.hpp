@@ -68,6 +68,13 @@ struct SolveReport {
 /// Never throws for solver failures: the status says what happened.
 SolveReport solveWithIpopt(SparseNlp& nlp, const SolverOptions& options = {});
 
+/// Process-wide allocator setting for programs that solve many small NLPs (glibc only; no-op
+/// elsewhere): keeps freed memory in the heap instead of returning it to the system. MUMPS
+/// allocates and frees its work arrays on every factorization; with glibc's defaults each cycle
+/// maps, faults in and unmaps fresh pages (measured on the kick at 10 grid points: about a fifth
+/// of the solve time). Call once, early, from main() or a benchmark; libraries do not call it.
+void keepFreedMemoryForReuse();
+
 /// Adds Ipopt option `name` given as text (e.g. read from an input file) to `options`, with the
 /// type Ipopt registers for it (number, integer or string). Returns an empty string on success,
 /// else why not (unknown option, value of the wrong type or out of range); options is then
