@@ -32,6 +32,8 @@ std::string urdfPath() {
 TrotOptions defaultOptions() {
   TrotOptions o;
   o.urdf = urdfPath();
+  if (const char* n = std::getenv("COLLOCO_TROT_GRID")) o.gridPoints = std::atoi(n);
+  if (const char* w = std::getenv("COLLOCO_TROT_WEIGHT")) o.effortWeight = std::atof(w);
   return o;
 }
 
