@@ -123,7 +123,7 @@ std::string plotBody(const Figure& f) {
     if (panel.legend == "off")
       o << "unset key\n";
     else
-      o << "set key " << panel.legend << " noautotitle\n";
+      o << "set key " << panel.legend << " noautotitle opaque\n";
     o << "set xrange " << range(panel.xMin, panel.xMax) << "\n";
     o << "set yrange " << range(panel.yMin, panel.yMax) << "\n";
     o << "plot ";
@@ -343,6 +343,7 @@ Figure paperActivationDynamics(double b1, double b2, double b3, double stepOff, 
   Panel response;
   response.title = "Response to an excitation step";
   response.yLabel = "u, gamma, f_AD";
+  response.legend = "center right";
   response.yMin = 0.0;
   response.yMax = 1.05;
   Series u{"excitation u", {}, {}}, gamma{"calcium gamma", {}, {}}, fad{"f_AD(gamma)", {}, {}};
