@@ -13,6 +13,10 @@
 #include "colloco/model/synthetic.hpp"
 #include "colloco/mujoco/handle.hpp"
 #include "colloco/mujoco/mjcf.hpp"
+#include "colloco/ocp/finite_difference_dynamics.hpp"
+#include "colloco/scenario/builder.hpp"
+#include "colloco/scenario/scenario.hpp"
+#include "colloco/shooting/direct_shooting.hpp"
 #include "commands.hpp"
 
 #ifndef COLLOCO_BUILD_TYPE
@@ -100,6 +104,87 @@ nlohmann::json benchDynamics(const BenchModel& bm) {
   return j;
 }
 
+/// Best of `repeats` solves: the first pays one-off set-up (Ipopt's library, page faults).
+template <class Solve>
+auto bestOf(int repeats, Solve solve) {
+  auto best = solve();
+  for (int r = 1; r < repeats; ++r) {
+    auto again = solve();
+    if (again.report.wallSeconds < best.report.wallSeconds) best = std::move(again);
+  }
+  return best;
+}
+
+nlohmann::json solveJson(const SolveReport& r, double duration) {
+  return {{"status", r.status},
+          {"iterations", r.iterations},
+          {"wall_s", r.wallSeconds},
+          {"cpu_s", r.cpuSeconds},
+          {"objective", r.objective},
+          {"t_f", duration},
+          {"variables", r.sizes.variables},
+          {"equality_constraints", r.sizes.equalityConstraints},
+          {"grid_points", r.sizes.gridPoints}};
+}
+
+double trajectoryDuration(const Trajectory& t) {
+  return t.phases.empty() ? 0.0 : t.phases.back().endTime() - t.phases.front().startTime;
+}
+
+nlohmann::json benchKick(const std::string& scenarioFile, int repeats) {
+  const scenario::Scenario sc = scenario::loadScenario(scenarioFile);
+  nlohmann::json out;
+  out["scenario"] = scenarioFile;
+  // collocation with exact derivatives at 10 and 60 grid points
+  for (int grid : {10, 60}) {
+    scenario::BuiltProblem built = scenario::buildProblem(sc, grid);
+    const CollocationResult r =
+        bestOf(repeats, [&] { return solveCollocation(built.problem, built.collocation); });
+    out["collocation_" + std::to_string(grid)] =
+        solveJson(r.report, trajectoryDuration(r.trajectory));
+    // the same with finite-difference Jacobians of the dynamics (the paper's Section IV-D)
+    scenario::BuiltProblem fd = scenario::buildProblem(sc, grid);
+    for (auto& phase : fd.problem.phases) {
+      phase.dynamics = std::make_shared<FiniteDifferenceDynamics>(phase.dynamics);
+    }
+    const CollocationResult rf =
+        bestOf(repeats, [&] { return solveCollocation(fd.problem, fd.collocation); });
+    out["collocation_" + std::to_string(grid) + "_finite_differences"] =
+        solveJson(rf.report, trajectoryDuration(rf.trajectory));
+  }
+  // the direct-shooting baseline: 11 control grid points, RK45, forward differences
+  scenario::BuiltProblem shoot = scenario::buildProblem(sc, 11);
+  ShootingOptions so;
+  so.controlPoints = 11;
+  so.solver = shoot.collocation.solver;
+  const ShootingResult sr = solveDirectShooting(shoot.problem, so);
+  out["shooting_11"] = solveJson(sr.report, trajectoryDuration(sr.trajectory));
+  out["shooting_11"]["integrations"] = sr.integrations;
+  const double shootWall = sr.report.wallSeconds;
+  out["shooting_over_collocation_10"] = shootWall / out["collocation_10"]["wall_s"].get<double>();
+  out["shooting_over_collocation_60"] = shootWall / out["collocation_60"]["wall_s"].get<double>();
+  out["finite_differences_over_exact_10"] =
+      out["collocation_10_finite_differences"]["wall_s"].get<double>() /
+      out["collocation_10"]["wall_s"].get<double>();
+  out["finite_differences_over_exact_60"] =
+      out["collocation_60_finite_differences"]["wall_s"].get<double>() /
+      out["collocation_60"]["wall_s"].get<double>();
+  out["paper_s"] = {{"collocation_10", 1.2}, {"collocation_60", 6.3}};
+  return out;
+}
+
+bool refuseDebug(int& exitCode) {
+  const std::string buildType = COLLOCO_BUILD_TYPE;
+  if (buildType == "Debug" || buildType.empty()) {
+    std::cerr << "colloco bench: refusing to benchmark a "
+              << (buildType.empty() ? "unset" : buildType)
+              << " build; configure with -DCMAKE_BUILD_TYPE=Release\n";
+    exitCode = kBadInput;
+    return true;
+  }
+  return false;
+}
+
 }  // namespace
 
 void addBenchCommand(CLI::App& app, int& exitCode) {
@@ -109,14 +194,8 @@ void addBenchCommand(CLI::App& app, int& exitCode) {
   static bool asJson = false;
   dyn->add_flag("--json", asJson, "print JSON");
   dyn->callback([&exitCode] {
+    if (refuseDebug(exitCode)) return;
     const std::string buildType = COLLOCO_BUILD_TYPE;
-    if (buildType == "Debug" || buildType.empty()) {
-      std::cerr << "colloco bench: refusing to benchmark a "
-                << (buildType.empty() ? "unset" : buildType)
-                << " build; configure with -DCMAKE_BUILD_TYPE=Release\n";
-      exitCode = kBadInput;
-      return;
-    }
     std::mt19937 rng(2024);
     std::vector<BenchModel> models;
     models.push_back(
@@ -144,6 +223,37 @@ void addBenchCommand(CLI::App& app, int& exitCode) {
                   << m["aba_derivatives_us"] << " us (" << m["aba_derivatives_over_aba"]
                   << "x ABA), MuJoCo mjd_transitionFD " << m["mujoco_transition_fd_us"] << " us\n";
       }
+    }
+    exitCode = kOk;
+  });
+
+  auto* kick = bench->add_subcommand(
+      "kick",
+      "the kick by collocation (10, 60 grid points; exact and finite-difference "
+      "derivatives) and by direct shooting (11 control points)");
+  static std::string kickScenario = "scenarios/kick.yaml";
+  static int repeats = 5;
+  static bool kickJson = false;
+  kick->add_option("--scenario", kickScenario, "the kick scenario file");
+  kick->add_option("--repeats", repeats, "solves per collocation case; the fastest is reported")
+      ->check(CLI::Range(1, 100));
+  kick->add_flag("--json", kickJson, "print JSON");
+  kick->callback([&exitCode] {
+    if (refuseDebug(exitCode)) return;
+    nlohmann::json out = benchKick(kickScenario, repeats);
+    out["build_type"] = COLLOCO_BUILD_TYPE;
+    if (kickJson) {
+      std::cout << out.dump(2) << "\n";
+    } else {
+      for (const char* k : {"collocation_10", "collocation_60", "collocation_10_finite_differences",
+                            "collocation_60_finite_differences", "shooting_11"}) {
+        const auto& r = out[k];
+        std::cout << k << ": " << r["status"].get<std::string>() << ", " << r["iterations"]
+                  << " iterations, " << r["wall_s"].get<double>() * 1e3 << " ms, t_f " << r["t_f"]
+                  << " s\n";
+      }
+      std::cout << "shooting / collocation(10) = " << out["shooting_over_collocation_10"]
+                << ", shooting / collocation(60) = " << out["shooting_over_collocation_60"] << "\n";
     }
     exitCode = kOk;
   });
