@@ -1,0 +1,118 @@
+// `colloco run` end to end: the kick at a CI-sized grid, its outputs and its verdict, and bad
+// input.
+#include <gtest/gtest.h>
+
+#include <unistd.h>
+#include <filesystem>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <sstream>
+
+#include "support/run_command.hpp"
+
+namespace colloco {
+namespace {
+
+namespace fs = std::filesystem;
+const std::string kSource = COLLOCO_SOURCE_DIR;
+
+test::CommandResult colloco(const std::string& args) {
+  return test::runCommand(test::collocoBinary() + " " + args);
+}
+
+nlohmann::json readJson(const fs::path& p) {
+  std::ifstream in(p);
+  return nlohmann::json::parse(in);
+}
+
+TEST(RunCommand, KickEndToEnd) {
+  const std::string out = test::makeTempDir("colloco-run-kick");
+  const auto r = colloco("run " + kSource + "/scenarios/kick.yaml --grid 20 --out " + out);
+  ASSERT_EQ(r.exitCode, 0) << r.err;
+  for (const char* f :
+       {"solution.json", "report.json", "model.xml", "timeseries.csv", "video.mp4", "filmstrip.png",
+        "report.html", "figures/joints.png", "figures/fig10_kick_angles.png",
+        "figures/fig11_excitation_calcium.svg", "figures/fig1_force_velocity.png"}) {
+    EXPECT_TRUE(fs::is_regular_file(fs::path(out) / f)) << f;
+    EXPECT_GT(fs::file_size(fs::path(out) / f), 100u) << f;
+  }
+  const auto report = readJson(fs::path(out) / "report.json");
+  EXPECT_TRUE(report["validation"]["passed"].get<bool>());
+  EXPECT_GE(report["validation"]["checks"].size(), 3u);
+  for (const auto& c : report["validation"]["checks"]) {
+    EXPECT_TRUE(c.contains("name") && c.contains("value") && c.contains("limit") &&
+                c.contains("passed"));
+  }
+  EXPECT_EQ(report["nlp"]["grid_points"], 20);
+  EXPECT_EQ(report["solve"]["status"], "optimal");
+  EXPECT_LE(report["replay"]["joint_rms_rad"].get<double>(), 0.01);
+  // the video: H.264 at the scenario's size, as many frames as the report says
+  const auto probe = test::runCommand(
+      "ffprobe -v error -select_streams v:0 -count_frames -show_entries "
+      "stream=codec_name,width,height,nb_read_frames -of json " +
+      out + "/video.mp4");
+  ASSERT_EQ(probe.exitCode, 0) << probe.err;
+  const auto stream = nlohmann::json::parse(probe.out)["streams"][0];
+  EXPECT_EQ(stream["codec_name"], "h264");
+  EXPECT_EQ(stream["width"], 640);
+  EXPECT_EQ(stream["height"], 480);
+  EXPECT_EQ(std::stoi(stream["nb_read_frames"].get<std::string>()),
+            report["render"]["frames"].get<int>());
+  // no temporary files left behind
+  for (const auto& e : fs::recursive_directory_iterator(out)) {
+    EXPECT_EQ(e.path().filename().string().find(".tmp"), std::string::npos) << e.path();
+  }
+}
+
+TEST(RunCommand, FailedValidationExits1) {
+  const std::string dir = test::makeTempDir("colloco-run-strict");
+  // the kick with an impossible threshold: the run completes and reports the failed check
+  std::ifstream in(kSource + "/scenarios/kick.yaml");
+  std::stringstream text;
+  text << in.rdbuf();
+  std::string yaml = text.str();
+  const std::string from = "joint_rms_rad: {max: 0.01}";
+  const size_t at = yaml.find(from);
+  ASSERT_NE(at, std::string::npos);
+  yaml.replace(at, from.size(), "joint_rms_rad: {max: 1.0e-9}");
+  // paths in the scenario are relative to its folder
+  const std::string scenario =
+      kSource + "/scenarios/kick_strict_test_" + std::to_string(::getpid()) + ".yaml";
+  test::writeFile(scenario, yaml);
+  const auto r = colloco("run " + scenario + " --grid 12 --no-render --out " + dir);
+  fs::remove(scenario);
+  EXPECT_EQ(r.exitCode, 1) << r.err;
+  const auto report = readJson(fs::path(dir) / "report.json");
+  EXPECT_FALSE(report["validation"]["passed"].get<bool>());
+  EXPECT_FALSE(fs::exists(fs::path(dir) / "video.mp4")) << "--no-render";
+}
+
+struct BadRun {
+  std::string name, scenario, expected;
+};
+class RunBadInput : public ::testing::TestWithParam<BadRun> {};
+
+TEST_P(RunBadInput, Exit2WithMessageAndNoOutput) {
+  const auto& c = GetParam();
+  const std::string out = test::makeTempDir("colloco-run-bad") + "/out";
+  const auto r = colloco("run " + c.scenario + " --out " + out);
+  EXPECT_EQ(r.exitCode, 2) << r.err;
+  EXPECT_NE(r.err.find(c.expected), std::string::npos) << r.err;
+  EXPECT_FALSE(fs::exists(out)) << "no output folder for bad input";
+}
+
+const std::string kBadDir = std::string(COLLOCO_TEST_DATA_DIR) + "/scenarios/";
+INSTANTIATE_TEST_SUITE_P(
+    Cli, RunBadInput,
+    ::testing::Values(BadRun{"Malformed", kBadDir + "malformed.yaml", "malformed.yaml:"},
+                      BadRun{"UnknownKey", kBadDir + "unknown_key.yaml", "unknown key"},
+                      BadRun{"WrongType", kBadDir + "wrong_type.yaml", "wrong_type.yaml:"},
+                      BadRun{"MissingModel", kBadDir + "missing_model.yaml", "missing_model.yaml"},
+                      BadRun{"InfeasibleBounds", kBadDir + "infeasible_bounds.yaml",
+                             "infeasible_bounds.yaml"},
+                      BadRun{"MissingScenario", "/nonexistent/scenario.yaml",
+                             "/nonexistent/scenario.yaml: cannot open"}),
+    [](const ::testing::TestParamInfo<BadRun>& info) { return info.param.name; });
+
+}  // namespace
+}  // namespace colloco
