@@ -37,4 +37,4 @@ validation:
 render:
   speed: 0.1          # the kick lasts about 0.23 s: show it ten times slower
   snapshots: 6
-  camera: {azimuth: 90, elevation: -5, distance: 1.4}
+  camera: {azimuth: 90, elevation: -8, distance: 2.2}
