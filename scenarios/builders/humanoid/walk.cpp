@@ -1,0 +1,332 @@
+#include "colloco/humanoid/walk.hpp"
+
+#include <Eigen/Dense>
+#include <cmath>
+
+#include "colloco/dynamics/kinematics.hpp"
+#include "colloco/dynamics/rnea.hpp"
+#include "colloco/legged/contact_phase.hpp"
+#include "colloco/ocp/costs.hpp"
+
+namespace colloco::humanoid {
+
+namespace {
+
+const char* const kLegJoints[6] = {"hip_yaw", "hip_roll",    "hip_pitch",
+                                   "knee",    "ankle_pitch", "ankle_roll"};
+
+/// "l_*" ↔ "r_*"; other names unchanged.
+std::string mirrorName(const std::string& name) {
+  if (name.size() >= 2 && name[1] == '_' && (name[0] == 'l' || name[0] == 'r')) {
+    std::string out = name;
+    out[0] = name[0] == 'l' ? 'r' : 'l';
+    return out;
+  }
+  return name;
+}
+
+int requireJoint(const Model& model, const std::string& name) {
+  const int j = model.jointIndex(name);
+  if (j < 0) throw ModelError(model.sourceFile + ": no joint named '" + name + "'");
+  return j;
+}
+
+int requireFrame(const Model& model, const std::string& name) {
+  const int f = model.frameIndex(name);
+  if (f < 0) throw ModelError(model.sourceFile + ": no frame named '" + name + "'");
+  return f;
+}
+
+/// Orientation error e with R_target ≈ exp([e]×) R for small errors.
+Vec3 rotationError(const Eigen::Matrix3d& R, const Eigen::Matrix3d& target) {
+  Vec3 e = Vec3::Zero();
+  for (int c = 0; c < 3; ++c) e += 0.5 * R.col(c).cross(target.col(c));
+  return e;
+}
+
+/// 6-D inverse kinematics of one leg: moves its six joints so that its sole reaches the world
+/// pose `target` (damped Gauss–Newton within the joint limits).
+void legInverseKinematics(const Model& model, Data& data, const std::string& side,
+                          const SE3& target, VecX& q) {
+  const int sole = model.frameIndex(side + "_sole");
+  int joints[6];
+  for (int k = 0; k < 6; ++k) joints[k] = requireJoint(model, side + "_" + kLegJoints[k]);
+  MatX J6(6, model.nv);
+  for (int it = 0; it < 100; ++it) {
+    forwardKinematics(model, data, q);
+    const SE3 s = framePlacement(model, data, sole);
+    Vec6 e;
+    e.head<3>() = rotationError(s.R, target.R);
+    e.tail<3>() = target.p - s.p;
+    if (e.norm() < 1e-12) break;
+    frameJacobian(model, data, sole, J6);
+    Eigen::Matrix<double, 6, 6> J;
+    for (int k = 0; k < 6; ++k) J.col(k) = J6.col(joints[k]);
+    const Eigen::Matrix<double, 6, 6> H =
+        J.transpose() * J + 1e-8 * Eigen::Matrix<double, 6, 6>::Identity();
+    const Vec6 dq = H.ldlt().solve(J.transpose() * e);
+    for (int k = 0; k < 6; ++k) {
+      const int j = joints[k];
+      q[j] = std::min(std::max(q[j] + dq[k], model.lowerLimit[j]), model.upperLimit[j]);
+    }
+  }
+}
+
+}  // namespace
+
+std::vector<std::string> soleCorners(const std::string& side) {
+  return {side + "_sole_fl", side + "_sole_fr", side + "_sole_hl", side + "_sole_hr"};
+}
+
+void humanoidMirrorMap(const Model& model, std::vector<int>& perm, std::vector<double>& sign) {
+  perm.assign(model.nv, 0);
+  sign.assign(model.nv, 1.0);
+  for (int i = 0; i < model.nv; ++i) {
+    const std::string& n = model.jointName[i];
+    perm[i] = requireJoint(model, mirrorName(n));
+    // reflection y → −y: base_y and rotations about z and x flip; the URDF mirrors the yaw and
+    // roll axes of the right leg, so every leg angle maps with +1 onto its partner's
+    if (n == "base_y" || n == "base_yaw" || n == "base_roll") sign[i] = -1.0;
+  }
+}
+
+WalkProblem buildWalkProblem(const WalkOptions& options) {
+  WalkProblem walk;
+  walk.options = options;
+  UrdfOptions uo;
+  uo.floatingBase = true;
+  auto model = std::make_shared<Model>(loadUrdf(options.urdf, uo));
+  for (const char* side : {"l", "r"}) {
+    for (const char* j : kLegJoints) requireJoint(*model, std::string(side) + "_" + j);
+    requireFrame(*model, std::string(side) + "_sole");
+    // sole corners, in the sole frame (x forward, y left)
+    const double hl = 0.5 * options.sole.length, hw = 0.5 * options.sole.width;
+    const std::vector<std::string> names = soleCorners(side);
+    const double xs[4] = {hl, hl, -hl, -hl}, ys[4] = {hw, -hw, hw, -hw};
+    for (int k = 0; k < 4; ++k) {
+      SE3 placement;
+      placement.p = Vec3(xs[k], ys[k], 0.0);
+      model->addFrame(names[k], std::string(side) + "_sole", placement);
+    }
+  }
+  walk.model = model;
+  const int nv = model->nv, nx = 2 * nv;
+  const double T = options.stepTime;
+  walk.stepLength = options.speed * T;
+  walk.stanceSole = {"l_sole", "r_sole"};
+  walk.swingSole = {"r_sole", "l_sole"};
+
+  std::vector<int> jperm;
+  std::vector<double> jsign;
+  humanoidMirrorMap(*model, jperm, jsign);
+  walk.mirrorPermutation.resize(nx);
+  walk.mirrorSign.resize(nx);
+  for (int i = 0; i < nv; ++i) {
+    walk.mirrorPermutation[i] = jperm[i];
+    walk.mirrorPermutation[nv + i] = nv + jperm[i];
+    walk.mirrorSign[i] = walk.mirrorSign[nv + i] = jsign[i];
+  }
+  std::vector<int> actuated;
+  for (int i = 0; i < nv; ++i)
+    if (model->actuated[i]) actuated.push_back(i);
+  const int nu = static_cast<int>(actuated.size());
+  for (int c = 0; c < nu; ++c) {
+    const int partner = jperm[actuated[c]];
+    int pc = 0;
+    while (actuated[pc] != partner) ++pc;
+    walk.controlPermutation.push_back(pc);
+    walk.controlSign.push_back(jsign[actuated[c]]);
+  }
+
+  const int stance = requireFrame(*model, "l_sole"), swing = requireFrame(*model, "r_sole");
+  Phase ph(std::make_shared<SolePhaseDynamics>(model, stance), "step_left_stance");
+  for (const auto& j : model->jointName) ph.stateNames.push_back(j);
+  for (const auto& j : model->jointName) ph.stateNames.push_back(j + "_velocity");
+  for (int i : actuated) ph.controlNames.push_back(model->jointName[i] + "_effort");
+  ph.contacts = {"l_sole"};
+  for (int i = 0; i < nv; ++i) {
+    if (!model->actuated[i]) continue;
+    ph.stateLower[i] = model->lowerLimit[i];
+    ph.stateUpper[i] = model->upperLimit[i];
+    const double vmax = options.velocityLimitScale * model->velocityLimit[i];
+    ph.stateLower[nv + i] = -vmax;
+    ph.stateUpper[nv + i] = vmax;
+  }
+  const int bz = requireJoint(*model, "base_z");
+  ph.stateLower[bz] = 0.10;
+  ph.stateUpper[bz] = 0.35;
+  for (const char* r : {"base_yaw", "base_pitch", "base_roll"}) {
+    const int i = requireJoint(*model, r);
+    ph.stateLower[i] = -0.5;
+    ph.stateUpper[i] = 0.5;
+  }
+  for (int c = 0; c < nu; ++c) {
+    ph.controlLower[c] = -model->effortLimit[actuated[c]];
+    ph.controlUpper[c] = model->effortLimit[actuated[c]];
+  }
+  ph.fixDuration(T);
+  ph.fixInitialState(requireJoint(*model, "base_x"), 0.0);
+  ph.gridPoints = options.gridPoints;
+
+  // stance sole flat on the ground and at rest at the phase start
+  ph.initialConstraints.push_back(std::make_shared<SoleOnGroundConstraint>(model, stance));
+  ph.initialConstraints.push_back(std::make_shared<SoleVelocityConstraint>(model, stance));
+  // wrench, swing clearance, no foot collision at every grid point
+  ph.pathConstraints.push_back(std::make_shared<SoleWrenchConstraint>(model, stance, options.sole));
+  ph.pathConstraints.push_back(std::make_shared<legged::FootHeightConstraint>(
+      model, legged::frameIndices(*model, soleCorners("r")), 0.0, options.clearance,
+      options.clearanceMargin, T));
+  ph.pathConstraints.push_back(
+      std::make_shared<FootSeparationConstraint>(model, stance, swing, options.footSeparation));
+  ph.lagrangeCosts.push_back(std::make_shared<ControlEffortCost>(
+      options.effortWeight * Eigen::MatrixXd::Identity(nu, nu)));
+  if (options.velocityWeight > 0) {
+    Eigen::MatrixXd Q = Eigen::MatrixXd::Zero(nx, nx);
+    Q.bottomRightCorner(nv, nv).setIdentity();
+    Q *= options.velocityWeight;
+    ph.lagrangeCosts.push_back(std::make_shared<StateTrackingCost>(
+        StateTrackingCost::constant(Q, Eigen::VectorXd::Zero(nx))));
+  }
+
+  walk.problem.addPhase(std::move(ph));
+  std::vector<double> offset(nx, 0.0);
+  offset[requireJoint(*model, "base_x")] = -walk.stepLength;
+  PhaseLinkage link = PhaseLinkage::periodic(0, 0, walk.mirrorPermutation, walk.mirrorSign, offset);
+  link.name = "mirror_periodicity";
+  walk.problem.linkages.push_back(link);
+
+  walk.guess = walkInitialGuess(walk);
+  Phase& p0 = walk.problem.phases[0];
+  p0.guessInitial = walk.guess.phases[0].states.col(0);
+  p0.guessFinal = walk.guess.phases[0].states.rightCols(1);
+  p0.guessControl = walk.guess.phases[0].controls.col(0);
+  p0.guessDuration = T;
+  walk.problem.validate();
+  return walk;
+}
+
+Trajectory walkInitialGuess(const WalkProblem& walk) {
+  const Model& model = *walk.model;
+  const WalkOptions& o = walk.options;
+  const int nv = model.nv, N = o.gridPoints;
+  const double T = o.stepTime, L = walk.stepLength;
+  Data data(model);
+
+  // a crouched seed: hip pitch a, knee 2a, ankle pitch a keeps the sole flat
+  VecX seed = VecX::Zero(nv);
+  for (const char* side : {"l", "r"}) {
+    const std::string s = side;
+    seed[model.jointIndex(s + "_hip_pitch")] = 0.4;
+    seed[model.jointIndex(s + "_knee")] = 0.8;
+    seed[model.jointIndex(s + "_ankle_pitch")] = 0.4;
+  }
+  const int bx = model.jointIndex("base_x"), by = model.jointIndex("base_y"),
+            bz = model.jointIndex("base_z");
+  auto configuration = [&](double t, VecX& q) {
+    const double s = t / T;
+    q[bx] = L * s;
+    q[by] = o.swayGuess * std::sin(M_PI * s);
+    q[bz] = o.bodyHeight;
+    SE3 stance, swing;
+    stance.p = Vec3(0.5 * L, o.footY, 0.0);
+    swing.p = Vec3(-0.5 * L + 2.0 * L * 0.5 * (1.0 - std::cos(M_PI * s)), -o.footY,
+                   (o.clearance + 0.005) * std::sin(M_PI * s));
+    legInverseKinematics(model, data, "l", stance, q);
+    legInverseKinematics(model, data, "r", swing, q);
+  };
+
+  TrajectoryPhase ph;
+  ph.name = "step_left_stance";
+  ph.startTime = 0.0;
+  ph.states.resize(2 * nv, N);
+  ph.stateDerivatives.setZero(2 * nv, N);
+  std::vector<int> actuated;
+  for (int i = 0; i < nv; ++i)
+    if (model.actuated[i]) actuated.push_back(i);
+  const int nu = static_cast<int>(actuated.size());
+  ph.controls.resize(nu, N);
+  const int stance = model.frameIndex(walk.stanceSole[0]);
+  MatX J6(6, nv);
+  VecX q = seed, qa = seed, qb = seed;
+  const double dt = 1e-4;
+  for (int j = 0; j < N; ++j) {
+    const double t = T * j / (N - 1);
+    ph.times.push_back(t);
+    configuration(t, q);
+    qa = q;
+    qb = q;
+    configuration(t + dt, qa);
+    configuration(t - dt, qb);
+    const VecX v = (qa - qb) / (2 * dt);
+    const VecX a = (qa - 2 * q + qb) / (dt * dt);
+    ph.states.col(j) << q, v;
+    ph.stateDerivatives.col(j) << v, a;
+    // inverse dynamics; the stance wrench balances the base rows: τ_b = J_bᵀ w
+    const VecX tauFull = rnea(model, data, q, v, a);
+    forwardKinematics(model, data, q);
+    frameJacobian(model, data, stance, J6);
+    const Eigen::Matrix<double, 6, 6> Jb = J6.leftCols(6);
+    const Vec6 w = Jb.transpose().fullPivLu().solve(tauFull.head(6));
+    const VecX tau = tauFull - J6.transpose() * w;
+    for (int c = 0; c < nu; ++c) {
+      const int i = actuated[c];
+      ph.controls(c, j) = std::min(std::max(tau[i], -model.effortLimit[i]), model.effortLimit[i]);
+    }
+  }
+  if (!walk.problem.phases.empty()) {
+    ph.stateNames = walk.problem.phases[0].stateNames;
+    ph.controlNames = walk.problem.phases[0].controlNames;
+  }
+  ph.contacts = {walk.stanceSole[0]};
+  Trajectory guess;
+  guess.phases.push_back(ph);
+  return guess;
+}
+
+Trajectory mirroredCycle(const WalkProblem& walk, const Trajectory& step) {
+  Trajectory out = step;
+  const TrajectoryPhase& a = step.phases.at(0);
+  TrajectoryPhase b = a;
+  const double T = a.duration();
+  const int nx = a.nx(), nu = a.nu();
+  const int bx = walk.model->jointIndex("base_x");
+  b.name = "step_right_stance";
+  b.startTime = a.startTime + T;
+  for (auto& t : b.times) t += T;
+  for (int j = 0; j < a.gridPoints(); ++j) {
+    for (int i = 0; i < nx; ++i) {
+      b.states(i, j) = walk.mirrorSign[i] * a.states(walk.mirrorPermutation[i], j);
+      b.stateDerivatives(i, j) =
+          walk.mirrorSign[i] * a.stateDerivatives(walk.mirrorPermutation[i], j);
+    }
+    b.states(bx, j) += walk.stepLength;
+    for (int c = 0; c < nu; ++c)
+      b.controls(c, j) = walk.controlSign[c] * a.controls(walk.controlPermutation[c], j);
+  }
+  b.contacts = {walk.stanceSole[1]};
+  out.phases.push_back(b);
+  return out;
+}
+
+WalkSolution solveWalk(WalkProblem& walk, const CollocationOptions& options) {
+  CollocationOptions opt = options;
+  auto setDefault = [&](const std::string& name, double value) {
+    if (!opt.solver.numericOptions.count(name)) opt.solver.numericOptions[name] = value;
+  };
+  setDefault("tol", 1e-4);
+  setDefault("constr_viol_tol", 1e-6);
+  if (!opt.solver.intOptions.count("max_iter")) opt.solver.intOptions["max_iter"] = 1000;
+  if (!opt.solver.stringOptions.count("mu_strategy"))
+    opt.solver.stringOptions["mu_strategy"] = "adaptive";
+  CollocationResult r = solveCollocation(walk.problem, opt, &walk.guess);
+  WalkSolution sol;
+  sol.report = r.report;
+  sol.step = r.trajectory;
+  if (!sol.step.phases.empty()) {
+    sol.step.phases[0].contacts = {walk.stanceSole[0]};
+    sol.cycle = mirroredCycle(walk, sol.step);
+  }
+  return sol;
+}
+
+}  // namespace colloco::humanoid

@@ -1,0 +1,410 @@
+// The humanoid walk: model, mirror map, exact Jacobians of the 6-D sole contact and of every
+// constraint, the solved plan's constraints, and its replay in MuJoCo for ten and more steps.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <fstream>
+#include <random>
+#include <regex>
+
+#include "colloco/collocation/transcription.hpp"
+#include "colloco/dynamics/kinematics.hpp"
+#include "colloco/humanoid/sole_contact.hpp"
+#include "colloco/humanoid/walk.hpp"
+#include "colloco/mujoco/handle.hpp"
+#include "colloco/mujoco/mjcf.hpp"
+#include "colloco/mujoco/replay.hpp"
+
+namespace {
+
+using namespace colloco;
+using namespace colloco::humanoid;
+
+std::string urdfPath() {
+  return std::string(COLLOCO_MODELS_DIR) + "/humanoid/humanoid.urdf";
+}
+
+double envOr(const char* name, double fallback) {
+  const char* v = std::getenv(name);
+  return v ? std::atof(v) : fallback;
+}
+
+WalkOptions defaultOptions() {
+  WalkOptions o;
+  o.urdf = urdfPath();
+  if (const char* n = std::getenv("COLLOCO_WALK_GRID")) o.gridPoints = std::atoi(n);
+  return o;
+}
+
+struct Solved {
+  WalkProblem walk;
+  WalkSolution sol;
+  double seconds = 0.0;
+};
+
+// The problem and its solution, computed once.
+Solved& solved() {
+  static Solved* s = [] {
+    auto* out = new Solved{buildWalkProblem(defaultOptions()), {}, 0.0};
+    CollocationOptions opt;
+    opt.solver.verbose = std::getenv("COLLOCO_WALK_VERBOSE") != nullptr;
+    // COLLOCO_WALK_CACHE=file: reuse a solved step (replay experiments)
+    const char* cache = std::getenv("COLLOCO_WALK_CACHE");
+    if (cache && std::ifstream(cache).good()) {
+      out->sol.step = Trajectory::load(cache);
+      out->sol.cycle = mirroredCycle(out->walk, out->sol.step);
+      out->sol.report.converged = true;
+      out->sol.report.status = "cached";
+      return out;
+    }
+    const auto t0 = std::chrono::steady_clock::now();
+    out->sol = solveWalk(out->walk, opt);
+    out->seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    if (cache && out->sol.report.converged) out->sol.step.save(cache);
+    const NlpSizes& z = out->sol.report.sizes;
+    std::printf(
+        "[walk] status %s, %d iterations, %.3f s (Ipopt %.3f s), objective %.6g\n"
+        "[walk] NLP: %d variables, %d equalities, %d inequalities, %d Jacobian non-zeros, "
+        "%d grid points\n",
+        out->sol.report.status.c_str(), out->sol.report.iterations, out->seconds,
+        out->sol.report.wallSeconds, out->sol.report.objective, z.variables, z.equalityConstraints,
+        z.inequalityConstraints, z.jacobianNonZeros, z.gridPoints);
+    return out;
+  }();
+  return *s;
+}
+
+Eigen::VectorXd randomState(const WalkProblem& walk, std::mt19937& rng, int node) {
+  std::uniform_real_distribution<double> U(-1.0, 1.0);
+  Eigen::VectorXd x = walk.guess.phases[0].states.col(node);
+  const int nv = walk.model->nv;
+  for (int i = 0; i < nv; ++i) x[i] += 0.05 * U(rng);
+  for (int i = nv; i < 2 * nv; ++i) x[i] += 0.5 * U(rng);
+  return x;
+}
+
+// Central differences (step 1e-6: truncation ~1e-12, round-off ~1e-10 for values of order
+// 1–100) against the analytic Jacobian, error relative to 1 + |numeric|.
+double constraintJacobianError(PointConstraint& c, double t, const Eigen::VectorXd& x,
+                               const Eigen::VectorXd& u) {
+  const int m = c.size(), nx = static_cast<int>(x.size()), nu = static_cast<int>(u.size());
+  Eigen::MatrixXd Gx(m, nx), Gu(m, nu), Gp(m, 0);
+  Eigen::VectorXd Gt(m), p(0), gp(m), gm(m);
+  c.jacobian(t, x, u, p, Gx, Gu, Gp, Gt);
+  const double h = 1e-6;
+  double err = 0.0;
+  for (int i = 0; i < nx + nu; ++i) {
+    Eigen::VectorXd xp = x, xm = x, up = u, um = u;
+    if (i < nx)
+      xp[i] += h, xm[i] -= h;
+    else
+      up[i - nx] += h, um[i - nx] -= h;
+    c.eval(t, xp, up, p, gp);
+    c.eval(t, xm, um, p, gm);
+    const Eigen::VectorXd num = (gp - gm) / (2 * h);
+    const Eigen::VectorXd ana =
+        i < nx ? Eigen::VectorXd(Gx.col(i)) : Eigen::VectorXd(Gu.col(i - nx));
+    for (int r = 0; r < m; ++r)
+      err = std::max(err, std::abs(ana[r] - num[r]) / (1.0 + std::abs(num[r])));
+  }
+  if (c.timeDependent()) {
+    c.eval(t + h, x, u, p, gp);
+    c.eval(t - h, x, u, p, gm);
+    const Eigen::VectorXd num = (gp - gm) / (2 * h);
+    for (int r = 0; r < m; ++r)
+      err = std::max(err, std::abs(Gt[r] - num[r]) / (1.0 + std::abs(num[r])));
+  }
+  return err;
+}
+
+TEST(HumanoidModel, MassJointsAndSoles) {
+  UrdfOptions uo;
+  uo.floatingBase = true;
+  const Model model = loadUrdf(urdfPath(), uo);
+  EXPECT_EQ(model.nv, 18);
+  EXPECT_NEAR(model.totalMass(), 3.147, 1e-9);
+  int actuated = 0;
+  for (int i = 0; i < model.nv; ++i) {
+    if (!model.actuated[i]) continue;
+    ++actuated;
+    EXPECT_TRUE(std::isfinite(model.effortLimit[i])) << model.jointName[i];
+    EXPECT_TRUE(std::isfinite(model.velocityLimit[i])) << model.jointName[i];
+  }
+  EXPECT_EQ(actuated, 12);
+  Data data(model);
+  forwardKinematics(model, data, VecX::Zero(model.nv));
+  for (const char* s : {"l_sole", "r_sole"}) {
+    const int f = model.frameIndex(s);
+    ASSERT_GE(f, 0) << s;
+    // straight legs: sole 0.0285 + 0.11 + 0.11 + 0.0305 below the torso frame
+    EXPECT_NEAR(framePlacement(model, data, f).p[2], -0.279, 1e-12);
+  }
+}
+
+// Mirrored coordinates put the partner sole at the reflected pose, and mirrored state and
+// torques give mirrored accelerations (left stance vs. right stance) and a mirrored wrench.
+TEST(HumanoidModel, MirrorMapIsASymmetry) {
+  const WalkProblem walk = buildWalkProblem(defaultOptions());
+  const Model& model = *walk.model;
+  const int nv = model.nv;
+  std::mt19937 rng(3);
+  std::uniform_real_distribution<double> U(-0.3, 0.3);
+  Eigen::VectorXd x(2 * nv), xm(2 * nv);
+  for (int i = 0; i < 2 * nv; ++i) x[i] = U(rng);
+  for (int i = 0; i < 2 * nv; ++i) xm[i] = walk.mirrorSign[i] * x[walk.mirrorPermutation[i]];
+  Data d1(model), d2(model);
+  forwardKinematics(model, d1, x.head(nv));
+  forwardKinematics(model, d2, xm.head(nv));
+  const Eigen::Matrix3d S = Eigen::Vector3d(1.0, -1.0, 1.0).asDiagonal();
+  for (const char* side : {"l", "r"}) {
+    for (const std::string& corner : soleCorners(side)) {
+      std::string partner = corner;
+      partner[0] = partner[0] == 'l' ? 'r' : 'l';
+      partner[partner.size() - 1] = partner.back() == 'l' ? 'r' : 'l';
+      const Vec3 p = framePlacement(model, d1, model.frameIndex(corner)).p;
+      const Vec3 pm = framePlacement(model, d2, model.frameIndex(partner)).p;
+      EXPECT_LT((S * p - pm).norm(), 1e-12) << corner;
+    }
+  }
+  SolePhaseDynamics a(walk.model, model.frameIndex("l_sole"));
+  SolePhaseDynamics b(walk.model, model.frameIndex("r_sole"));
+  const int nu = a.nu();
+  Eigen::VectorXd u(nu), um(nu), p(0), fa(2 * nv), fb(2 * nv);
+  for (int c = 0; c < nu; ++c) u[c] = U(rng);
+  for (int c = 0; c < nu; ++c) um[c] = walk.controlSign[c] * u[walk.controlPermutation[c]];
+  a.eval(0, x, u, p, fa);
+  b.eval(0, xm, um, p, fb);
+  for (int i = 0; i < 2 * nv; ++i)
+    EXPECT_NEAR(fb[i], walk.mirrorSign[i] * fa[walk.mirrorPermutation[i]], 1e-8)
+        << model.jointName[i % nv];
+  // a force reflects as S f, a moment (axial vector) as −S n
+  EXPECT_LT((S * a.wrench().tail<3>() - b.wrench().tail<3>()).norm(), 1e-8);
+  EXPECT_LT((-S * a.wrench().head<3>() - b.wrench().head<3>()).norm(), 1e-8);
+}
+
+// The 6-D sole contact holds the sole: its spatial acceleration is zero under q̈.
+TEST(SoleContact, SoleAccelerationIsZero) {
+  const WalkProblem walk = buildWalkProblem(defaultOptions());
+  const Model& model = *walk.model;
+  std::mt19937 rng(11);
+  const int sole = model.frameIndex("l_sole");
+  Data data(model);
+  SoleContactData sd(model, sole);
+  const Eigen::VectorXd x = randomState(walk, rng, 2);
+  VecX tau = VecX::Zero(model.nv);
+  for (int i = 6; i < model.nv; ++i) tau[i] = 0.3 * std::sin(i);
+  soleContactDynamics(model, data, sd, x.head(model.nv), x.tail(model.nv), tau);
+  forwardKinematics(model, data, x.head(model.nv), x.tail(model.nv), sd.qdd);
+  EXPECT_LT(frameClassicalAcceleration(model, data, sole).norm(), 1e-9);
+}
+
+TEST(WalkConstraints, DynamicsJacobianMatchesCentralDifferences) {
+  const WalkProblem walk = buildWalkProblem(defaultOptions());
+  std::mt19937 rng(5);
+  SolePhaseDynamics dyn(walk.model, walk.model->frameIndex("l_sole"));
+  const int nx = dyn.nx(), nu = dyn.nu();
+  for (int trial = 0; trial < 3; ++trial) {
+    const Eigen::VectorXd x = randomState(walk, rng, 3 * trial);
+    const Eigen::VectorXd u = walk.guess.phases[0].controls.col(3 * trial);
+    Eigen::VectorXd p(0), f(nx), fp(nx), fm(nx);
+    Eigen::MatrixXd Jx(nx, nx), Ju(nx, nu), Jp(nx, 0);
+    dyn.jacobian(0, x, u, p, f, Jx, Ju, Jp);
+    const double h = 1e-6;
+    double err = 0;
+    for (int i = 0; i < nx + nu; ++i) {
+      Eigen::VectorXd xp = x, xm = x, up = u, um = u;
+      if (i < nx)
+        xp[i] += h, xm[i] -= h;
+      else
+        up[i - nx] += h, um[i - nx] -= h;
+      dyn.eval(0, xp, up, p, fp);
+      dyn.eval(0, xm, um, p, fm);
+      const Eigen::VectorXd num = (fp - fm) / (2 * h);
+      const Eigen::VectorXd ana =
+          i < nx ? Eigen::VectorXd(Jx.col(i)) : Eigen::VectorXd(Ju.col(i - nx));
+      err = std::max(err, ((ana - num).array().abs() / (1.0 + num.array().abs())).maxCoeff());
+    }
+    EXPECT_LT(err, 1e-5) << "trial " << trial;
+  }
+}
+
+TEST(WalkConstraints, JacobiansMatchCentralDifferences) {
+  WalkProblem walk = buildWalkProblem(defaultOptions());
+  std::mt19937 rng(7);
+  Phase& ph = walk.problem.phases[0];
+  std::vector<std::shared_ptr<PointConstraint>> all = ph.pathConstraints;
+  all.insert(all.end(), ph.initialConstraints.begin(), ph.initialConstraints.end());
+  for (auto& c : all) {
+    for (int trial = 0; trial < 3; ++trial) {
+      const int node = 4 * trial;
+      const Eigen::VectorXd x = randomState(walk, rng, node);
+      const Eigen::VectorXd u = walk.guess.phases[0].controls.col(node);
+      const double t = walk.guess.phases[0].times[node] + 0.01;
+      EXPECT_LT(constraintJacobianError(*c, t, x, u), 1e-5) << c->name() << " trial " << trial;
+    }
+  }
+}
+
+TEST(WalkConstraints, NlpDerivativesMatchCentralDifferences) {
+  WalkOptions o = defaultOptions();
+  o.gridPoints = 4;
+  WalkProblem walk = buildWalkProblem(o);
+  Transcription nlp(walk.problem, CollocationScheme::HermiteSimpson);
+  nlp.setGuess(walk.guess);
+  std::vector<double> x(nlp.numVariables());
+  nlp.initialPoint(x.data());
+  const DerivativeCheck chk = checkDerivatives(nlp, x.data(), 1e-6);
+  EXPECT_LT(chk.maxGradientError, 1e-5);
+  EXPECT_LT(chk.maxJacobianError, 1e-5)
+      << nlp.constraintName(chk.worstRow) << " / " << nlp.variableName(chk.worstCol);
+}
+
+TEST(WalkSolve, ConvergesFromTheDefaultGuess) {
+  Solved& s = solved();
+  EXPECT_TRUE(s.sol.report.converged) << s.sol.report.status;
+}
+
+// Every constraint at every grid point to Ipopt's tolerance (constr_viol_tol 1e-6), the mirror
+// periodicity, and a report of the wrench, CoP and torques.
+TEST(WalkSolve, PlanSatisfiesItsConstraints) {
+  Solved& s = solved();
+  ASSERT_TRUE(s.sol.report.converged);
+  const double tol = 1e-6;
+  Phase& ph = s.walk.problem.phases[0];
+  const TrajectoryPhase& tp = s.sol.step.phases[0];
+  Eigen::VectorXd p(0);
+  double worst = 0.0;
+  auto check = [&](PointConstraint& c, int j) {
+    Eigen::VectorXd g(c.size());
+    c.eval(tp.times[j] - tp.times[0], tp.states.col(j), tp.controls.col(j), p, g);
+    for (int r = 0; r < c.size(); ++r) {
+      const double v = std::max(c.lower[r] - g[r], g[r] - c.upper[r]);
+      worst = std::max(worst, v);
+      EXPECT_LE(v, tol) << c.name() << " row " << r << " node " << j;
+    }
+  };
+  for (int j = 0; j < tp.gridPoints(); ++j)
+    for (auto& c : ph.pathConstraints) check(*c, j);
+  for (auto& c : ph.initialConstraints) check(*c, 0);
+  for (int j = 0; j < tp.gridPoints(); ++j) {
+    for (int i = 0; i < tp.nx(); ++i) {
+      EXPECT_GE(tp.states(i, j), ph.stateLower[i] - tol) << ph.stateNames[i];
+      EXPECT_LE(tp.states(i, j), ph.stateUpper[i] + tol) << ph.stateNames[i];
+    }
+    for (int c = 0; c < tp.nu(); ++c) {
+      EXPECT_GE(tp.controls(c, j), ph.controlLower[c] - tol) << ph.controlNames[c];
+      EXPECT_LE(tp.controls(c, j), ph.controlUpper[c] + tol) << ph.controlNames[c];
+    }
+  }
+  const Trajectory& cyc = s.sol.cycle;
+  const Eigen::VectorXd x0 = cyc.phases[0].states.col(0);
+  const Eigen::VectorXd xT = cyc.phases[1].states.rightCols(1);
+  const int bx = s.walk.model->jointIndex("base_x");
+  for (int i = 0; i < tp.nx(); ++i) {
+    const double shift = i == bx ? 2.0 * s.walk.stepLength : 0.0;
+    EXPECT_NEAR(xT[i], x0[i] + shift, tol) << ph.stateNames[i];
+  }
+  auto wrench = std::dynamic_pointer_cast<SoleWrenchConstraint>(ph.pathConstraints[0]);
+  ASSERT_TRUE(wrench);
+  double fzMin = 1e9, fzMax = 0, copX = 0, copY = 0, peakTau = 0;
+  for (int j = 0; j < tp.gridPoints(); ++j) {
+    Eigen::VectorXd g(wrench->size());
+    wrench->eval(0, tp.states.col(j), tp.controls.col(j), p, g);
+    fzMin = std::min(fzMin, wrench->wrench()[5]);
+    fzMax = std::max(fzMax, wrench->wrench()[5]);
+    copX = std::max(copX, std::abs(wrench->centerOfPressure()[0]));
+    copY = std::max(copY, std::abs(wrench->centerOfPressure()[1]));
+    peakTau = std::max(peakTau, tp.controls.col(j).cwiseAbs().maxCoeff());
+  }
+  std::printf(
+      "[walk] worst constraint violation %.2e; f_z in [%.2f, %.2f] N, max |CoP| x %.4f y %.4f m, "
+      "peak |tau| %.3f N m\n",
+      worst, fzMin, fzMax, copX, copY, peakTau);
+}
+
+// Ten and more steps in MuJoCo on the MJCF exported from the same model, box soles, PD +
+// feedforward. Thresholds of issue 9.
+TEST(WalkReplay, TenStepsInMujoco) {
+  Solved& s = solved();
+  ASSERT_TRUE(s.sol.report.converged);
+  const Model& model = *s.walk.model;
+  const int nv = model.nv;
+  const double period = 2.0 * s.walk.options.stepTime;
+  const std::vector<std::string> feet = {"l_sole", "r_sole"};
+
+  mj::MjcfOptions mo;
+  mo.timestep = envOr("COLLOCO_WALK_DT", 0.0005);
+  mo.integrator = mj::Integrator::Euler;
+  const double thick = 0.004;
+  for (const auto& f : feet) {
+    mj::ContactBox box;
+    box.frame = f;
+    box.halfSize = Vec3(0.5 * s.walk.options.sole.length, 0.5 * s.walk.options.sole.width, thick);
+    box.placement.p = Vec3(0.0, 0.0, thick);  // bottom face on the sole plane
+    mo.contactBoxes.push_back(box);
+  }
+  mo.friction = Vec3(1.0, 0.005, 0.0001);
+  mo.solref = Eigen::Vector2d(envOr("COLLOCO_WALK_SOLREF", 0.005), 1.0);
+  std::string xml = mj::exportMjcf(model, mo);
+  const int noslip = static_cast<int>(envOr("COLLOCO_WALK_NOSLIP", 10));
+  if (noslip > 0)
+    xml = std::regex_replace(xml, std::regex("<option "),
+                             "<option noslip_iterations=\"" + std::to_string(noslip) + "\" ");
+  const mj::ModelPtr m = mj::loadXmlString(xml, "humanoid.xml");
+  mj::Replayer replayer(model, m.get());
+
+  const Trajectory& cyc = s.sol.cycle;
+  std::vector<int> actuated;
+  for (int i = 0; i < nv; ++i)
+    if (model.actuated[i]) actuated.push_back(i);
+  const mj::Reference oneCycle = [&](double t, VecX& q, VecX& v, VecX& uff) {
+    const Eigen::VectorXd x = cyc.state(t);
+    const Eigen::VectorXd u = cyc.control(t);
+    q = x.head(nv);
+    v = x.tail(nv);
+    uff = VecX::Zero(nv);
+    for (size_t c = 0; c < actuated.size(); ++c) uff[actuated[c]] = u[c];
+  };
+  VecX shift = VecX::Zero(nv);
+  shift[model.jointIndex("base_x")] = 2.0 * s.walk.stepLength;
+  const mj::Reference gait = mj::periodicReference(oneCycle, 0.0, period, shift);
+
+  mj::ReplayOptions ro;
+  const double cycles = 6;
+  ro.duration = cycles * period;
+  ro.controlRate = envOr("COLLOCO_WALK_RATE", 1000);
+  ro.kpDefault = envOr("COLLOCO_WALK_KP", 20.0);
+  ro.kdDefault = envOr("COLLOCO_WALK_KD", 0.3);
+  ro.fallHeight = 0.15;
+  ro.footGeoms = feet;
+  ro.cyclePeriod = period;
+  const double T = s.walk.options.stepTime;
+  ro.plannedStance = [T](double t, int foot) {
+    const int step = static_cast<int>(std::floor(t / T + 1e-9));
+    return (step % 2 == 0) == (foot == 0);
+  };
+  const mj::ReplayResult r = replayer.run(gait, ro);
+  const mj::ReplayMetrics& met = r.metrics;
+  const double speedError = std::abs(met.forwardSpeedError) / std::abs(met.planForwardSpeed);
+  std::printf(
+      "[walk replay] cycles %.2f (%.1f steps), fell %d (at %.3f s), joint_rms_rad %.4f (max "
+      "%.4f), forward speed plan %.4f sim %.4f (error %.1f %%), contact_agreement %.3f, base "
+      "position rms %.4f m, orientation rms %.4f rad, feedback ratio %.2f, saturated %.3f, "
+      "slip %.4f m\n",
+      met.cycles, 2 * met.cycles, met.fell, met.fellAt, met.jointRms, met.jointMax,
+      met.planForwardSpeed, met.simForwardSpeed, 100 * speedError, met.contactAgreement,
+      met.basePositionRms, met.baseOrientationRms, met.feedbackRatio, met.saturatedFraction,
+      met.footSlipMax);
+  EXPECT_GE(met.cycles, 5.0);
+  EXPECT_FALSE(met.fell);
+  EXPECT_LE(met.jointRms, 0.05);
+  EXPECT_LE(speedError, 0.10);
+  EXPECT_GE(met.contactAgreement, 0.90);
+  EXPECT_LE(met.baseOrientationRms, 0.05);
+}
+
+}  // namespace
