@@ -142,7 +142,9 @@ class Writer {
     o << "  <compiler angle=\"radian\" inertiafromgeom=\"false\"/>\n";
     const Vec3 g = opt_.useModelGravity ? model_.gravity : opt_.gravity;
     o << "  <option timestep=\"" << num(opt_.timestep) << "\" integrator=\""
-      << integratorName(opt_.integrator) << "\" gravity=\"" << vec(g) << "\"/>\n";
+      << integratorName(opt_.integrator) << "\" gravity=\"" << vec(g) << "\"";
+    if (opt_.noslipIterations > 0) o << " noslip_iterations=\"" << opt_.noslipIterations << "\"";
+    o << "/>\n";
     o << "  <visual>\n    <global offwidth=\"" << opt_.offscreenWidth << "\" offheight=\""
       << opt_.offscreenHeight << "\"/>\n    <headlight ambient=\"0.3 0.3 0.3\"/>\n  </visual>\n";
     o << "  <asset>\n"

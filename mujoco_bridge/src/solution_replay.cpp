@@ -398,7 +398,10 @@ ReplaySetup replaySetup(const SolutionReplayInput& input, const SolutionReplayOp
     s.replay.fallHeight = r.number("fall_height", s.replay.fallHeight);
     if (r.has("contact")) {
       const YamlNode c = r.at("contact");
-      c.expectKeys({"friction", "solref", "solimp"});
+      c.expectKeys({"friction", "solref", "solimp", "noslip_iterations"});
+      s.mjcf.noslipIterations = c.integer("noslip_iterations", 0);
+      if (s.mjcf.noslipIterations < 0 || s.mjcf.noslipIterations > 1000)
+        c.at("noslip_iterations").fail("expected 0..1000");
       const auto vec = [&](const char* key, auto& out, size_t n) {
         if (!c.has(key)) return;
         const std::vector<double> x = c.at(key).asNumbers();
@@ -453,6 +456,10 @@ json metricsJson(const Model& model, const ReplayMetrics& met, bool periodicOrCo
   r["sim_forward_speed_mps"] = met.hasBase ? number(met.simForwardSpeed) : json(nullptr);
   r["forward_speed_error"] =
       met.hasBase && periodicOrContacts ? number(met.forwardSpeedError) : json(nullptr);
+  r["forward_speed_error_relative"] =
+      met.hasBase && periodicOrContacts && met.planForwardSpeed != 0.0
+          ? number(std::abs(met.forwardSpeedError) / std::abs(met.planForwardSpeed))
+          : json(nullptr);
   r["contact_agreement"] =
       met.hasContactSchedule && !met.feet.empty() ? number(met.contactAgreement) : json(nullptr);
   r["foot_slip_max_m"] = met.feet.empty() ? json(nullptr) : number(met.footSlipMax);
@@ -591,6 +598,14 @@ SolutionReplay replaySolution(const SolutionReplayInput& input,
   const ReplayMetrics& met = out.result.metrics;
 
   json r = metricsJson(model, met, periodic || hasSchedule);
+  // base height: RMS of z* − z over the samples (floating base: q[2] is base_z)
+  if (met.hasBase && !out.result.samples.empty()) {
+    double sq = 0.0;
+    for (const auto& smp : out.result.samples) sq += std::pow(smp.qPlan[2] - smp.q[2], 2);
+    r["base_height_rms_m"] = number(std::sqrt(sq / out.result.samples.size()));
+  } else {
+    r["base_height_rms_m"] = nullptr;
+  }
   r["open_loop"] = ro.openLoop;
   r["mode"] = !muscles ? "torque" : (inLoop ? "muscles_in_loop" : "muscle_torque_feedforward");
   r["duration_s"] = ro.duration;

@@ -13,6 +13,7 @@
 #include <filesystem>
 #include <iostream>
 
+#include "colloco/legged/trot_scenario.hpp"
 #include "colloco/mujoco/filmstrip.hpp"
 #include "colloco/mujoco/solution_replay.hpp"
 #include "colloco/mujoco/video.hpp"
@@ -81,10 +82,10 @@ struct RenderSettings {
   bool enabled = true;
 };
 
-RenderSettings renderSettings(const scenario::Scenario& sc) {
+RenderSettings renderSettings(const YAML::Node& render, const std::string& file) {
   RenderSettings s;
-  if (!sc.render || sc.render.IsNull()) return s;
-  const YamlNode r(sc.render, sc.file, "render");
+  if (!render || render.IsNull()) return s;
+  const YamlNode r(render, file, "render");
   r.expectKeys({"enabled", "width", "height", "fps", "speed", "snapshots", "ghost",
                 "contact_forces", "camera"});
   s.enabled = r.boolean("enabled", true);
@@ -242,27 +243,67 @@ std::vector<report::MetricRow> metricRows(const nlohmann::json& validation) {
   return rows;
 }
 
+/// What the stages after the solve need from the scenario file.
+struct RunScenario {
+  std::string name, file, description;
+  YAML::Node replay, validation;
+  RenderSettings render;
+};
+
+int replayValidateRender(const RunArgs& args, Progress& progress, const RunScenario& sc,
+                         const fs::path& outDir, const nlohmann::json& solution,
+                         const SolveReport& r);
+
+/// A legged gait (top-level `gait:`): colloco::legged builds and solves it, the rest is shared.
+int runLeggedScenario(const RunArgs& args, Progress& progress) {
+  progress.update(args.scenario + ": optimizing…");
+  const legged::LeggedScenarioSolution sol =
+      legged::optimizeLeggedScenario(args.scenario, args.grid, [&](const IterationInfo& it) {
+        progress.update(args.scenario + ": optimize iteration " + std::to_string(it.iteration) +
+                        fmt("  objective %.6g", it.objective) +
+                        fmt("  infeasibility %.2e", it.primalInfeasibility) +
+                        fmt("  %.2f s", it.elapsedSeconds));
+        return true;
+      });
+  const legged::LeggedScenario& ls = sol.scenario;
+  const RunScenario sc{ls.name,   ls.file,       ls.description,
+                       ls.replay, ls.validation, renderSettings(ls.render, ls.file)};
+  const fs::path outDir = args.out.empty() ? fs::path("renders") / sc.name : fs::path(args.out);
+  fs::create_directories(outDir);
+  return replayValidateRender(args, progress, sc, outDir, sol.document, sol.solution.report);
+}
+
 int runScenario(const RunArgs& args) {
   Progress progress(args.quiet, args.verbose);
-  const scenario::Scenario sc = scenario::loadScenario(args.scenario);
-  const RenderSettings render = renderSettings(sc);
+  if (legged::isLeggedScenario(args.scenario)) return runLeggedScenario(args, progress);
+  const scenario::Scenario scenarioFile = scenario::loadScenario(args.scenario);
+  const RunScenario sc{
+      scenarioFile.name,        scenarioFile.file,
+      scenarioFile.description, scenarioFile.replay,
+      scenarioFile.validation,  renderSettings(scenarioFile.render, scenarioFile.file)};
   const fs::path outDir = args.out.empty() ? fs::path("renders") / sc.name : fs::path(args.out);
   fs::create_directories(outDir);
 
   // 1. optimize
   progress.update(sc.name + ": optimizing…");
   const scenario::ScenarioSolution sol =
-      scenario::optimizeScenario(sc, args.grid, [&](const IterationInfo& it) {
+      scenario::optimizeScenario(scenarioFile, args.grid, [&](const IterationInfo& it) {
         progress.update(sc.name + ": optimize iteration " + std::to_string(it.iteration) +
                         fmt("  objective %.6g", it.objective) +
                         fmt("  infeasibility %.2e", it.primalInfeasibility) +
                         fmt("  %.2f s", it.elapsedSeconds));
         return true;
       });
-  const nlohmann::json solution = scenario::solutionJson(sc, sol);
+  return replayValidateRender(args, progress, sc, outDir, scenario::solutionJson(scenarioFile, sol),
+                              sol.result.report);
+}
+
+int replayValidateRender(const RunArgs& args, Progress& progress, const RunScenario& sc,
+                         const fs::path& outDir, const nlohmann::json& solution,
+                         const SolveReport& r) {
+  const RenderSettings& render = sc.render;
   const fs::path solutionPath = outDir / "solution.json";
   scenario::writeJsonAtomically(solution, solutionPath.string());
-  const auto& r = sol.result.report;
   progress.done(sc.name + ": optimize " + r.status + " after " + std::to_string(r.iterations) +
                 " iterations" + fmt(", %.3f s", r.wallSeconds) +
                 fmt(", objective %.6g", r.objective) + "; NLP " +

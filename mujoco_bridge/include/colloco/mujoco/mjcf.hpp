@@ -65,6 +65,9 @@ struct MjcfOptions {
   Eigen::Matrix<double, 5, 1> solimp =
       (Eigen::Matrix<double, 5, 1>() << 0.9, 0.95, 0.001, 0.5, 2.0).finished();
   double contactRadius = 0.02;  ///< default sphere radius [m]
+  /// <option noslip_iterations>: > 0 adds MuJoCo's no-slip solver pass, which removes the creep
+  /// of loaded contacts under its soft friction (sticking feet of a gait); 0 leaves it off.
+  int noslipIterations = 0;
   std::vector<ContactSphere> contactSpheres;
   std::vector<ContactBox> contactBoxes;
   bool linkCollision = false;  ///< visual link geoms also collide with the floor (fall checks)

@@ -27,8 +27,10 @@
 //                              # the trajectory's phase contacts)
 //     foot_radius: 0.02        # [m]
 //     fall_height: 0.05        # floating base: fell when base_z drops below [m]
-//     contact: {friction: [1, 0.005, 0.0001], solref: [0.02, 1], solimp: [0.9, 0.95, 0.001, 0.5,
-//     2]} compare_open_loop: true  # also replay feedforward only and report its joint errors
+//     contact: {friction: [1, 0.005, 0.0001], solref: [0.02, 1],
+//               solimp: [0.9, 0.95, 0.001, 0.5, 2],
+//               noslip_iterations: 10}   # MuJoCo's no-slip pass (0: off): sticking feet
+//     compare_open_loop: true  # also replay feedforward only and report its joint errors
 #pragma once
 
 #include <yaml-cpp/yaml.h>
@@ -169,7 +171,9 @@ ReplaySetup replaySetup(const SolutionReplayInput& input, const SolutionReplayOp
 /// Checks the input (joint names against the model, trajectory layout, NaN), exports the MJCF,
 /// replays and measures. The "replay" object holds joint_rms_rad, joint_max_rad, fell, cycles,
 /// base_position_rms_m and base_orientation_rms_rad (null without floating base),
-/// forward_speed_error and contact_agreement (null where not applicable), feedback_ratio,
+/// base_height_rms_m (RMS of z* − z of the base), forward_speed_error (sim − plan [m/s]),
+/// forward_speed_error_relative (|sim − plan| / |plan|) and contact_agreement (null where not
+/// applicable), feedback_ratio,
 /// "joints" (per joint), "feet", and for muscle models "muscles" (reserve and muscle torque RMS
 /// and their ratio). Throws SolutionError (bad solution) or InputFileError (bad replay map).
 SolutionReplay replaySolution(const SolutionReplayInput& input,
