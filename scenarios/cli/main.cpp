@@ -14,6 +14,7 @@ int main(int argc, char** argv) {
   addOptimizeCommand(app, exitCode);
   addReplayCommand(app, exitCode);
   addRunCommand(app, exitCode);
+  addValidateCommand(app, exitCode);
   addPendingCommands(app, exitCode);
   try {
     app.parse(argc, argv);

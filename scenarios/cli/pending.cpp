@@ -6,8 +6,7 @@
 namespace colloco::cli {
 
 void addPendingCommands(CLI::App& app, int& exitCode) {
-  const char* pending[][2] = {{"render", "render a replay to video"},
-                              {"validate", "check a report against a scenario's thresholds"}};
+  const char* pending[][2] = {{"render", "render a replay to video"}};
   for (auto& p : pending) {
     const std::string name = p[0];
     auto* sub = app.add_subcommand(name, p[1]);
