@@ -373,12 +373,14 @@ TEST(WalkReplay, TenStepsInMujoco) {
   shift[model.jointIndex("base_x")] = 2.0 * s.walk.stepLength;
   const mj::Reference gait = mj::periodicReference(oneCycle, 0.0, period, shift);
 
+  // gains: kp 40–50, kd 0.06–0.08 N·m·s/rad all meet the targets (also at dt 0.25 and 1 ms);
+  // kp ≤ 30 or kd ≥ 0.1 fall or chatter (kd/I·dt grows large at the light feet)
   mj::ReplayOptions ro;
-  const double cycles = 6;
+  const double cycles = 6;  // 12 steps
   ro.duration = cycles * period;
   ro.controlRate = envOr("COLLOCO_WALK_RATE", 1000);
-  ro.kpDefault = envOr("COLLOCO_WALK_KP", 20.0);
-  ro.kdDefault = envOr("COLLOCO_WALK_KD", 0.3);
+  ro.kpDefault = envOr("COLLOCO_WALK_KP", 45.0);
+  ro.kdDefault = envOr("COLLOCO_WALK_KD", 0.08);
   ro.fallHeight = 0.15;
   ro.footGeoms = feet;
   ro.cyclePeriod = period;

@@ -159,7 +159,11 @@ SoleWrenchConstraint::SoleWrenchConstraint(std::shared_ptr<const Model> model, i
       ddata_(*model_),
       sd_(*model_, soleFrame),
       tau_(VecX::Zero(model_->nv)),
-      R_(Eigen::Matrix3d::Identity()) {
+      R_(Eigen::Matrix3d::Identity()),
+      dw_dq_(MatX::Zero(6, model_->nv)),
+      dw_dv_(MatX::Zero(6, model_->nv)),
+      dw_dtau_(MatX::Zero(6, model_->nv)),
+      dn_dq_(3, model_->nv) {
   lower = Eigen::VectorXd::Zero(size());
   upper = Eigen::VectorXd::Constant(size(), std::numeric_limits<double>::infinity());
 }
@@ -211,20 +215,22 @@ void SoleWrenchConstraint::jacobian(double, const CVecRef& x, const CVecRef& u, 
   soleContactDerivatives(*model_, data_, ddata_, sd_, x.head(nv), x.segment(nv, nv), tau_);
   R_ = framePlacement(*model_, data_, sd_.frame).R;
   const Vec3 n = sd_.wrench.head<3>();
-  // d(Rᵀ n) = Rᵀ dn + Rᵀ [n]× J_ω dq   (dR = [J_ω dq]× R)
-  MatX dw_dq = sd_.dw_dq, dw_dv = sd_.dw_dv;
-  Eigen::Matrix<double, 3, Eigen::Dynamic> dnq = sd_.dw_dq.topRows(3) + skew(n) * sd_.J.topRows(3);
-  dw_dq.topRows(2) = (R_.transpose() * dnq).topRows(2);
-  dw_dv.topRows(2) = (R_.transpose() * sd_.dw_dv.topRows(3)).topRows(2);
-  MatX dw_dtau(6, nv);
-  dw_dtau = sd_.dw_dtau;
-  dw_dtau.topRows(2) = (R_.transpose() * sd_.dw_dtau.topRows(3)).topRows(2);
+  // d(Rᵀ n) = Rᵀ dn + Rᵀ [n]× J_ω dq   (dR = [J_ω dq]× R); row 2 keeps the world n_z
+  dw_dq_ = sd_.dw_dq;
+  dw_dv_ = sd_.dw_dv;
+  dw_dtau_ = sd_.dw_dtau;
+  dn_dq_.noalias() = skew(n) * sd_.J.topRows(3);
+  dn_dq_ += sd_.dw_dq.topRows(3);
+  dw_dq_.topRows(2).noalias() = R_.transpose().topRows(2) * dn_dq_;
+  dw_dv_.topRows(2).noalias() = R_.transpose().topRows(2) * sd_.dw_dv.topRows(3);
+  dw_dtau_.topRows(2).noalias() = R_.transpose().topRows(2) * sd_.dw_dtau.topRows(3);
   Eigen::Matrix<double, 11, 6> C;
   Eigen::Matrix<double, 11, 1> g0;
   wrenchRows(lim_, C, g0);
-  Gx.leftCols(nv) = C * dw_dq;
-  Gx.rightCols(nv) = C * dw_dv;
-  for (size_t c = 0; c < actuated_.size(); ++c) Gu.col(c) = C * dw_dtau.col(actuated_[c]);
+  Gx.leftCols(nv).noalias() = C * dw_dq_;
+  Gx.rightCols(nv).noalias() = C * dw_dv_;
+  for (size_t c = 0; c < actuated_.size(); ++c)
+    Gu.col(c).noalias() = C * dw_dtau_.col(actuated_[c]);
   Gp.setZero();
 }
 

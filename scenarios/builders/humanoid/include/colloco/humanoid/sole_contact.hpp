@@ -118,7 +118,9 @@ class SoleWrenchConstraint : public PointConstraint {
   DerivativeData ddata_;
   SoleContactData sd_;
   VecX tau_;
-  Eigen::Matrix3d R_;  ///< sole orientation of the last evaluation
+  Eigen::Matrix3d R_;             ///< sole orientation of the last evaluation
+  MatX dw_dq_, dw_dv_, dw_dtau_;  ///< 6 × nv: derivatives of [n'; f] (moment in sole axes)
+  Eigen::Matrix<double, 3, Eigen::Dynamic> dn_dq_;  ///< 3 × nv scratch
 };
 
 /// Sole flat on the ground: g = [z_s; R_s(2,0); R_s(2,1)] (height of the sole origin, and the z
