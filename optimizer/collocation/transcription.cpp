@@ -57,6 +57,25 @@ struct LinkWork {
   std::vector<int> toCol, fromCol, toSlot, fromSlot;
 };
 
+// Hessian of the Lagrangian by differences of exact first derivatives, per phase. Slots are
+// lower-triangle triplet indices of a dense square block, column-major, -1 where the entry is in
+// the upper triangle or involves a fixed variable.
+struct HessianPhaseWork {
+  std::vector<int> nodeSlots;      // N blocks of s x s over [x_j u_j]
+  std::vector<int> intervalSlots;  // N-1 blocks of 2s x 2s over [x_j u_j x_j+1 u_j+1]
+  Eigen::MatrixXd W;               // nx x N: accumulated multipliers of f at the grid points
+  Eigen::VectorXd costW;           // N: weight of the Lagrange-cost Hessian at the grid points
+  Eigen::MatrixXd Hn, Hm, Hc, D, HD, Hi, Jxs, Jus, Jps;
+  Eigen::VectorXd xs, us, fs, g0, g1, a, mu, Lx, Lu, Lp, dx, dp;
+};
+
+// A Hessian column of the duration or of a parameter: (row, slot) pairs of its lower-triangle
+// entries (rows of non-dense variables, and dense rows at or below the diagonal).
+struct DenseColumn {
+  int index = 0;  // reduced
+  std::vector<std::pair<int, int>> entries;
+};
+
 }  // namespace
 
 struct Transcription::Impl {
@@ -71,9 +90,17 @@ struct Transcription::Impl {
   std::vector<PhaseWork> phases;
   std::vector<LinkWork> links;
   bool valuesReady = false, jacobiansReady = false, havePoint = false;
+  // Hessian (JacobianDifferences only)
+  HessianOption hessian = HessianOption::LimitedMemory;
+  bool centralDifferences = false;
+  std::vector<int> hessRows, hessCols;
+  std::vector<HessianPhaseWork> hessPhases;
+  std::vector<DenseColumn> denseColumns;
+  Eigen::VectorXd xPert, lagA, lagB;
+  std::vector<double> jacScratch;
 
-  Impl(OptimalControlProblem& p, CollocationScheme s, PhaseGrids g)
-      : prob(p), scheme(s), grids(std::move(g)) {}
+  Impl(OptimalControlProblem& p, CollocationScheme s, PhaseGrids g, HessianOption hess)
+      : prob(p), scheme(s), grids(std::move(g)), hessian(hess) {}
 
   auto xSeg(const PhaseWork& w, int j) { return z.segment(w.offset + j * w.stride, w.nx); }
   auto uSeg(const PhaseWork& w, int j) { return z.segment(w.offset + j * w.stride + w.nx, w.nu); }
@@ -86,6 +113,7 @@ struct Transcription::Impl {
   void computeValues();
   void computeJacobians();
   void fillDefectBlock(PhaseWork& w, int j);
+  void buildHessian();
 };
 
 Block Transcription::Impl::makeBlock(int row0, int rows, std::vector<int> cols) {
@@ -269,6 +297,101 @@ void Transcription::Impl::build() {
   }
   m = row;
   nnz = static_cast<int>(jacRows.size());
+  if (hessian == HessianOption::JacobianDifferences) buildHessian();
+}
+
+void Transcription::Impl::buildHessian() {
+  // lower-triangle pairs (row >= col, reduced indices; the reduction keeps the order)
+  std::vector<std::pair<int, int>> pairs;
+  auto add = [&](int fa, int fb) {
+    const int ra = fullToReduced[fa], rb = fullToReduced[fb];
+    if (ra >= 0 && rb >= 0) pairs.emplace_back(std::max(ra, rb), std::min(ra, rb));
+  };
+  std::vector<char> dense(n, 0);
+  for (const PhaseWork& w : phases) {
+    const int s = w.stride;
+    for (int j = 0; j + 1 < w.N; ++j)
+      for (int b = 0; b < 2 * s; ++b)
+        for (int a = b; a < 2 * s; ++a) add(w.offset + j * s + a, w.offset + j * s + b);
+    if (fullToReduced[w.tIndex] >= 0) {
+      dense[fullToReduced[w.tIndex]] = 1;
+      for (int f = w.offset; f <= w.tIndex; ++f) add(f, w.tIndex);
+      for (int i = 0; i < np; ++i) add(pOffset + i, w.tIndex);
+    }
+  }
+  for (int i = 0; i < np; ++i) {
+    if (fullToReduced[pOffset + i] < 0) continue;
+    dense[fullToReduced[pOffset + i]] = 1;
+    for (int f = 0; f < nFull; ++f) add(f, pOffset + i);
+  }
+  std::sort(pairs.begin(), pairs.end());
+  pairs.erase(std::unique(pairs.begin(), pairs.end()), pairs.end());
+  for (const auto& [r, c] : pairs) {
+    hessRows.push_back(r);
+    hessCols.push_back(c);
+  }
+  auto slotOf = [&](int fa, int fb) {
+    const int ra = fullToReduced[fa], rb = fullToReduced[fb];
+    if (ra < 0 || rb < 0 || ra < rb) return -1;
+    const auto it = std::lower_bound(pairs.begin(), pairs.end(), std::make_pair(ra, rb));
+    return static_cast<int>(it - pairs.begin());
+  };
+  hessPhases.resize(phases.size());
+  for (size_t k = 0; k < phases.size(); ++k) {
+    const PhaseWork& w = phases[k];
+    HessianPhaseWork& hw = hessPhases[k];
+    const int s = w.stride, nx = w.nx, nu = w.nu;
+    hw.nodeSlots.assign(static_cast<size_t>(w.N) * s * s, -1);
+    hw.intervalSlots.assign(static_cast<size_t>(w.N - 1) * 4 * s * s, -1);
+    for (int j = 0; j < w.N; ++j)
+      for (int b = 0; b < s; ++b)
+        for (int a = b; a < s; ++a)
+          hw.nodeSlots[static_cast<size_t>(j) * s * s + b * s + a] =
+              slotOf(w.offset + j * s + a, w.offset + j * s + b);
+    for (int j = 0; j + 1 < w.N; ++j)
+      for (int b = 0; b < 2 * s; ++b)
+        for (int a = b; a < 2 * s; ++a)
+          hw.intervalSlots[static_cast<size_t>(j) * 4 * s * s + b * 2 * s + a] =
+              slotOf(w.offset + j * s + a, w.offset + j * s + b);
+    hw.W.setZero(nx, w.N);
+    hw.costW.setZero(w.N);
+    for (auto* M : {&hw.Hn, &hw.Hm, &hw.Hc}) M->setZero(s, s);
+    hw.D.setZero(s, 2 * s);
+    hw.HD.setZero(s, 2 * s);
+    hw.Hi.setZero(2 * s, 2 * s);
+    hw.Jxs.setZero(nx, nx);
+    hw.Jus.setZero(nx, nu);
+    hw.Jps.setZero(nx, np);
+    for (auto* v : {&hw.fs, &hw.a, &hw.mu, &hw.Lx, &hw.dx}) v->setZero(nx);
+    for (auto* v : {&hw.Lu, &hw.us}) v->setZero(nu);
+    for (auto* v : {&hw.Lp, &hw.dp}) v->setZero(np);
+    hw.xs.setZero(nx);
+    hw.g0.setZero(s);
+    hw.g1.setZero(s);
+  }
+  // dense columns: durations and parameters, from differences of the Lagrangian gradient
+  std::vector<std::vector<int>> coupled(n);  // rows coupled to each dense column
+  for (size_t i = 0; i < pairs.size(); ++i) {
+    const auto [r, c] = pairs[i];
+    if (dense[c]) coupled[c].push_back(r);
+    if (dense[r] && r != c) coupled[r].push_back(c);
+  }
+  for (int d = 0; d < n; ++d) {
+    if (!dense[d]) continue;
+    DenseColumn col;
+    col.index = d;
+    for (int r : coupled[d]) {
+      if (dense[r] && r < d) continue;  // taken from column r
+      const auto key = std::make_pair(std::max(r, d), std::min(r, d));
+      const auto it = std::lower_bound(pairs.begin(), pairs.end(), key);
+      col.entries.emplace_back(r, static_cast<int>(it - pairs.begin()));
+    }
+    denseColumns.push_back(std::move(col));
+  }
+  xPert.setZero(n);
+  lagA.setZero(n);
+  lagB.setZero(n);
+  jacScratch.assign(nnz, 0.0);
 }
 
 void Transcription::Impl::setPoint(const double* x, bool newX) {
@@ -378,8 +501,8 @@ void Transcription::Impl::fillDefectBlock(PhaseWork& w, int j) {
 }
 
 Transcription::Transcription(OptimalControlProblem& problem, CollocationScheme scheme,
-                             PhaseGrids grids)
-    : impl_(std::make_unique<Impl>(problem, scheme, std::move(grids))) {
+                             PhaseGrids grids, HessianOption hessian)
+    : impl_(std::make_unique<Impl>(problem, scheme, std::move(grids), hessian)) {
   impl_->build();
   setGuessFromProblem();
 }
@@ -668,6 +791,242 @@ bool Transcription::jacobianValues(const double* x, bool newX, double* values) {
   return finite;
 }
 
+void Transcription::setCentralHessianDifferences(bool central) {
+  impl_->centralDifferences = central;
+}
+bool Transcription::hasHessian() const {
+  return impl_->hessian == HessianOption::JacobianDifferences;
+}
+int Transcription::hessianNonZeros() const {
+  return static_cast<int>(impl_->hessRows.size());
+}
+void Transcription::hessianStructure(int* rows, int* cols) const {
+  std::copy(impl_->hessRows.begin(), impl_->hessRows.end(), rows);
+  std::copy(impl_->hessCols.begin(), impl_->hessCols.end(), cols);
+}
+
+namespace {
+
+// Adds the lower triangle of the dense symmetric block M (dim x dim) through its slot table.
+void scatterLower(const int* slots, const Eigen::MatrixXd& M, double* values) {
+  const int dim = static_cast<int>(M.rows());
+  for (int b = 0; b < dim; ++b)
+    for (int a = b; a < dim; ++a) {
+      const int slot = slots[b * dim + a];
+      if (slot >= 0) values[slot] += M(a, b);
+    }
+}
+
+// Step of a difference in a variable of value v: eps^(1/2) forward, eps^(1/3) central, relative
+// to 1 + |v|, rounded so that v + step is exact.
+double differenceStep(double v, bool central) {
+  const double e = (central ? 6.0555e-6 : 1.4901e-8) * (1.0 + std::abs(v));
+  const volatile double shifted = v + e;
+  return shifted - v;
+}
+
+// H (s x s, s = nx + nu) = the symmetric part of d grad / d[x; u] at (x, u), by forward or
+// central differences of grad(xs, us, out) (out: dim s) in the first `dims` directions; the other
+// columns are zero. Uses hw.xs, hw.us, hw.g0, hw.g1.
+template <class X, class U, class Grad>
+void differenceHessian(HessianPhaseWork& hw, const X& x, const U& u, int dims, bool central,
+                       Eigen::MatrixXd& H, Grad&& grad) {
+  const int nx = static_cast<int>(hw.xs.size());
+  const int s = static_cast<int>(H.rows());
+  hw.xs = x;
+  hw.us = u;
+  if (!central) grad(hw.xs, hw.us, hw.g0);
+  for (int c = 0; c < dims; ++c) {
+    double& v = c < nx ? hw.xs[c] : hw.us[c - nx];
+    const double v0 = v, e = differenceStep(v0, central);
+    v = v0 + e;
+    grad(hw.xs, hw.us, hw.g1);
+    if (central) {
+      v = v0 - e;
+      grad(hw.xs, hw.us, hw.g0);
+      H.col(c) = (hw.g1 - hw.g0) / (2 * e);
+    } else {
+      H.col(c) = (hw.g1 - hw.g0) / e;
+    }
+    v = v0;
+  }
+  for (int c = dims; c < s; ++c) H.col(c).setZero();
+  for (int b = 0; b < s; ++b)
+    for (int a = b + 1; a < s; ++a) H(a, b) = H(b, a) = 0.5 * (H(a, b) + H(b, a));
+}
+
+}  // namespace
+
+bool Transcription::hessianValues(const double* x, bool newX, double sigma, const double* lambda,
+                                  bool /*newLambda*/, double* values) {
+  auto& d = *impl_;
+  if (d.hessian != HessianOption::JacobianDifferences) return false;
+  const bool central = d.centralDifferences;
+  std::fill(values, values + d.hessRows.size(), 0.0);
+
+  // columns of the durations and parameters: differences of the NLP's Lagrangian gradient
+  auto lagrangianGradient = [&](Eigen::VectorXd& out) {
+    bool ok = gradient(d.xPert.data(), true, out.data());
+    ok = jacobianValues(d.xPert.data(), false, d.jacScratch.data()) && ok;
+    out *= sigma;
+    for (int k = 0; k < d.nnz; ++k) out[d.jacCols[k]] += d.jacScratch[k] * lambda[d.jacRows[k]];
+    return ok;
+  };
+  bool ok = true;
+  if (!d.denseColumns.empty()) {
+    d.xPert = Eigen::Map<const Eigen::VectorXd>(x, d.n);
+    if (!central) ok = lagrangianGradient(d.lagB) && ok;
+    for (const DenseColumn& col : d.denseColumns) {
+      const double v0 = x[col.index], e = differenceStep(v0, central);
+      d.xPert[col.index] = v0 + e;
+      ok = lagrangianGradient(d.lagA) && ok;
+      if (central) {
+        d.xPert[col.index] = v0 - e;
+        ok = lagrangianGradient(d.lagB) && ok;
+      }
+      d.xPert[col.index] = v0;
+      const double div = central ? 2 * e : e;
+      for (const auto& [r, slot] : col.entries) values[slot] += (d.lagA[r] - d.lagB[r]) / div;
+    }
+    newX = true;  // the caches now hold a perturbed point
+  }
+  d.setPoint(x, newX);
+  d.computeJacobians();
+
+  // state and control blocks: node Hessians of f (accumulated multipliers), midpoint chain rule
+  const bool hs = d.scheme == CollocationScheme::HermiteSimpson;
+  for (size_t k = 0; k < d.phases.size(); ++k) {
+    PhaseWork& w = d.phases[k];
+    HessianPhaseWork& hw = d.hessPhases[k];
+    Phase& ph = d.prob.phases[k];
+    Dynamics& dyn = *ph.dynamics;
+    const int nx = w.nx, nu = w.nu, s = w.stride;
+    const double Tk = d.T(w);
+    const auto& tau = *w.tau;
+    const auto p = d.pSeg();
+    const bool costs = !ph.lagrangeCosts.empty() && sigma != 0.0;
+    // grad = [Jx' wt; Ju' wt] of f at time t
+    auto dynamicsHessian = [&](double t, const auto& xn, const auto& un, const auto& wt,
+                               Eigen::MatrixXd& H) {
+      if (wt.isZero(0.0)) {
+        H.setZero();
+        return;
+      }
+      differenceHessian(
+          hw, xn, un, s, central, H,
+          [&](const Eigen::VectorXd& xs, const Eigen::VectorXd& us, Eigen::VectorXd& out) {
+            dyn.jacobian(t, xs, us, p, hw.fs, hw.Jxs, hw.Jus, hw.Jps);
+            out.head(nx).noalias() = hw.Jxs.transpose() * wt;
+            out.tail(nu).noalias() = hw.Jus.transpose() * wt;
+          });
+    };
+    // H += weight * sum of the Lagrange-cost Hessians at (t, xn, un)
+    auto addCostHessians = [&](double t, const auto& xn, const auto& un, double weight,
+                               Eigen::MatrixXd& H) {
+      for (auto& c : ph.lagrangeCosts) {
+        if (!c->hessian(t, xn, un, p, hw.Hc))
+          differenceHessian(
+              hw, xn, un, s, central, hw.Hc,
+              [&](const Eigen::VectorXd& xs, const Eigen::VectorXd& us, Eigen::VectorXd& out) {
+                double Lt = 0;
+                c->gradient(t, xs, us, p, hw.Lx, hw.Lu, hw.Lp, Lt);
+                out.head(nx) = hw.Lx;
+                out.tail(nu) = hw.Lu;
+              });
+        H += weight * hw.Hc;
+      }
+    };
+    hw.W.setZero();
+    hw.costW.setZero();
+    for (int j = 0; j + 1 < w.N; ++j) {
+      const Eigen::Map<const Eigen::VectorXd> lam(lambda + w.defectRow + j * nx, nx);
+      const double h = Tk * (tau[j + 1] - tau[j]);
+      if (!hs) {
+        hw.W.col(j) -= (h / 2) * lam;
+        hw.W.col(j + 1) -= (h / 2) * lam;
+        hw.costW[j] += sigma * h / 2;
+        hw.costW[j + 1] += sigma * h / 2;
+        continue;
+      }
+      // the midpoint terms -(2h/3) lam' f(y_m) + sigma (2h/3) sum L(y_m), y_m = [x_m; u_m]
+      const double tm = Tk * 0.5 * (tau[j] + tau[j + 1]);
+      hw.mu = (-2 * h / 3) * lam;
+      hw.a.noalias() = w.Jxm[j].transpose() * hw.mu;  // gradient in x_m
+      dynamicsHessian(tm, w.Xm.col(j), w.Um.col(j), hw.mu, hw.Hm);
+      if (costs) {
+        for (auto& c : ph.lagrangeCosts) {
+          double Lt = 0;
+          c->gradient(tm, w.Xm.col(j), w.Um.col(j), p, hw.Lx, hw.Lu, hw.Lp, Lt);
+          hw.a += (sigma * 2 * h / 3) * hw.Lx;
+        }
+        addCostHessians(tm, w.Xm.col(j), w.Um.col(j), sigma * 2 * h / 3, hw.Hm);
+      }
+      // x_m = (x_j + x_j+1)/2 + h/8 (f_j - f_j+1): its second derivatives go to the grid nodes
+      hw.W.col(j) += (-h / 6) * lam + (h / 8) * hw.a;
+      hw.W.col(j + 1) += (-h / 6) * lam - (h / 8) * hw.a;
+      hw.costW[j] += sigma * h / 6;
+      hw.costW[j + 1] += sigma * h / 6;
+      // D = d y_m / d[x_j u_j x_j+1 u_j+1]; the block is D' Hm D
+      auto& D = hw.D;
+      D.block(0, 0, nx, nx) = (h / 8) * w.Jx[j];
+      D.block(0, 0, nx, nx).diagonal().array() += 0.5;
+      D.block(0, nx, nx, nu) = (h / 8) * w.Ju[j];
+      D.block(0, s, nx, nx) = (-h / 8) * w.Jx[j + 1];
+      D.block(0, s, nx, nx).diagonal().array() += 0.5;
+      D.block(0, s + nx, nx, nu) = (-h / 8) * w.Ju[j + 1];
+      D.block(nx, nx, nu, nu).diagonal().setConstant(0.5);
+      D.block(nx, s + nx, nu, nu).diagonal().setConstant(0.5);
+      hw.HD.noalias() = hw.Hm * D;
+      hw.Hi.noalias() = D.transpose() * hw.HD;
+      ok = ok && hw.Hi.allFinite();
+      scatterLower(hw.intervalSlots.data() + static_cast<size_t>(j) * 4 * s * s, hw.Hi, values);
+    }
+    for (int j = 0; j < w.N; ++j) {
+      const double t = Tk * tau[j];
+      dynamicsHessian(t, d.xSeg(w, j), d.uSeg(w, j), hw.W.col(j), hw.Hn);
+      if (costs && hw.costW[j] != 0.0)
+        addCostHessians(t, d.xSeg(w, j), d.uSeg(w, j), hw.costW[j], hw.Hn);
+      // point constraints: differences of G' lam_c
+      auto addConstraints = [&](std::vector<ConstraintWork>& list, int b) {
+        for (auto& cw : list) {
+          const Block& blk = cw.blocks[b];
+          const Eigen::Map<const Eigen::VectorXd> lc(lambda + blk.row0, blk.rows);
+          if (lc.isZero(0.0)) continue;
+          differenceHessian(
+              hw, d.xSeg(w, j), d.uSeg(w, j), s, central, hw.Hc,
+              [&](const Eigen::VectorXd& xs, const Eigen::VectorXd& us, Eigen::VectorXd& out) {
+                cw.c->jacobian(t, xs, us, p, cw.G.leftCols(nx), cw.G.middleCols(nx, nu),
+                               cw.G.rightCols(d.np), cw.Gt);
+                out.head(nx).noalias() = cw.G.leftCols(nx).transpose() * lc;
+                out.tail(nu).noalias() = cw.G.middleCols(nx, nu).transpose() * lc;
+              });
+          hw.Hn += hw.Hc;
+        }
+      };
+      if (!w.path.empty()) addConstraints(w.path, j);
+      if (j == 0) addConstraints(w.initial, 0);
+      if (j == w.N - 1) addConstraints(w.final, 0);
+      if (j == w.N - 1 && sigma != 0.0)
+        for (auto& c : ph.mayerCosts) {
+          hw.Hc.setZero();
+          if (!c->hessian(Tk, d.xSeg(w, j), p, hw.Hc.topLeftCorner(nx, nx)))
+            differenceHessian(
+                hw, d.xSeg(w, j), d.uSeg(w, j), nx, central, hw.Hc,
+                [&](const Eigen::VectorXd& xs, const Eigen::VectorXd&, Eigen::VectorXd& out) {
+                  double dT = 0;
+                  c->gradient(Tk, xs, p, dT, hw.dx, hw.dp);
+                  out.head(nx) = hw.dx;
+                  out.tail(nu).setZero();
+                });
+          hw.Hn += sigma * hw.Hc;
+        }
+      ok = ok && hw.Hn.allFinite();
+      scatterLower(hw.nodeSlots.data() + static_cast<size_t>(j) * s * s, hw.Hn, values);
+    }
+  }
+  return ok;
+}
+
 std::string Transcription::variableName(int i) const {
   const auto& d = *impl_;
   const int full = d.reducedToFull.at(i);
@@ -749,10 +1108,17 @@ Trajectory Transcription::trajectory(const double* x) {
 
 CollocationResult solveCollocation(OptimalControlProblem& problem,
                                    const CollocationOptions& options, const Trajectory* guess) {
-  Transcription nlp(problem, options.scheme, options.grids);
+  Transcription nlp(problem, options.scheme, options.grids, options.hessian);
+  nlp.setCentralHessianDifferences(options.centralHessianDifferences);
   if (guess) nlp.setGuess(*guess);
   CollocationResult result;
-  result.report = solveWithIpopt(nlp, options.solver);
+  if (options.hessian == HessianOption::JacobianDifferences) {
+    SolverOptions solver = options.solver;
+    solver.set("hessian_approximation", "exact");
+    result.report = solveWithIpopt(nlp, solver);
+  } else {
+    result.report = solveWithIpopt(nlp, options.solver);
+  }
   result.report.sizes = nlp.sizes();
   if (!result.report.x.empty()) result.trajectory = nlp.trajectory(result.report.x.data());
   result.trajectory.converged = result.report.converged;

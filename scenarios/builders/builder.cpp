@@ -90,7 +90,7 @@ SolverOptions solverOptions(const Scenario& sc) {
   o.verbose = sc.solver.verbose;
   // defaults measured on the kick (see scenarios/builders/README.md): L-BFGS Hessian
   o.set("hessian_approximation", "limited-memory");
-  if (sc.solver.hessian == "exact") o.set("hessian_approximation", "exact");
+  if (sc.solver.hessian == "jacobian_differences") o.set("hessian_approximation", "exact");
   for (const auto& [name, value] : sc.solver.ipopt) {
     const std::string error = setIpoptOptionFromText(o, name, value);
     if (!error.empty()) throw InputFileError(sc.file + ": solver.ipopt." + name + ": " + error);
@@ -222,6 +222,8 @@ BuiltProblem buildProblem(const Scenario& sc, int gridOverride) {
                                ? CollocationScheme::Trapezoidal
                                : CollocationScheme::HermiteSimpson;
   out.collocation.solver = solverOptions(sc);
+  if (sc.solver.hessian == "jacobian_differences")
+    out.collocation.hessian = HessianOption::JacobianDifferences;
   try {
     out.problem.validate();
   } catch (const std::invalid_argument& e) {

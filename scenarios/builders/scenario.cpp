@@ -460,9 +460,14 @@ Scenario parseScenario(const std::string& text, const std::string& file,
     const YamlNode s = root.at("solver");
     s.expectKeys({"hessian", "ipopt", "verbose"});
     sc.solver.hessian = s.string("hessian", sc.solver.hessian);
-    if (sc.solver.hessian != "limited_memory" && sc.solver.hessian != "exact")
+    if (sc.solver.hessian == "exact")
+      s.at("hessian").fail(
+          "hessian 'exact' needs second derivatives of the dynamics, which the Dynamics "
+          "interface does not supply yet; use jacobian_differences (differences of the exact "
+          "Jacobians) or limited_memory");
+    if (sc.solver.hessian != "limited_memory" && sc.solver.hessian != "jacobian_differences")
       s.at("hessian").fail("unknown hessian '" + sc.solver.hessian +
-                           "' (expected limited_memory or exact)");
+                           "' (expected limited_memory or jacobian_differences)");
     sc.solver.verbose = s.boolean("verbose", false);
     if (s.has("ipopt")) {
       const YamlNode ip = s.at("ipopt");

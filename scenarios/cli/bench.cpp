@@ -131,7 +131,7 @@ double trajectoryDuration(const Trajectory& t) {
   return t.phases.empty() ? 0.0 : t.phases.back().endTime() - t.phases.front().startTime;
 }
 
-nlohmann::json benchKick(const std::string& scenarioFile, int repeats) {
+nlohmann::json benchKick(const std::string& scenarioFile, int repeats, bool shooting) {
   const scenario::Scenario sc = scenario::loadScenario(scenarioFile);
   nlohmann::json out;
   out["scenario"] = scenarioFile;
@@ -152,6 +152,14 @@ nlohmann::json benchKick(const std::string& scenarioFile, int repeats) {
     out["collocation_" + std::to_string(grid) + "_finite_differences"] =
         solveJson(rf.report, trajectoryDuration(rf.trajectory));
   }
+  out["finite_differences_over_exact_10"] =
+      out["collocation_10_finite_differences"]["wall_s"].get<double>() /
+      out["collocation_10"]["wall_s"].get<double>();
+  out["finite_differences_over_exact_60"] =
+      out["collocation_60_finite_differences"]["wall_s"].get<double>() /
+      out["collocation_60"]["wall_s"].get<double>();
+  out["paper_s"] = {{"collocation_10", 1.2}, {"collocation_60", 6.3}};
+  if (!shooting) return out;
   // the direct-shooting baseline: 11 control grid points, RK45, forward differences
   scenario::BuiltProblem shoot = scenario::buildProblem(sc, 11);
   ShootingOptions so;
@@ -163,13 +171,6 @@ nlohmann::json benchKick(const std::string& scenarioFile, int repeats) {
   const double shootWall = sr.report.wallSeconds;
   out["shooting_over_collocation_10"] = shootWall / out["collocation_10"]["wall_s"].get<double>();
   out["shooting_over_collocation_60"] = shootWall / out["collocation_60"]["wall_s"].get<double>();
-  out["finite_differences_over_exact_10"] =
-      out["collocation_10_finite_differences"]["wall_s"].get<double>() /
-      out["collocation_10"]["wall_s"].get<double>();
-  out["finite_differences_over_exact_60"] =
-      out["collocation_60_finite_differences"]["wall_s"].get<double>() /
-      out["collocation_60"]["wall_s"].get<double>();
-  out["paper_s"] = {{"collocation_10", 1.2}, {"collocation_60", 6.3}};
   return out;
 }
 
@@ -238,22 +239,27 @@ void addBenchCommand(CLI::App& app, int& exitCode) {
   kick->add_option("--repeats", repeats, "solves per collocation case; the fastest is reported")
       ->check(CLI::Range(1, 100));
   kick->add_flag("--json", kickJson, "print JSON");
+  static bool noShooting = false;
+  kick->add_flag("--no-shooting", noShooting, "skip the (slow) direct-shooting baseline");
   kick->callback([&exitCode] {
     if (refuseDebug(exitCode)) return;
-    nlohmann::json out = benchKick(kickScenario, repeats);
+    nlohmann::json out = benchKick(kickScenario, repeats, !noShooting);
     out["build_type"] = COLLOCO_BUILD_TYPE;
     if (kickJson) {
       std::cout << out.dump(2) << "\n";
     } else {
       for (const char* k : {"collocation_10", "collocation_60", "collocation_10_finite_differences",
                             "collocation_60_finite_differences", "shooting_11"}) {
+        if (!out.contains(k)) continue;
         const auto& r = out[k];
         std::cout << k << ": " << r["status"].get<std::string>() << ", " << r["iterations"]
                   << " iterations, " << r["wall_s"].get<double>() * 1e3 << " ms, t_f " << r["t_f"]
                   << " s\n";
       }
-      std::cout << "shooting / collocation(10) = " << out["shooting_over_collocation_10"]
-                << ", shooting / collocation(60) = " << out["shooting_over_collocation_60"] << "\n";
+      if (out.contains("shooting_11"))
+        std::cout << "shooting / collocation(10) = " << out["shooting_over_collocation_10"]
+                  << ", shooting / collocation(60) = " << out["shooting_over_collocation_60"]
+                  << "\n";
     }
     exitCode = kOk;
   });

@@ -31,6 +31,17 @@ namespace colloco {
 
 enum class CollocationScheme { HermiteSimpson, Trapezoidal };
 
+/// Hessian of the Lagrangian the transcription offers the solver.
+///  - LimitedMemory: none; Ipopt's L-BFGS approximation.
+///  - JacobianDifferences: second derivatives by differences of the exact first derivatives:
+///    per node (grid points and Hermite-Simpson midpoints) the directional differences of
+///    J(y)^T w for the node's accumulated multiplier w, combined by the exact chain rule of the
+///    midpoint state; point constraints and Lagrange costs likewise (analytic where a cost
+///    provides it); the columns of the duration T and of the parameters by differences of the
+///    NLP's Lagrangian gradient. Not a true second-derivative Hessian (accuracy ~1e-7 forward,
+///    ~1e-10 central, relative).
+enum class HessianOption { LimitedMemory, JacobianDifferences };
+
 /// A normalised grid per phase: increasing, from 0 to 1, >= 2 points.
 using PhaseGrids = std::vector<std::vector<double>>;
 
@@ -41,8 +52,13 @@ class Transcription : public SparseNlp {
  public:
   /// Keeps a reference to `problem` (must outlive this). grids: one per phase (empty: uniform).
   /// Throws std::invalid_argument if the problem or the grids are invalid.
-  Transcription(OptimalControlProblem& problem, CollocationScheme scheme, PhaseGrids grids = {});
+  Transcription(OptimalControlProblem& problem, CollocationScheme scheme, PhaseGrids grids = {},
+                HessianOption hessian = HessianOption::LimitedMemory);
   ~Transcription() override;
+
+  /// JacobianDifferences only: central (2 evaluations per direction) instead of forward
+  /// (1 per direction plus the base point) differences. Default forward.
+  void setCentralHessianDifferences(bool central);
 
   // SparseNlp
   int numVariables() const override;
@@ -55,6 +71,11 @@ class Transcription : public SparseNlp {
   bool constraints(const double* x, bool newX, double* g) override;
   void jacobianStructure(int* rows, int* cols) const override;
   bool jacobianValues(const double* x, bool newX, double* values) override;
+  bool hasHessian() const override;
+  int hessianNonZeros() const override;
+  void hessianStructure(int* rows, int* cols) const override;
+  bool hessianValues(const double* x, bool newX, double objFactor, const double* lambda,
+                     bool newLambda, double* values) override;
   std::string variableName(int i) const override;
   std::string constraintName(int i) const override;
 
@@ -87,6 +108,9 @@ class Transcription : public SparseNlp {
 struct CollocationOptions {
   CollocationScheme scheme = CollocationScheme::HermiteSimpson;
   PhaseGrids grids;  ///< empty: uniform with each phase's gridPoints
+  /// JacobianDifferences makes solveCollocation set Ipopt's hessian_approximation to exact.
+  HessianOption hessian = HessianOption::LimitedMemory;
+  bool centralHessianDifferences = false;  ///< see Transcription::setCentralHessianDifferences
   SolverOptions solver;
 };
 

@@ -18,6 +18,11 @@ class MayerCost {
   /// Returns phi; dT = dphi/dT, dx: dim nx, dp: dim np.
   virtual double gradient(double T, const CVecRef& xf, const CVecRef& p, double& dT, VecRef dx,
                           VecRef dp) = 0;
+  /// Optional d2phi/dxf2 (nx x nx). Return false if not provided: the transcription then
+  /// differences `gradient` where it needs second derivatives.
+  virtual bool hessian(double /*T*/, const CVecRef& /*xf*/, const CVecRef& /*p*/, MatRef /*Hxx*/) {
+    return false;
+  }
   virtual std::string name() const { return "mayer"; }
 };
 
@@ -32,6 +37,10 @@ class MinimumTimeCost : public MayerCost {
     dx.setZero();
     dp.setZero();
     return weight_ * T;
+  }
+  bool hessian(double, const CVecRef&, const CVecRef&, MatRef Hxx) override {
+    Hxx.setZero();
+    return true;
   }
   std::string name() const override { return "minimum_time"; }
 
@@ -55,6 +64,10 @@ class FinalStateCost : public MayerCost {
     dx.noalias() = 2.0 * (Q_ * e_);
     dp.setZero();
     return e_.dot(dx) * 0.5;
+  }
+  bool hessian(double, const CVecRef&, const CVecRef&, MatRef Hxx) override {
+    Hxx = Q_ + Q_.transpose();
+    return true;
   }
   std::string name() const override { return "final_state"; }
 
@@ -90,6 +103,12 @@ class LagrangeCost {
   /// Returns L; Lx: dim nx, Lu: dim nu, Lp: dim np, Lt = dL/dt.
   virtual double gradient(double t, const CVecRef& x, const CVecRef& u, const CVecRef& p, VecRef Lx,
                           VecRef Lu, VecRef Lp, double& Lt) = 0;
+  /// Optional second derivatives with respect to [x; u] at fixed t and p: H, (nx+nu) square.
+  /// Return false if not provided: the transcription then differences `gradient`.
+  virtual bool hessian(double /*t*/, const CVecRef& /*x*/, const CVecRef& /*u*/,
+                       const CVecRef& /*p*/, MatRef /*H*/) {
+    return false;
+  }
   virtual std::string name() const { return "lagrange"; }
 };
 
@@ -109,6 +128,12 @@ class ControlEffortCost : public LagrangeCost {
     Lp.setZero();
     Lt = 0.0;
     return u.dot(Wu_);
+  }
+  bool hessian(double, const CVecRef&, const CVecRef&, const CVecRef&, MatRef H) override {
+    const int nu = static_cast<int>(W_.rows());
+    H.setZero();
+    H.bottomRightCorner(nu, nu) = W_ + W_.transpose();
+    return true;
   }
   std::string name() const override { return "control_effort"; }
 
@@ -152,6 +177,12 @@ class StateTrackingCost : public LagrangeCost {
     Lp.setZero();
     Lt = -2.0 * Qe_.dot(rdot_);
     return e_.dot(Qe_);
+  }
+  bool hessian(double, const CVecRef&, const CVecRef&, const CVecRef&, MatRef H) override {
+    const int nx = static_cast<int>(Q_.rows());
+    H.setZero();
+    H.topLeftCorner(nx, nx) = Q_ + Q_.transpose();
+    return true;
   }
   std::string name() const override { return "state_tracking"; }
 

@@ -87,7 +87,9 @@ struct ScenarioPhase {
 struct Solver {
   /// Ipopt options as given (text); the type comes from Ipopt's registered options.
   std::map<std::string, std::string> ipopt;
-  /// "limited_memory" (default) or "exact" (only where the NLP supplies second derivatives).
+  /// "limited_memory" (default: Ipopt's L-BFGS) or "jacobian_differences" (the transcription's
+  /// Hessian of the Lagrangian by differences of the exact Jacobians). "exact" is rejected until
+  /// the dynamics supply second derivatives.
   std::string hessian = "limited_memory";
   bool verbose = false;
 };

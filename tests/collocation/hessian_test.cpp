@@ -1,0 +1,192 @@
+// The transcription's Hessian of the Lagrangian (HessianOption::JacobianDifferences) against
+// central differences of the NLP's own Lagrangian gradient, Ipopt's second-order derivative
+// checker, and the no-allocation guarantee of its evaluation.
+#include <gtest/gtest.h>
+#include <unistd.h>
+
+#include <cstdio>
+#include <fstream>
+#include <random>
+#include <regex>
+#include <sstream>
+
+#include "colloco/collocation/transcription.hpp"
+#include "colloco/scenario/builder.hpp"
+#include "colloco/scenario/scenario.hpp"
+#include "support/alloc_counter.hpp"
+#include "test_problems.hpp"
+
+namespace colloco {
+namespace {
+
+std::vector<double> randomPoint(Transcription& nlp, unsigned seed, double spread) {
+  std::vector<double> x(nlp.numVariables()), xl(x.size()), xu(x.size());
+  std::vector<double> gl(nlp.numConstraints()), gu(gl.size());
+  nlp.initialPoint(x.data());
+  nlp.bounds(xl.data(), xu.data(), gl.data(), gu.data());
+  std::mt19937 rng(seed);
+  std::uniform_real_distribution<double> d(-spread, spread);
+  for (size_t i = 0; i < x.size(); ++i) x[i] = std::clamp(x[i] + d(rng), xl[i], xu[i]);
+  return x;
+}
+
+// sigma grad f + J' lambda
+std::vector<double> lagrangianGradient(Transcription& nlp, const std::vector<double>& x,
+                                       double sigma, const std::vector<double>& lambda) {
+  const int n = nlp.numVariables(), nnz = nlp.jacobianNonZeros();
+  std::vector<double> g(n), vals(nnz);
+  std::vector<int> rows(nnz), cols(nnz);
+  nlp.jacobianStructure(rows.data(), cols.data());
+  nlp.gradient(x.data(), true, g.data());
+  nlp.jacobianValues(x.data(), false, vals.data());
+  for (int i = 0; i < n; ++i) g[i] *= sigma;
+  for (int k = 0; k < nnz; ++k) g[cols[k]] += vals[k] * lambda[rows[k]];
+  return g;
+}
+
+struct HessianError {
+  double max = 0.0;  // max |H - H_ref| / (1 + |H_ref|), also over entries off the structure
+  int row = -1, col = -1;
+};
+
+HessianError compareHessian(Transcription& nlp, const std::vector<double>& x, double sigma,
+                            const std::vector<double>& lambda) {
+  const int n = nlp.numVariables(), nh = nlp.hessianNonZeros();
+  std::vector<int> rows(nh), cols(nh);
+  std::vector<double> vals(nh);
+  nlp.hessianStructure(rows.data(), cols.data());
+  EXPECT_TRUE(nlp.hessianValues(x.data(), true, sigma, lambda.data(), true, vals.data()));
+  Eigen::MatrixXd H = Eigen::MatrixXd::Zero(n, n);
+  for (int k = 0; k < nh; ++k) {
+    EXPECT_GE(rows[k], cols[k]);
+    H(rows[k], cols[k]) += vals[k];
+    if (rows[k] != cols[k]) H(cols[k], rows[k]) += vals[k];
+  }
+  HessianError e;
+  std::vector<double> xp = x;
+  for (int j = 0; j < n; ++j) {
+    // central differences of the exact gradient: truncation ~1e-10, round-off ~1e-11
+    const double step = 1e-5 * (1.0 + std::abs(x[j]));
+    xp[j] = x[j] + step;
+    const auto g1 = lagrangianGradient(nlp, xp, sigma, lambda);
+    xp[j] = x[j] - step;
+    const auto g2 = lagrangianGradient(nlp, xp, sigma, lambda);
+    xp[j] = x[j];
+    for (int i = 0; i < n; ++i) {
+      const double ref = (g1[i] - g2[i]) / (2 * step);
+      const double err = std::abs(H(i, j) - ref) / (1.0 + std::abs(ref));
+      if (err > e.max) e = {err, i, j};
+    }
+  }
+  return e;
+}
+
+// Forward node differences: error ~ sqrt(eps) |f'''| ~ 1e-7 relative; central ~ 1e-10.
+void expectHessian(OptimalControlProblem& problem, CollocationScheme scheme, double spread) {
+  for (bool central : {false, true}) {
+    Transcription nlp(problem, scheme, {}, HessianOption::JacobianDifferences);
+    nlp.setCentralHessianDifferences(central);
+    ASSERT_TRUE(nlp.hasHessian());
+    for (unsigned seed : {1u, 2u}) {
+      const auto x = randomPoint(nlp, seed, spread);
+      std::vector<double> lambda(nlp.numConstraints());
+      std::mt19937 rng(seed + 10);
+      std::uniform_real_distribution<double> d(-1.0, 1.0);
+      for (auto& l : lambda) l = d(rng);
+      const HessianError e = compareHessian(nlp, x, 0.7, lambda);
+      EXPECT_LT(e.max, central ? 1e-6 : 2e-5)
+          << (central ? "central: " : "forward: ") << nlp.variableName(e.row) << " / "
+          << nlp.variableName(e.col);
+    }
+  }
+}
+
+// Ipopt's derivative checker (second order, includes the first-order check) at the starting
+// point; returns its error count, or -1 if its summary is missing.
+int ipoptSecondOrderErrors(SparseNlp& nlp) {
+  const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
+  const std::string file = ::testing::TempDir() + "colloco_hessian_check_" +
+                           std::to_string(getpid()) + "_" + info->name() + ".txt";
+  SolverOptions opts;
+  opts.set("hessian_approximation", "exact");
+  opts.set("derivative_test", "second-order");
+  opts.set("derivative_test_print_all", "no");
+  opts.set("derivative_test_tol", 1e-4);  // Ipopt's default; its own differences are forward
+  opts.set("output_file", file);
+  opts.set("file_print_level", 5);
+  opts.set("max_iter", 0);
+  solveWithIpopt(nlp, opts);
+  std::ifstream in(file);
+  std::stringstream text;
+  text << in.rdbuf();
+  std::remove(file.c_str());
+  const std::string s = text.str();
+  if (s.find("No errors detected by derivative checker") != std::string::npos) return 0;
+  std::smatch match;
+  if (std::regex_search(s, match, std::regex("Derivative checker detected (\\d+) error")))
+    return std::stoi(match[1]);
+  return -1;
+}
+
+scenario::BuiltProblem kickProblem(int grid) {
+  const auto sc = scenario::loadScenario(std::string(COLLOCO_SOURCE_DIR) + "/scenarios/kick.yaml");
+  return scenario::buildProblem(sc, grid);
+}
+
+TEST(Hessian, EveryTermHermiteSimpson) {
+  auto p = test::everyTermProblem(6);
+  expectHessian(p, CollocationScheme::HermiteSimpson, 0.3);
+}
+TEST(Hessian, EveryTermTrapezoidal) {
+  auto p = test::everyTermProblem(6);
+  expectHessian(p, CollocationScheme::Trapezoidal, 0.3);
+}
+TEST(Hessian, Brachistochrone) {
+  auto p = test::brachistochrone(2.0, 1.0, 8);
+  expectHessian(p, CollocationScheme::HermiteSimpson, 0.3);
+}
+TEST(Hessian, KickTenGridPoints) {
+  auto built = kickProblem(10);
+  expectHessian(built.problem, CollocationScheme::HermiteSimpson, 0.05);
+}
+
+TEST(Hessian, IpoptSecondOrderCheck) {
+  auto every = test::everyTermProblem(6);
+  Transcription t1(every, CollocationScheme::HermiteSimpson, {},
+                   HessianOption::JacobianDifferences);
+  EXPECT_EQ(ipoptSecondOrderErrors(t1), 0);
+  auto brach = test::brachistochrone(2.0, 1.0, 8);
+  Transcription t2(brach, CollocationScheme::HermiteSimpson, {},
+                   HessianOption::JacobianDifferences);
+  EXPECT_EQ(ipoptSecondOrderErrors(t2), 0);
+  auto kick = kickProblem(10);
+  Transcription t3(kick.problem, CollocationScheme::HermiteSimpson, {},
+                   HessianOption::JacobianDifferences);
+  EXPECT_EQ(ipoptSecondOrderErrors(t3), 0);
+}
+
+TEST(Hessian, EvaluationDoesNotAllocate) {
+  auto p = test::everyTermProblem(6);
+  auto kick = kickProblem(10);
+  for (auto* prob : {&p, &kick.problem}) {
+    Transcription nlp(*prob, CollocationScheme::HermiteSimpson, {},
+                      HessianOption::JacobianDifferences);
+    std::vector<double> x(nlp.numVariables()), lambda(nlp.numConstraints(), 0.3),
+        vals(nlp.hessianNonZeros());
+    nlp.initialPoint(x.data());
+    nlp.hessianValues(x.data(), true, 1.0, lambda.data(), true, vals.data());
+    test::AllocationGuard guard;
+    nlp.hessianValues(x.data(), true, 1.0, lambda.data(), true, vals.data());
+    EXPECT_EQ(guard.count(), 0u);
+  }
+}
+
+TEST(Hessian, LimitedMemoryOffersNone) {
+  auto p = test::brachistochrone(2.0, 1.0, 8);
+  Transcription nlp(p, CollocationScheme::HermiteSimpson);
+  EXPECT_FALSE(nlp.hasHessian());
+  EXPECT_EQ(nlp.hessianNonZeros(), 0);
+}
+
+}  // namespace
+}  // namespace colloco
