@@ -59,9 +59,13 @@ guess:
   type: default
   body_height: 0.10
 solver:
+  # measured at 12 grid points (2 shared cores): tol 1e-4 / constr_viol_tol 1e-6 (solveTrot's
+  # defaults) take 228 iterations, ~3.7 s CPU, objective 1.771e-3; tol 1e-3 / 1e-5 take 132,
+  # objective 1.836e-3 (+3.7 %), and the replay passes with the same margins. The L-BFGS tail
+  # only creeps the objective; constr_viol_tol is the binding criterion (tol alone changes nothing)
   ipopt:
-    tol: 1e-4
-    constr_viol_tol: 1e-6
+    tol: 1e-3
+    constr_viol_tol: 1e-5
     mu_strategy: adaptive
     max_iter: 1000
 replay:
@@ -91,4 +95,4 @@ render:
   fps: 30
   snapshots: 6
   ghost: true
-  camera: {azimuth: 60, elevation: -20, distance: 0.9}
+  camera: {azimuth: 60, elevation: -15, distance: 0.55}
