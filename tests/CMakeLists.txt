@@ -8,17 +8,24 @@ set(COLLOCO_TEST_DEFS
   COLLOCO_MODELS_DIR="${PROJECT_SOURCE_DIR}/models"
   COLLOCO_BINARY="$<TARGET_FILE:colloco>")
 
+# Shared test helpers, compiled once (an object library, so the operator-new counter is always
+# linked in).
+file(GLOB COLLOCO_TEST_SUPPORT CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/support/*.cpp)
+add_library(colloco_test_support OBJECT ${COLLOCO_TEST_SUPPORT})
+target_include_directories(colloco_test_support PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(colloco_test_support PUBLIC colloco::optimizer colloco::mujoco_bridge)
+target_compile_definitions(colloco_test_support PRIVATE ${COLLOCO_TEST_DEFS})
+
 function(colloco_test_folder folder)
   file(GLOB sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${folder}/*_test.cpp)
   if(NOT sources)
     return()
   endif()
-  file(GLOB support CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/support/*.cpp)
   set(target ${folder}_tests)
-  add_executable(${target} ${sources} ${support})
+  add_executable(${target} ${sources})
   target_include_directories(${target} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
-  target_link_libraries(${target} PRIVATE colloco::optimizer colloco::scenarios colloco::mujoco_bridge GTest::gtest_main
-    urdfdom::urdfdom_model yaml-cpp)
+  target_link_libraries(${target} PRIVATE colloco_test_support colloco::optimizer
+    colloco::scenarios colloco::mujoco_bridge GTest::gtest_main urdfdom::urdfdom_model yaml-cpp)
   target_compile_definitions(${target} PRIVATE ${COLLOCO_TEST_DEFS})
   add_dependencies(${target} colloco)
   gtest_discover_tests(${target} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)

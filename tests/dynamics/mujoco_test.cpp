@@ -67,7 +67,7 @@ TEST(MujocoAgreement, ShippedModelsFixedBase) {
                       100);
     ++checked;
   }
-  RecordProperty("models", checked);
+  EXPECT_GE(checked, 4) << "kick_leg, quadruped, humanoid and the examples";
 }
 
 }  // namespace
