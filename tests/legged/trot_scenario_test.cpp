@@ -115,8 +115,10 @@ TEST(TrotScenario, RunMeetsTheIssueThresholdsInMujoco) {
   EXPECT_LE(rep["forward_speed_error_relative"].get<double>(), 0.10);
   EXPECT_GE(rep["contact_agreement"].get<double>(), 0.90);
   EXPECT_LE(rep["base_height_rms_m"].get<double>(), 0.01);
-  // the solution document is the generic one: two phases with their stance feet
+  // the plan meets its constraints to the file's constr_viol_tol (1e-5, absolute)
   const auto sol = readJson(fs::path(out) / "solution.json");
+  EXPECT_LE(sol["solve"]["constraint_violation"].get<double>(), 1e-5);
+  // the solution document is the generic one: two phases with their stance feet
   EXPECT_TRUE(sol["model"]["floating_base"].get<bool>());
   EXPECT_EQ(sol["model"]["joints"].size(), 18u);
   ASSERT_EQ(sol["trajectory"]["phases"].size(), 2u);

@@ -9,7 +9,6 @@
 #include <cstdlib>
 #include <fstream>
 #include <random>
-#include <regex>
 
 #include "colloco/collocation/transcription.hpp"
 #include "colloco/dynamics/contact.hpp"
@@ -349,13 +348,10 @@ TEST(TrotReplay, TenCyclesInMujoco) {
   for (const auto& f : feet) mo.contactSpheres.push_back({f, s.trot.options.footRadius});
   mo.friction = Vec3(1.0, 0.005, 0.0001);
   mo.solref = Eigen::Vector2d(envOr("COLLOCO_TROT_SOLREF", 0.005), 1.0);
-  std::string xml = mj::exportMjcf(model, mo);
   // MuJoCo's soft friction lets a loaded sphere creep; noslip iterations remove the creep (the
   // plan assumes sticking feet)
-  const int noslip = static_cast<int>(envOr("COLLOCO_TROT_NOSLIP", 10));
-  if (noslip > 0)
-    xml = std::regex_replace(xml, std::regex("<option "),
-                             "<option noslip_iterations=\"" + std::to_string(noslip) + "\" ");
+  mo.noslipIterations = static_cast<int>(envOr("COLLOCO_TROT_NOSLIP", 10));
+  const std::string xml = mj::exportMjcf(model, mo);
   const mj::ModelPtr m = mj::loadXmlString(xml, "quadruped.xml");
   mj::Replayer replayer(model, m.get());
 
