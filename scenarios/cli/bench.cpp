@@ -165,6 +165,13 @@ nlohmann::json benchKick(const std::string& scenarioFile, int repeats, bool shoo
   ShootingOptions so;
   so.controlPoints = 11;
   so.solver = shoot.collocation.solver;
+  // forward differences over adaptive integrations are noisy at about sqrt(integration
+  // tolerance / step); accept a point Ipopt cannot improve any more at 1e-5 (the t_f reported
+  // shows how close it is to the collocation optimum)
+  so.solver.set("tol", 1e-6);
+  so.solver.set("acceptable_tol", 1e-5);
+  so.solver.set("acceptable_iter", 5);
+  so.solver.set("max_iter", 500);
   const ShootingResult sr = solveDirectShooting(shoot.problem, so);
   out["shooting_11"] = solveJson(sr.report, trajectoryDuration(sr.trajectory));
   out["shooting_11"]["integrations"] = sr.integrations;
