@@ -108,6 +108,8 @@ INSTANTIATE_TEST_SUITE_P(
                       BadRun{"UnknownKey", kBadDir + "unknown_key.yaml", "unknown key"},
                       BadRun{"WrongType", kBadDir + "wrong_type.yaml", "wrong_type.yaml:"},
                       BadRun{"MissingModel", kBadDir + "missing_model.yaml", "missing_model.yaml"},
+                      BadRun{"UnsupportedUrdf", kBadDir + "unsupported_urdf.yaml",
+                             "joint 'slider_plane': planar joints are not supported"},
                       BadRun{"InfeasibleBounds", kBadDir + "infeasible_bounds.yaml",
                              "infeasible_bounds.yaml"},
                       BadRun{"MissingScenario", "/nonexistent/scenario.yaml",
