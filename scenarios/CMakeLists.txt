@@ -16,3 +16,4 @@ set_target_properties(colloco PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY
 add_subdirectory(builders/legged)
 target_link_libraries(colloco PRIVATE colloco::legged)
 add_subdirectory(builders/humanoid)
+target_link_libraries(colloco PRIVATE colloco::humanoid)

@@ -310,6 +310,8 @@ ReplaySetup replaySetup(const SolutionReplayInput& input, const SolutionReplayOp
     for (const auto& c : ph.contacts)
       if (findName(feet, c) < 0) feet.push_back(c);
   double footRadius = 0.02;
+  bool footBoxes = false;  // replay.foot_boxes: box geoms at the feet instead of spheres
+  ContactBox footBox;
   std::string gainsMode = "default";
   VecX kp = VecX::Constant(nv, s.replay.kpDefault), kd = VecX::Constant(nv, s.replay.kdDefault);
   double frequency = 0, damping = 1;
@@ -317,8 +319,8 @@ ReplaySetup replaySetup(const SolutionReplayInput& input, const SolutionReplayOp
   if (input.replay && !input.replay.IsNull()) {
     const YamlNode r(input.replay, input.configFile, "replay");
     r.expectKeys({"timestep", "integrator", "control_rate", "gains", "saturate", "muscles",
-                  "cycles", "periodic", "feet", "foot_radius", "fall_height", "contact",
-                  "compare_open_loop"});
+                  "cycles", "periodic", "feet", "foot_radius", "foot_boxes", "fall_height",
+                  "contact", "compare_open_loop"});
     s.mjcf.timestep = r.number("timestep", s.mjcf.timestep);
     if (!(s.mjcf.timestep > 0)) r.at("timestep").fail("must be > 0");
     if (r.has("integrator")) {
@@ -395,6 +397,23 @@ ReplaySetup replaySetup(const SolutionReplayInput& input, const SolutionReplayOp
     }
     footRadius = r.number("foot_radius", footRadius);
     if (!(footRadius > 0)) r.at("foot_radius").fail("must be > 0");
+    if (r.has("foot_boxes")) {
+      const YamlNode b = r.at("foot_boxes");
+      b.expectKeys({"half_size", "offset"});
+      const std::vector<double> h = b.at("half_size").asNumbers();
+      if (h.size() != 3 || !(std::min({h[0], h[1], h[2]}) > 0) ||
+          !std::isfinite(h[0] + h[1] + h[2]))
+        b.at("half_size").fail("expected 3 positive numbers [m]");
+      footBoxes = true;
+      footBox.halfSize = Vec3(h[0], h[1], h[2]);
+      footBox.placement.p = Vec3(0.0, 0.0, h[2]);  // bottom face on the frame's x-y plane
+      if (b.has("offset")) {
+        const std::vector<double> o = b.at("offset").asNumbers();
+        if (o.size() != 3 || !std::isfinite(o[0] + o[1] + o[2]))
+          b.at("offset").fail("expected 3 numbers [m]");
+        footBox.placement.p = Vec3(o[0], o[1], o[2]);
+      }
+    }
     s.replay.fallHeight = r.number("fall_height", s.replay.fallHeight);
     if (r.has("contact")) {
       const YamlNode c = r.at("contact");
@@ -420,7 +439,13 @@ ReplaySetup replaySetup(const SolutionReplayInput& input, const SolutionReplayOp
   for (const auto& f : feet) {
     if (model.frameIndex(f) < 0)
       throw SolutionError("the plan's contact '" + f + "' is not a frame of the model");
-    s.mjcf.contactSpheres.push_back({f, footRadius});
+    if (footBoxes) {
+      ContactBox box = footBox;
+      box.frame = f;
+      s.mjcf.contactBoxes.push_back(box);
+    } else {
+      s.mjcf.contactSpheres.push_back({f, footRadius});
+    }
   }
   s.replay.footGeoms = feet;
   if (gainsMode == "mass_scaled") {

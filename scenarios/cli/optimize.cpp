@@ -7,6 +7,7 @@
 #include <iomanip>
 #include <iostream>
 
+#include "colloco/humanoid/walk_scenario.hpp"
 #include "colloco/legged/trot_scenario.hpp"
 #include "colloco/nlp/ipopt_solver.hpp"
 #include "colloco/scenario/builder.hpp"
@@ -55,8 +56,42 @@ int runOptimizeLegged(const OptimizeArgs& args) {
   return kOk;
 }
 
+/// A humanoid walk (`gait: {type: walk}`): built and solved by colloco::humanoid, same document.
+int runOptimizeHumanoid(const OptimizeArgs& args) {
+  if (args.grid != 0 && args.grid < 3) throw InputError("--grid: a walk needs at least 3 points");
+  humanoid::HumanoidScenarioSolution sol =
+      humanoid::optimizeHumanoidScenario(args.scenario, args.grid);
+  for (int k = 1; k < args.repeat; ++k) {
+    humanoid::HumanoidScenarioSolution again =
+        humanoid::optimizeHumanoidScenario(args.scenario, args.grid);
+    if (!args.quiet)
+      std::cout << "  repeat " << k << ": " << again.solution.report.wallSeconds * 1e3
+                << " ms wall, " << again.solution.report.cpuSeconds * 1e3 << " ms CPU\n";
+    if (again.solution.report.wallSeconds < sol.solution.report.wallSeconds) sol = std::move(again);
+  }
+  const std::string outDir = args.out.empty() ? "renders/" + sol.scenario.name : args.out;
+  const std::string path = (std::filesystem::path(outDir) / "solution.json").string();
+  scenario::writeJsonAtomically(sol.document, path);
+  const SolveReport& r = sol.solution.report;
+  if (!args.quiet)
+    std::cout << sol.scenario.name << ": " << r.status << " after " << r.iterations
+              << " iterations, " << std::setprecision(4) << r.wallSeconds * 1e3 << " ms ("
+              << r.cpuSeconds * 1e3 << " ms CPU); objective " << std::setprecision(8) << r.objective
+              << "\n  NLP: " << r.sizes.variables << " variables, " << r.sizes.equalityConstraints
+              << " equality and " << r.sizes.inequalityConstraints << " inequality constraints, "
+              << r.sizes.jacobianNonZeros << " Jacobian non-zeros, " << r.sizes.gridPoints
+              << " grid points\n  wrote " << path << "\n";
+  if (!r.converged) {
+    std::cerr << "colloco optimize: the solver did not converge (Ipopt status " << r.status
+              << "); the last iterate is saved in " << path << ", marked not converged\n";
+    return kSolverFailure;
+  }
+  return kOk;
+}
+
 int runOptimize(const OptimizeArgs& args) {
   keepFreedMemoryForReuse();
+  if (humanoid::isHumanoidScenario(args.scenario)) return runOptimizeHumanoid(args);
   if (legged::isLeggedScenario(args.scenario)) return runOptimizeLegged(args);
   const scenario::Scenario sc = scenario::loadScenario(args.scenario);
   if (args.grid != 0 && args.grid < 2) throw InputError("--grid: a grid needs at least 2 points");

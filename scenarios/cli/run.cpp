@@ -13,6 +13,7 @@
 #include <filesystem>
 #include <iostream>
 
+#include "colloco/humanoid/walk_scenario.hpp"
 #include "colloco/legged/trot_scenario.hpp"
 #include "colloco/mujoco/filmstrip.hpp"
 #include "colloco/mujoco/solution_replay.hpp"
@@ -273,8 +274,28 @@ int runLeggedScenario(const RunArgs& args, Progress& progress) {
   return replayValidateRender(args, progress, sc, outDir, sol.document, sol.solution.report);
 }
 
+/// A humanoid walk (`gait: {type: walk}`): colloco::humanoid builds and solves it.
+int runHumanoidScenario(const RunArgs& args, Progress& progress) {
+  progress.update(args.scenario + ": optimizing…");
+  const humanoid::HumanoidScenarioSolution sol =
+      humanoid::optimizeHumanoidScenario(args.scenario, args.grid, [&](const IterationInfo& it) {
+        progress.update(args.scenario + ": optimize iteration " + std::to_string(it.iteration) +
+                        fmt("  objective %.6g", it.objective) +
+                        fmt("  infeasibility %.2e", it.primalInfeasibility) +
+                        fmt("  %.2f s", it.elapsedSeconds));
+        return true;
+      });
+  const humanoid::HumanoidScenario& hs = sol.scenario;
+  const RunScenario sc{hs.name,   hs.file,       hs.description,
+                       hs.replay, hs.validation, renderSettings(hs.render, hs.file)};
+  const fs::path outDir = args.out.empty() ? fs::path("renders") / sc.name : fs::path(args.out);
+  fs::create_directories(outDir);
+  return replayValidateRender(args, progress, sc, outDir, sol.document, sol.solution.report);
+}
+
 int runScenario(const RunArgs& args) {
   Progress progress(args.quiet, args.verbose);
+  if (humanoid::isHumanoidScenario(args.scenario)) return runHumanoidScenario(args, progress);
   if (legged::isLeggedScenario(args.scenario)) return runLeggedScenario(args, progress);
   const scenario::Scenario scenarioFile = scenario::loadScenario(args.scenario);
   const RunScenario sc{

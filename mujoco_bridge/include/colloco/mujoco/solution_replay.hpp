@@ -26,6 +26,10 @@
 //     feet: [fl_foot, fr_foot] # contact spheres at these frames (default: every frame named in
 //                              # the trajectory's phase contacts)
 //     foot_radius: 0.02        # [m]
+//     foot_boxes: {half_size: [0.055, 0.03, 0.004], offset: [0, 0, 0.004]}   # box geoms at the
+//                              # feet instead of spheres (flat soles); offset: box centre in the
+//                              # foot frame, default [0, 0, half_size z] (bottom face on the
+//                              # frame's x-y plane); the geoms are named like the frames
 //     fall_height: 0.05        # floating base: fell when base_z drops below [m]
 //     contact: {friction: [1, 0.005, 0.0001], solref: [0.02, 1],
 //               solimp: [0.9, 0.95, 0.001, 0.5, 2],
