@@ -23,7 +23,7 @@ void addOptimizeCommand(CLI::App& app, int& exitCode);
 void addReplayCommand(CLI::App& app, int& exitCode);
 void addRunCommand(CLI::App& app, int& exitCode);
 void addValidateCommand(CLI::App& app, int& exitCode);
-void addPendingCommands(CLI::App& app, int& exitCode);
+void addRenderCommand(CLI::App& app, int& exitCode);
 
 /// Reads a whole file; InputError naming the path if it cannot.
 std::string readFile(const std::string& path);

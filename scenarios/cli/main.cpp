@@ -15,7 +15,7 @@ int main(int argc, char** argv) {
   addReplayCommand(app, exitCode);
   addRunCommand(app, exitCode);
   addValidateCommand(app, exitCode);
-  addPendingCommands(app, exitCode);
+  addRenderCommand(app, exitCode);
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {

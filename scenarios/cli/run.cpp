@@ -23,6 +23,7 @@
 #include "colloco/scenario/builder.hpp"
 #include "colloco/scenario/scenario.hpp"
 #include "commands.hpp"
+#include "run_scenario.hpp"
 #include "validation.hpp"
 
 namespace colloco::cli {
@@ -244,85 +245,76 @@ std::vector<report::MetricRow> metricRows(const nlohmann::json& validation) {
   return rows;
 }
 
-/// What the stages after the solve need from the scenario file.
-struct RunScenario {
-  std::string name, file, description;
-  YAML::Node replay, validation;
-  RenderSettings render;
-};
-
 int replayValidateRender(const RunArgs& args, Progress& progress, const RunScenario& sc,
                          const fs::path& outDir, const nlohmann::json& solution,
                          const SolveReport& r);
 
-/// A legged gait (top-level `gait:`): colloco::legged builds and solves it, the rest is shared.
-int runLeggedScenario(const RunArgs& args, Progress& progress) {
-  progress.update(args.scenario + ": optimizing…");
-  const legged::LeggedScenarioSolution sol =
-      legged::optimizeLeggedScenario(args.scenario, args.grid, [&](const IterationInfo& it) {
-        progress.update(args.scenario + ": optimize iteration " + std::to_string(it.iteration) +
-                        fmt("  objective %.6g", it.objective) +
-                        fmt("  infeasibility %.2e", it.primalInfeasibility) +
-                        fmt("  %.2f s", it.elapsedSeconds));
-        return true;
-      });
-  const legged::LeggedScenario& ls = sol.scenario;
-  const RunScenario sc{ls.name,   ls.file,       ls.description,
-                       ls.replay, ls.validation, renderSettings(ls.render, ls.file)};
-  const fs::path outDir = args.out.empty() ? fs::path("renders") / sc.name : fs::path(args.out);
-  fs::create_directories(outDir);
-  return replayValidateRender(args, progress, sc, outDir, sol.document, sol.solution.report);
+/// An Ipopt iteration as a live progress line.
+std::function<bool(const IterationInfo&)> iterationLine(Progress& progress,
+                                                        const std::string& name) {
+  return [&progress, name](const IterationInfo& it) {
+    progress.update(name + ": optimize iteration " + std::to_string(it.iteration) +
+                    fmt("  objective %.6g", it.objective) +
+                    fmt("  infeasibility %.2e", it.primalInfeasibility) +
+                    fmt("  %.2f s", it.elapsedSeconds));
+    return true;
+  };
 }
 
-/// A humanoid walk (`gait: {type: walk}`): colloco::humanoid builds and solves it.
-int runHumanoidScenario(const RunArgs& args, Progress& progress) {
-  progress.update(args.scenario + ": optimizing…");
-  const humanoid::HumanoidScenarioSolution sol =
-      humanoid::optimizeHumanoidScenario(args.scenario, args.grid, [&](const IterationInfo& it) {
-        progress.update(args.scenario + ": optimize iteration " + std::to_string(it.iteration) +
-                        fmt("  objective %.6g", it.objective) +
-                        fmt("  infeasibility %.2e", it.primalInfeasibility) +
-                        fmt("  %.2f s", it.elapsedSeconds));
-        return true;
-      });
-  const humanoid::HumanoidScenario& hs = sol.scenario;
-  const RunScenario sc{hs.name,   hs.file,       hs.description,
-                       hs.replay, hs.validation, renderSettings(hs.render, hs.file)};
-  const fs::path outDir = args.out.empty() ? fs::path("renders") / sc.name : fs::path(args.out);
-  fs::create_directories(outDir);
-  return replayValidateRender(args, progress, sc, outDir, sol.document, sol.solution.report);
+fs::path outputDir(const RunArgs& args, const RunScenario& sc) {
+  const fs::path dir = args.out.empty() ? fs::path("renders") / sc.name : fs::path(args.out);
+  fs::create_directories(dir);
+  return dir;
 }
 
 int runScenario(const RunArgs& args) {
   Progress progress(args.quiet, args.verbose);
-  if (humanoid::isHumanoidScenario(args.scenario)) return runHumanoidScenario(args, progress);
-  if (legged::isLeggedScenario(args.scenario)) return runLeggedScenario(args, progress);
-  const scenario::Scenario scenarioFile = scenario::loadScenario(args.scenario);
-  const RunScenario sc{
-      scenarioFile.name,        scenarioFile.file,
-      scenarioFile.description, scenarioFile.replay,
-      scenarioFile.validation,  renderSettings(scenarioFile.render, scenarioFile.file)};
-  const fs::path outDir = args.out.empty() ? fs::path("renders") / sc.name : fs::path(args.out);
-  fs::create_directories(outDir);
-
-  // 1. optimize
+  const RunScenario sc = loadRunScenario(args.scenario);  // bad input fails before any output
   progress.update(sc.name + ": optimizing…");
+  if (sc.kind == RunScenario::Kind::Humanoid) {
+    const auto sol = humanoid::optimizeHumanoidScenario(args.scenario, args.grid,
+                                                        iterationLine(progress, sc.name));
+    return replayValidateRender(args, progress, sc, outputDir(args, sc), sol.document,
+                                sol.solution.report);
+  }
+  if (sc.kind == RunScenario::Kind::Legged) {
+    const auto sol =
+        legged::optimizeLeggedScenario(args.scenario, args.grid, iterationLine(progress, sc.name));
+    return replayValidateRender(args, progress, sc, outputDir(args, sc), sol.document,
+                                sol.solution.report);
+  }
+  const scenario::Scenario scenarioFile = scenario::loadScenario(args.scenario);
   const scenario::ScenarioSolution sol =
-      scenario::optimizeScenario(scenarioFile, args.grid, [&](const IterationInfo& it) {
-        progress.update(sc.name + ": optimize iteration " + std::to_string(it.iteration) +
-                        fmt("  objective %.6g", it.objective) +
-                        fmt("  infeasibility %.2e", it.primalInfeasibility) +
-                        fmt("  %.2f s", it.elapsedSeconds));
-        return true;
-      });
-  return replayValidateRender(args, progress, sc, outDir, scenario::solutionJson(scenarioFile, sol),
-                              sol.result.report);
+      scenario::optimizeScenario(scenarioFile, args.grid, iterationLine(progress, sc.name));
+  return replayValidateRender(args, progress, sc, outputDir(args, sc),
+                              scenario::solutionJson(scenarioFile, sol), sol.result.report);
+}
+
+/// The solve report as recorded in a solution document (for `colloco render`).
+SolveReport reportFromSolution(const nlohmann::json& solution, const std::string& file) {
+  SolveReport r;
+  try {
+    const auto& solve = solution.at("solve");
+    const auto& nlp = solution.at("nlp");
+    r.status = solve.at("status").get<std::string>();
+    r.converged = solve.at("converged").get<bool>();
+    r.iterations = solve.at("iterations").get<int>();
+    r.wallSeconds = solve.at("wall_s").get<double>();
+    r.objective = solve.at("objective").get<double>();
+    r.sizes.variables = nlp.at("variables").get<int>();
+    r.sizes.equalityConstraints = nlp.at("equality_constraints").get<int>();
+    r.sizes.inequalityConstraints = nlp.at("inequality_constraints").get<int>();
+    r.sizes.gridPoints = nlp.at("grid_points").get<int>();
+  } catch (const nlohmann::json::exception& e) {
+    throw InputError(file + ": not a solution of colloco optimize or run: " + e.what());
+  }
+  return r;
 }
 
 int replayValidateRender(const RunArgs& args, Progress& progress, const RunScenario& sc,
                          const fs::path& outDir, const nlohmann::json& solution,
                          const SolveReport& r) {
-  const RenderSettings& render = sc.render;
+  const RenderSettings render = renderSettings(sc.render, sc.file);
   const fs::path solutionPath = outDir / "solution.json";
   scenario::writeJsonAtomically(solution, solutionPath.string());
   progress.done(sc.name + ": optimize " + r.status + " after " + std::to_string(r.iterations) +
@@ -431,6 +423,81 @@ int replayValidateRender(const RunArgs& args, Progress& progress, const RunScena
 }
 
 }  // namespace
+
+RunScenario loadRunScenario(const std::string& path) {
+  RunScenario sc;
+  if (humanoid::isHumanoidScenario(path)) {
+    const humanoid::HumanoidScenario hs = humanoid::loadHumanoidScenario(path);
+    sc = {RunScenario::Kind::Humanoid,
+          hs.name,
+          hs.file,
+          hs.description,
+          hs.replay,
+          hs.validation,
+          hs.render};
+  } else if (legged::isLeggedScenario(path)) {
+    const legged::LeggedScenario ls = legged::loadLeggedScenario(path);
+    sc = {RunScenario::Kind::Legged,
+          ls.name,
+          ls.file,
+          ls.description,
+          ls.replay,
+          ls.validation,
+          ls.render};
+  } else {
+    const scenario::Scenario g = scenario::loadScenario(path);
+    sc = {RunScenario::Kind::Generic,
+          g.name,
+          g.file,
+          g.description,
+          g.replay,
+          g.validation,
+          g.render};
+  }
+  renderSettings(sc.render, sc.file);  // a bad render map is bad input before any work
+  return sc;
+}
+
+void addRenderCommand(CLI::App& app, int& exitCode) {
+  struct Args {
+    std::string dir, scenario;
+    bool quiet = false, verbose = false;
+  };
+  auto args = std::make_shared<Args>();
+  auto* sub = app.add_subcommand(
+      "render", "replay DIR/solution.json again and write the video, filmstrip, figures, pages");
+  sub->add_option("dir", args->dir, "output folder of colloco run or optimize")->required();
+  sub->add_option("--scenario", args->scenario,
+                  "scenario file (default: the one the solution names)");
+  sub->add_flag("--quiet", args->quiet, "no progress output");
+  sub->add_flag("--verbose", args->verbose, "progress lines also when not on a terminal");
+  sub->callback([args, &exitCode] {
+    const fs::path dir(args->dir);
+    const std::string solutionFile = (dir / "solution.json").string();
+    nlohmann::json solution;
+    try {
+      solution = nlohmann::json::parse(readFile(solutionFile));
+    } catch (const nlohmann::json::parse_error& e) {
+      throw InputError(solutionFile + ": not valid JSON: " + e.what());
+    }
+    std::string scenarioFile = args->scenario;
+    if (scenarioFile.empty()) {
+      scenarioFile = solution.value("scenario", nlohmann::json::object()).value("file", "");
+      if (scenarioFile.empty()) {
+        throw InputError(solutionFile + ": names no scenario file; give --scenario");
+      }
+    }
+    const RunScenario sc = loadRunScenario(scenarioFile);
+    const SolveReport r = reportFromSolution(solution, solutionFile);
+    RunArgs run;
+    run.scenario = scenarioFile;
+    run.out = args->dir;
+    run.quiet = args->quiet;
+    run.verbose = args->verbose;
+    Progress progress(args->quiet, args->verbose);
+    exitCode = replayValidateRender(run, progress, sc, dir, solution, r);
+  });
+}
 
 void addRunCommand(CLI::App& app, int& exitCode) {
   auto args = std::make_shared<RunArgs>();

@@ -7,6 +7,7 @@
 #include "colloco/scenario/builder.hpp"
 #include "colloco/scenario/scenario.hpp"
 #include "commands.hpp"
+#include "run_scenario.hpp"
 #include "validation.hpp"
 
 namespace colloco::cli {
@@ -33,7 +34,7 @@ void addValidateCommand(CLI::App& app, int& exitCode) {
     if (!report.is_object() || !report.contains("replay") || !report["replay"].is_object()) {
       throw InputError(args->report + ": expected an object with a \"replay\" object");
     }
-    const scenario::Scenario sc = scenario::loadScenario(args->scenario);
+    const RunScenario sc = loadRunScenario(args->scenario);
     if (!sc.validation || sc.validation.IsNull()) {
       throw InputError(args->scenario + ": the scenario has no `validation` map");
     }

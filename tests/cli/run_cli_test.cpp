@@ -62,6 +62,17 @@ TEST(RunCommand, KickEndToEnd) {
   for (const auto& e : fs::recursive_directory_iterator(out)) {
     EXPECT_EQ(e.path().filename().string().find(".tmp"), std::string::npos) << e.path();
   }
+  // `colloco render` replays the saved solution again and rewrites the media, the same frames
+  fs::remove(fs::path(out) / "video.mp4");
+  fs::remove(fs::path(out) / "filmstrip.png");
+  const auto again = colloco("render " + out + " --quiet");
+  ASSERT_EQ(again.exitCode, 0) << again.err;
+  EXPECT_TRUE(fs::is_regular_file(fs::path(out) / "video.mp4"));
+  EXPECT_TRUE(fs::is_regular_file(fs::path(out) / "filmstrip.png"));
+  const auto rerendered = readJson(fs::path(out) / "report.json");
+  EXPECT_EQ(rerendered["render"]["frames"], report["render"]["frames"]);
+  EXPECT_EQ(rerendered["replay"]["joint_rms_rad"], report["replay"]["joint_rms_rad"])
+      << "the replay is deterministic";
 }
 
 TEST(RunCommand, FailedValidationExits1) {
