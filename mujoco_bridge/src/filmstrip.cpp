@@ -12,36 +12,17 @@
 #include <fstream>
 #include <sstream>
 
+#include "process_util.hpp"
+
 namespace colloco::mj {
 
 namespace {
 
 namespace fs = std::filesystem;
-
-std::string shellQuote(const std::string& s) {
-  std::string out = "'";
-  for (char c : s) {
-    if (c == '\'')
-      out += "'\\''";
-    else
-      out += c;
-  }
-  return out + "'";
-}
-
-std::string readText(const std::string& path, size_t maxChars = 1000) {
-  std::ifstream in(path);
-  std::stringstream ss;
-  ss << in.rdbuf();
-  std::string s = ss.str();
-  while (!s.empty() && (s.back() == '\n' || s.back() == ' ')) s.pop_back();
-  if (s.size() > maxChars) s = "..." + s.substr(s.size() - maxChars);
-  return s;
-}
-
-std::string uniqueSuffix() {
-  static std::atomic<int> counter{0};
-  return std::to_string(::getpid()) + "." + std::to_string(counter++);
+using detail::shellQuote;
+using detail::uniqueSuffix;
+std::string readText(const std::string& path) {
+  return detail::readTail(path, 1000);
 }
 
 // Runs `cmd` (a shell command) with `n` bytes on its stdin, SIGPIPE blocked in this thread.

@@ -12,6 +12,8 @@
 #include <fstream>
 #include <sstream>
 
+#include "../process_util.hpp"
+
 #include "colloco/muscle/muscle.hpp"
 
 namespace colloco::report {
@@ -24,10 +26,10 @@ const char* const kPalette[] = {"#1f77b4", "#d62728", "#2ca02c", "#ff7f0e", "#94
                                 "#8c564b", "#e377c2", "#7f7f7f", "#bcbd22", "#17becf"};
 constexpr int kPaletteSize = sizeof(kPalette) / sizeof(kPalette[0]);
 
-std::string shellQuote(const std::string& s) {
-  std::string out = "'";
-  for (char c : s) out += c == '\'' ? std::string("'\\''") : std::string(1, c);
-  return out + "'";
+using mj::detail::shellQuote;
+using mj::detail::uniqueSuffix;
+std::string readText(const fs::path& path) {
+  return mj::detail::readTail(path.string(), 1500);
 }
 
 // gnuplot single-quoted string: no escapes, '' for a quote; newlines would end the command
@@ -53,21 +55,6 @@ std::string num(double x) {
 std::string range(double lo, double hi) {
   return "[" + (std::isfinite(lo) ? num(lo) : std::string("*")) + ":" +
          (std::isfinite(hi) ? num(hi) : std::string("*")) + "]";
-}
-
-std::string readText(const fs::path& path, size_t maxChars = 1500) {
-  std::ifstream in(path);
-  std::stringstream ss;
-  ss << in.rdbuf();
-  std::string s = ss.str();
-  while (!s.empty() && (s.back() == '\n' || s.back() == ' ')) s.pop_back();
-  if (s.size() > maxChars) s = "..." + s.substr(s.size() - maxChars);
-  return s;
-}
-
-std::string uniqueSuffix() {
-  static std::atomic<int> counter{0};
-  return std::to_string(::getpid()) + "." + std::to_string(counter++);
 }
 
 const char* styleName(Series::Style s) {
