@@ -19,7 +19,9 @@ if(CMAKE_BUILD_TYPE STREQUAL "Release")
   add_compile_options(-march=x86-64-v2)
 endif()
 if(COLLOCO_SANITIZE)
-  add_compile_options(-fsanitize=${COLLOCO_SANITIZE} -fno-omit-frame-pointer -fno-sanitize-recover=all)
+  # GCC 12 reports false maybe-uninitialized warnings inside libstdc++ under the sanitizers
+  add_compile_options(-fsanitize=${COLLOCO_SANITIZE} -fno-omit-frame-pointer -fno-sanitize-recover=all
+                      -Wno-maybe-uninitialized)
   add_link_options(-fsanitize=${COLLOCO_SANITIZE})
 endif()
 

@@ -16,6 +16,9 @@ target_include_directories(colloco_test_support PUBLIC ${CMAKE_CURRENT_SOURCE_DI
 target_link_libraries(colloco_test_support PUBLIC colloco::optimizer colloco::mujoco_bridge)
 target_compile_definitions(colloco_test_support PRIVATE ${COLLOCO_TEST_DEFS})
 
+# Test folders whose tests run the `colloco` binary (the others need only the libraries).
+set(COLLOCO_CLI_TEST_FOLDERS cli mujoco scenarios legged render humanoid)
+
 function(colloco_test_folder folder)
   file(GLOB sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${folder}/*_test.cpp)
   if(NOT sources)
@@ -27,7 +30,9 @@ function(colloco_test_folder folder)
   target_link_libraries(${target} PRIVATE colloco_test_support colloco::optimizer
     colloco::scenarios colloco::mujoco_bridge GTest::gtest_main urdfdom::urdfdom_model yaml-cpp)
   target_compile_definitions(${target} PRIVATE ${COLLOCO_TEST_DEFS})
-  add_dependencies(${target} colloco)
+  if(folder IN_LIST COLLOCO_CLI_TEST_FOLDERS)
+    add_dependencies(${target} colloco)  # these tests run the colloco binary
+  endif()
   gtest_discover_tests(${target} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
 endfunction()
 
