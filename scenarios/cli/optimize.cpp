@@ -25,45 +25,16 @@ struct OptimizeArgs {
   bool quiet = false;
 };
 
-/// A legged gait (top-level `gait:`): built and solved by colloco::legged, same document.
-int runOptimizeLegged(const OptimizeArgs& args) {
-  if (args.grid != 0 && args.grid < 3) throw InputError("--grid: a trot needs at least 3 points");
-  legged::LeggedScenarioSolution sol = legged::optimizeLeggedScenario(args.scenario, args.grid);
-  for (int k = 1; k < args.repeat; ++k) {
-    legged::LeggedScenarioSolution again = legged::optimizeLeggedScenario(args.scenario, args.grid);
-    if (!args.quiet)
-      std::cout << "  repeat " << k << ": " << again.solution.report.wallSeconds * 1e3
-                << " ms wall, " << again.solution.report.cpuSeconds * 1e3 << " ms CPU\n";
-    if (again.solution.report.wallSeconds < sol.solution.report.wallSeconds) sol = std::move(again);
+/// A gait scenario (top-level `gait:`) solved by `solve()` — colloco::legged for the trot,
+/// colloco::humanoid for the walk — which returns a solution document of the generic format.
+template <class Solve>
+int runOptimizeGait(const OptimizeArgs& args, const char* what, Solve solve) {
+  if (args.grid != 0 && args.grid < 3) {
+    throw InputError(std::string("--grid: a ") + what + " needs at least 3 points");
   }
-  const std::string outDir = args.out.empty() ? "renders/" + sol.scenario.name : args.out;
-  const std::string path = (std::filesystem::path(outDir) / "solution.json").string();
-  scenario::writeJsonAtomically(sol.document, path);
-  const SolveReport& r = sol.solution.report;
-  if (!args.quiet)
-    std::cout << sol.scenario.name << ": " << r.status << " after " << r.iterations
-              << " iterations, " << std::setprecision(4) << r.wallSeconds * 1e3 << " ms ("
-              << r.cpuSeconds * 1e3 << " ms CPU); objective " << std::setprecision(8) << r.objective
-              << "\n  NLP: " << r.sizes.variables << " variables, " << r.sizes.equalityConstraints
-              << " equality and " << r.sizes.inequalityConstraints << " inequality constraints, "
-              << r.sizes.jacobianNonZeros << " Jacobian non-zeros, " << r.sizes.gridPoints
-              << " grid points\n  wrote " << path << "\n";
-  if (!r.converged) {
-    std::cerr << "colloco optimize: the solver did not converge (Ipopt status " << r.status
-              << "); the last iterate is saved in " << path << ", marked not converged\n";
-    return kSolverFailure;
-  }
-  return kOk;
-}
-
-/// A humanoid walk (`gait: {type: walk}`): built and solved by colloco::humanoid, same document.
-int runOptimizeHumanoid(const OptimizeArgs& args) {
-  if (args.grid != 0 && args.grid < 3) throw InputError("--grid: a walk needs at least 3 points");
-  humanoid::HumanoidScenarioSolution sol =
-      humanoid::optimizeHumanoidScenario(args.scenario, args.grid);
+  auto sol = solve();
   for (int k = 1; k < args.repeat; ++k) {
-    humanoid::HumanoidScenarioSolution again =
-        humanoid::optimizeHumanoidScenario(args.scenario, args.grid);
+    auto again = solve();
     if (!args.quiet)
       std::cout << "  repeat " << k << ": " << again.solution.report.wallSeconds * 1e3
                 << " ms wall, " << again.solution.report.cpuSeconds * 1e3 << " ms CPU\n";
@@ -91,8 +62,14 @@ int runOptimizeHumanoid(const OptimizeArgs& args) {
 
 int runOptimize(const OptimizeArgs& args) {
   keepFreedMemoryForReuse();
-  if (humanoid::isHumanoidScenario(args.scenario)) return runOptimizeHumanoid(args);
-  if (legged::isLeggedScenario(args.scenario)) return runOptimizeLegged(args);
+  if (humanoid::isHumanoidScenario(args.scenario)) {
+    return runOptimizeGait(
+        args, "walk", [&] { return humanoid::optimizeHumanoidScenario(args.scenario, args.grid); });
+  }
+  if (legged::isLeggedScenario(args.scenario)) {
+    return runOptimizeGait(
+        args, "trot", [&] { return legged::optimizeLeggedScenario(args.scenario, args.grid); });
+  }
   const scenario::Scenario sc = scenario::loadScenario(args.scenario);
   if (args.grid != 0 && args.grid < 2) throw InputError("--grid: a grid needs at least 2 points");
   const std::string outDir = args.out.empty() ? "renders/" + sc.name : args.out;
