@@ -1,5 +1,7 @@
 #include "colloco/dynamics/data.hpp"
 
+#include <cmath>
+
 namespace colloco {
 
 Data::Data(const Model& model) {
@@ -11,6 +13,23 @@ Data::Data(const Model& model) {
       S[i].head<3>() = model.axis[i];
     } else {
       S[i].tail<3>() = model.axis[i];
+    }
+  }
+  joint.resize(n);
+  for (int i = 0; i < n; ++i) {
+    JointCache& jc = joint[i];
+    const Mat3& R = model.jointPlacement[i].R;
+    const Vec3& a = model.axis[i];
+    const Mat3 ax = skew(a);
+    jc.Rs = R * ax;
+    jc.Rc = R * ax * ax;
+    jc.parentAxis = R * a;
+    jc.identityRotation = R == Mat3::Identity();
+    for (int k = 0; k < 3 && jc.identityRotation; ++k) {
+      if (std::abs(a[k]) == 1.0 && a[(k + 1) % 3] == 0.0 && a[(k + 2) % 3] == 0.0) {
+        jc.axisIndex = k;
+        jc.axisSign = a[k];
+      }
     }
   }
   liMi.resize(n);

@@ -36,6 +36,20 @@ struct Data {
   std::vector<Vec6> ov;      ///< ABA: spatial velocity, world frame (at the world origin)
   std::vector<Vec6> oa;      ///< ABA: acceleration with the gravity offset, world frame
 
+  /// Constants of joint i taken from the Model when Data is created (used by aba): with
+  /// X = model.jointPlacement[i] and a = model.axis[i], a revolute joint's rotation is
+  /// liMi[i].R(q) = X.R + sin(q) Rs + (1 − cos(q)) Rc (Rodrigues), and when X.R is the identity
+  /// and a = ±e_k, liMi[i].R(q) is the elementary rotation about e_k by ±q.
+  struct JointCache {
+    Mat3 Rs = Mat3::Zero();         ///< revolute: X.R [a]x
+    Mat3 Rc = Mat3::Zero();         ///< revolute: X.R [a]x²
+    Vec3 parentAxis;                ///< X.R a, the joint axis in the parent's frame
+    int axisIndex = -1;             ///< k when X.R = I and a = ±e_k, else −1
+    double axisSign = 1.0;          ///< the sign of a = ±e_k
+    bool identityRotation = false;  ///< X.R is exactly the identity
+  };
+  std::vector<JointCache> joint;  ///< per body (constant)
+
   // CRBA workspace.
   std::vector<Inertia> Ycrb;  ///< composite rigid-body inertia of subtree i, body frame
 
