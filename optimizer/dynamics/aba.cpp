@@ -159,8 +159,8 @@ const VecX& aba(const Model& model, Data& data, const Eigen::Ref<const VecX>& q,
       pAp.noalias() += IA * c;
       pAp += U * ((ui - U.dot(c)) * Dinv);
       Mat6& IAp = data.IA[p];
-      IAp += IA;
-      IAp.noalias() -= U * (U.transpose() * Dinv);
+      const Vec6 DU = Dinv * U;
+      for (int j = 0; j < 6; ++j) IAp.col(j) += IA.col(j) - U * DU[j];
     }
   }
   // pass 3: accelerations, root to leaves
