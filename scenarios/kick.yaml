@@ -21,6 +21,11 @@ phase:
 objective: time
 guess:
   controls: 0.3
+# The Hessian of the Lagrangian from differences of the exact Jacobian (along hip and knee angles
+# and velocities; the calcium block is analytic, u enters linearly): 35 Newton iterations from
+# the guess, against 48 for limited-memory BFGS, each far cheaper in Ipopt (no low-rank solves).
+solver:
+  hessian: jacobian_differences
 # Replay in MuJoCo with the muscles in the loop: the bridge integrates the calcium from the
 # planned excitations and applies the muscle torques at MuJoCo's own state; PD torques are the
 # reserve (reported separately from the muscle torques).

@@ -24,4 +24,5 @@ tracking:
 guess:
   controls: 0.2
 solver:
-  ipopt: {tol: 1.0e-6}             # same RMS to 4 digits as 1e-8, in 293 instead of 664 iterations
+  hessian: jacobian_differences    # 53 iterations; limited-memory BFGS needs 250-400
+  ipopt: {tol: 1.0e-6}             # same RMS to 4 digits as 1e-8

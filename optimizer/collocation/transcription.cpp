@@ -57,6 +57,17 @@ struct LinkWork {
   std::vector<int> toCol, fromCol, toSlot, fromSlot;
 };
 
+// Coordinates of z = [x; u] (dim s) along which differenceHessian differences, with a mask.
+struct Directions {
+  std::vector<int> list;
+  std::vector<char> mask;
+  void set(std::vector<int> l, int s) {
+    list = std::move(l);
+    mask.assign(s, 0);
+    for (int c : list) mask.at(c) = 1;
+  }
+};
+
 // Hessian of the Lagrangian by differences of exact first derivatives, per phase. Slots are
 // lower-triangle triplet indices of a dense square block, column-major, -1 where the entry is in
 // the upper triangle or involves a fixed variable.
@@ -66,7 +77,8 @@ struct HessianPhaseWork {
   Eigen::MatrixXd W;               // nx x N: accumulated multipliers of f at the grid points
   Eigen::VectorXd costW;           // N: weight of the Lagrange-cost Hessian at the grid points
   Eigen::MatrixXd Hn, Hm, Hc, D, HD, Hi, Jxs, Jus, Jps;
-  Eigen::VectorXd xs, us, fs, g0, g1, a, mu, Lx, Lu, Lp, dx, dp;
+  Eigen::VectorXd xs, us, fs, g0, g1, gBase, a, mu, Lx, Lu, Lp, dx, dp;
+  Directions all, states, dynamics;  // of z = [x; u]: all, the states, the dynamics' own
 };
 
 // A Hessian column of the duration or of a parameter: (row, slot) pairs of its lower-triangle
@@ -368,6 +380,13 @@ void Transcription::Impl::buildHessian() {
     hw.xs.setZero(nx);
     hw.g0.setZero(s);
     hw.g1.setZero(s);
+    hw.gBase.setZero(s);
+    std::vector<int> all(s), states(nx);
+    for (int i = 0; i < s; ++i) all[i] = i;
+    for (int i = 0; i < nx; ++i) states[i] = i;
+    hw.all.set(all, s);
+    hw.states.set(states, s);
+    hw.dynamics.set(prob.phases[k].dynamics->hessianDifferenceCoordinates(), s);
   }
   // dense columns: durations and parameters, from differences of the Lagrangian gradient
   std::vector<std::vector<int>> coupled(n);  // rows coupled to each dense column
@@ -826,17 +845,22 @@ double differenceStep(double v, bool central) {
 }
 
 // H (s x s, s = nx + nu) = the symmetric part of d grad / d[x; u] at (x, u), by forward or
-// central differences of grad(xs, us, out) (out: dim s) in the first `dims` directions; the other
-// columns are zero. Uses hw.xs, hw.us, hw.g0, hw.g1.
+// central differences of grad(xs, us, out) (out: dim s) along the coordinates in `dirs`. Entries
+// with one coordinate in dirs come from its difference column; entries with none are zero.
+// `base`, if given, is grad at (x, u) (saves one call for forward differences). Uses hw.xs,
+// hw.us, hw.g0, hw.g1.
 template <class X, class U, class Grad>
-void differenceHessian(HessianPhaseWork& hw, const X& x, const U& u, int dims, bool central,
-                       Eigen::MatrixXd& H, Grad&& grad) {
+void differenceHessian(HessianPhaseWork& hw, const X& x, const U& u, const Directions& dirs,
+                       bool central, Eigen::MatrixXd& H, Grad&& grad,
+                       const Eigen::VectorXd* base = nullptr) {
   const int nx = static_cast<int>(hw.xs.size());
   const int s = static_cast<int>(H.rows());
   hw.xs = x;
   hw.us = u;
-  if (!central) grad(hw.xs, hw.us, hw.g0);
-  for (int c = 0; c < dims; ++c) {
+  const Eigen::VectorXd& g0 = base && !central ? *base : hw.g0;
+  if (!central && !base) grad(hw.xs, hw.us, hw.g0);
+  H.setZero();
+  for (int c : dirs.list) {
     double& v = c < nx ? hw.xs[c] : hw.us[c - nx];
     const double v0 = v, e = differenceStep(v0, central);
     v = v0 + e;
@@ -846,13 +870,19 @@ void differenceHessian(HessianPhaseWork& hw, const X& x, const U& u, int dims, b
       grad(hw.xs, hw.us, hw.g0);
       H.col(c) = (hw.g1 - hw.g0) / (2 * e);
     } else {
-      H.col(c) = (hw.g1 - hw.g0) / e;
+      H.col(c) = (hw.g1 - g0) / e;
     }
     v = v0;
   }
-  for (int c = dims; c < s; ++c) H.col(c).setZero();
   for (int b = 0; b < s; ++b)
-    for (int a = b + 1; a < s; ++a) H(a, b) = H(b, a) = 0.5 * (H(a, b) + H(b, a));
+    for (int a = b + 1; a < s; ++a) {
+      if (dirs.mask[a] && dirs.mask[b])
+        H(a, b) = H(b, a) = 0.5 * (H(a, b) + H(b, a));
+      else if (dirs.mask[b])
+        H(b, a) = H(a, b);
+      else if (dirs.mask[a])
+        H(a, b) = H(b, a);
+    }
 }
 
 }  // namespace
@@ -873,23 +903,6 @@ bool Transcription::hessianValues(const double* x, bool newX, double sigma, cons
     return ok;
   };
   bool ok = true;
-  if (!d.denseColumns.empty()) {
-    d.xPert = Eigen::Map<const Eigen::VectorXd>(x, d.n);
-    if (!central) ok = lagrangianGradient(d.lagB) && ok;
-    for (const DenseColumn& col : d.denseColumns) {
-      const double v0 = x[col.index], e = differenceStep(v0, central);
-      d.xPert[col.index] = v0 + e;
-      ok = lagrangianGradient(d.lagA) && ok;
-      if (central) {
-        d.xPert[col.index] = v0 - e;
-        ok = lagrangianGradient(d.lagB) && ok;
-      }
-      d.xPert[col.index] = v0;
-      const double div = central ? 2 * e : e;
-      for (const auto& [r, slot] : col.entries) values[slot] += (d.lagA[r] - d.lagB[r]) / div;
-    }
-    newX = true;  // the caches now hold a perturbed point
-  }
   d.setPoint(x, newX);
   d.computeJacobians();
 
@@ -905,20 +918,25 @@ bool Transcription::hessianValues(const double* x, bool newX, double sigma, cons
     const auto& tau = *w.tau;
     const auto p = d.pSeg();
     const bool costs = !ph.lagrangeCosts.empty() && sigma != 0.0;
-    // grad = [Jx' wt; Ju' wt] of f at time t
+    // grad = [Jx' wt; Ju' wt] of f at time t; Jx, Ju: the cached Jacobians at (xn, un)
     auto dynamicsHessian = [&](double t, const auto& xn, const auto& un, const auto& wt,
+                               const Eigen::MatrixXd& Jx, const Eigen::MatrixXd& Ju,
                                Eigen::MatrixXd& H) {
       if (wt.isZero(0.0)) {
         H.setZero();
         return;
       }
+      hw.gBase.head(nx).noalias() = Jx.transpose() * wt;
+      hw.gBase.tail(nu).noalias() = Ju.transpose() * wt;
       differenceHessian(
-          hw, xn, un, s, central, H,
+          hw, xn, un, hw.dynamics, central, H,
           [&](const Eigen::VectorXd& xs, const Eigen::VectorXd& us, Eigen::VectorXd& out) {
             dyn.jacobian(t, xs, us, p, hw.fs, hw.Jxs, hw.Jus, hw.Jps);
             out.head(nx).noalias() = hw.Jxs.transpose() * wt;
             out.tail(nu).noalias() = hw.Jus.transpose() * wt;
-          });
+          },
+          &hw.gBase);
+      dyn.addWeightedHessianRest(t, xn, un, p, wt, Jx, Ju, H);
     };
     // H += weight * sum of the Lagrange-cost Hessians at (t, xn, un)
     auto addCostHessians = [&](double t, const auto& xn, const auto& un, double weight,
@@ -926,7 +944,7 @@ bool Transcription::hessianValues(const double* x, bool newX, double sigma, cons
       for (auto& c : ph.lagrangeCosts) {
         if (!c->hessian(t, xn, un, p, hw.Hc))
           differenceHessian(
-              hw, xn, un, s, central, hw.Hc,
+              hw, xn, un, hw.all, central, hw.Hc,
               [&](const Eigen::VectorXd& xs, const Eigen::VectorXd& us, Eigen::VectorXd& out) {
                 double Lt = 0;
                 c->gradient(t, xs, us, p, hw.Lx, hw.Lu, hw.Lp, Lt);
@@ -952,7 +970,7 @@ bool Transcription::hessianValues(const double* x, bool newX, double sigma, cons
       const double tm = Tk * 0.5 * (tau[j] + tau[j + 1]);
       hw.mu = (-2 * h / 3) * lam;
       hw.a.noalias() = w.Jxm[j].transpose() * hw.mu;  // gradient in x_m
-      dynamicsHessian(tm, w.Xm.col(j), w.Um.col(j), hw.mu, hw.Hm);
+      dynamicsHessian(tm, w.Xm.col(j), w.Um.col(j), hw.mu, w.Jxm[j], w.Jum[j], hw.Hm);
       if (costs) {
         for (auto& c : ph.lagrangeCosts) {
           double Lt = 0;
@@ -983,7 +1001,7 @@ bool Transcription::hessianValues(const double* x, bool newX, double sigma, cons
     }
     for (int j = 0; j < w.N; ++j) {
       const double t = Tk * tau[j];
-      dynamicsHessian(t, d.xSeg(w, j), d.uSeg(w, j), hw.W.col(j), hw.Hn);
+      dynamicsHessian(t, d.xSeg(w, j), d.uSeg(w, j), hw.W.col(j), w.Jx[j], w.Ju[j], hw.Hn);
       if (costs && hw.costW[j] != 0.0)
         addCostHessians(t, d.xSeg(w, j), d.uSeg(w, j), hw.costW[j], hw.Hn);
       // point constraints: differences of G' lam_c
@@ -993,7 +1011,7 @@ bool Transcription::hessianValues(const double* x, bool newX, double sigma, cons
           const Eigen::Map<const Eigen::VectorXd> lc(lambda + blk.row0, blk.rows);
           if (lc.isZero(0.0)) continue;
           differenceHessian(
-              hw, d.xSeg(w, j), d.uSeg(w, j), s, central, hw.Hc,
+              hw, d.xSeg(w, j), d.uSeg(w, j), hw.all, central, hw.Hc,
               [&](const Eigen::VectorXd& xs, const Eigen::VectorXd& us, Eigen::VectorXd& out) {
                 cw.c->jacobian(t, xs, us, p, cw.G.leftCols(nx), cw.G.middleCols(nx, nu),
                                cw.G.rightCols(d.np), cw.Gt);
@@ -1011,7 +1029,7 @@ bool Transcription::hessianValues(const double* x, bool newX, double sigma, cons
           hw.Hc.setZero();
           if (!c->hessian(Tk, d.xSeg(w, j), p, hw.Hc.topLeftCorner(nx, nx)))
             differenceHessian(
-                hw, d.xSeg(w, j), d.uSeg(w, j), nx, central, hw.Hc,
+                hw, d.xSeg(w, j), d.uSeg(w, j), hw.states, central, hw.Hc,
                 [&](const Eigen::VectorXd& xs, const Eigen::VectorXd&, Eigen::VectorXd& out) {
                   double dT = 0;
                   c->gradient(Tk, xs, p, dT, hw.dx, hw.dp);
@@ -1023,6 +1041,33 @@ bool Transcription::hessianValues(const double* x, bool newX, double sigma, cons
       ok = ok && hw.Hn.allFinite();
       scatterLower(hw.nodeSlots.data() + static_cast<size_t>(j) * s * s, hw.Hn, values);
     }
+  }
+
+  // Columns of the durations and parameters: differences of the NLP's Lagrangian gradient. Done
+  // last: the base point's gradient comes from the caches at x, and the perturbed evaluations
+  // then overwrite them, so they are marked stale.
+  if (!d.denseColumns.empty()) {
+    if (!central) {
+      ok = gradient(x, false, d.lagB.data()) && ok;
+      ok = jacobianValues(x, false, d.jacScratch.data()) && ok;
+      d.lagB *= sigma;
+      for (int k = 0; k < d.nnz; ++k)
+        d.lagB[d.jacCols[k]] += d.jacScratch[k] * lambda[d.jacRows[k]];
+    }
+    d.xPert = Eigen::Map<const Eigen::VectorXd>(x, d.n);
+    for (const DenseColumn& col : d.denseColumns) {
+      const double v0 = x[col.index], e = differenceStep(v0, central);
+      d.xPert[col.index] = v0 + e;
+      ok = lagrangianGradient(d.lagA) && ok;
+      if (central) {
+        d.xPert[col.index] = v0 - e;
+        ok = lagrangianGradient(d.lagB) && ok;
+      }
+      d.xPert[col.index] = v0;
+      const double div = central ? 2 * e : e;
+      for (const auto& [r, slot] : col.entries) values[slot] += (d.lagA[r] - d.lagB[r]) / div;
+    }
+    d.havePoint = false;  // the caches hold a perturbed point
   }
   return ok;
 }

@@ -48,6 +48,14 @@ double activationFactor(double gamma, double b1, double* dfdg) {
   return x3 / den;
 }
 
+double activationFactorSecondDerivative(double gamma, double b1) {
+  if (gamma <= 0.0) return 0.0;
+  // d/dγ of 3 b1 x² / (1 + x³)² with x = b1 γ
+  const double x = b1 * gamma;
+  const double den = 1.0 + x * x * x;
+  return 6.0 * b1 * b1 * x * (1.0 - 2.0 * x * x * x) / (den * den * den);
+}
+
 double MomentArm::arm(double q, double* dd) const {
   if (rMin == rMax) {
     if (dd) *dd = 0.0;

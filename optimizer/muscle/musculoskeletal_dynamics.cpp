@@ -44,6 +44,28 @@ void MusculoskeletalDynamics::jacobian(double, const CVecRef& x, const CVecRef& 
   Ju.block(2 * nv_, 0, nm_, nm_).diagonal().setConstant(muscles_->b2 * muscles_->b3);
 }
 
+std::vector<int> MusculoskeletalDynamics::hessianDifferenceCoordinates() const {
+  std::vector<int> qv(2 * nv_);
+  for (int i = 0; i < 2 * nv_; ++i) qv[i] = i;
+  return qv;
+}
+
+void MusculoskeletalDynamics::addWeightedHessianRest(double, const CVecRef& x, const CVecRef&,
+                                                     const CVecRef&, const CVecRef& w,
+                                                     const Eigen::Ref<const Eigen::MatrixXd>& Jx,
+                                                     const Eigen::Ref<const Eigen::MatrixXd>&,
+                                                     MatRef H) {
+  // F_i ∝ f_AD(γ_i), q̈ linear in the torques: ∂²q̈/∂γ_i² = ∂q̈/∂γ_i · f_AD''/f_AD'
+  for (int i = 0; i < nm_; ++i) {
+    const int c = 2 * nv_ + i;
+    double d1 = 0.0;
+    activationFactor(x[c], muscles_->b1, &d1);
+    if (d1 == 0.0) continue;  // γ_i <= 0: f_AD and its derivatives vanish
+    const double ratio = activationFactorSecondDerivative(x[c], muscles_->b1) / d1;
+    H(c, c) += ratio * w.segment(nv_, nv_).dot(Jx.block(nv_, c, nv_, 1).col(0));
+  }
+}
+
 std::vector<std::string> MusculoskeletalDynamics::stateNames() const {
   std::vector<std::string> names = model_->jointName;
   for (const auto& j : model_->jointName) names.push_back(j + "_velocity");

@@ -17,6 +17,8 @@
 #include <stdexcept>
 #include <string>
 
+#include "ipopt_linear_solver.hpp"
+
 namespace colloco {
 namespace {
 
@@ -241,12 +243,11 @@ NlpSizes nlpSizes(const SparseNlp& nlp) {
   return s;
 }
 
-SolveReport solveWithIpopt(SparseNlp& nlp, const SolverOptions& options) {
-  const auto start = Clock::now();
-  const double cpuStart = threadCpuSeconds();
-  SolveReport report;
-  report.sizes = nlpSizes(nlp);
+namespace {
 
+// One Ipopt run; `linearSolver` empty: the caller's options decide.
+void runIpopt(SparseNlp& nlp, const SolverOptions& options, const char* linearSolver,
+              SolveReport& report) {
   Ipopt::SmartPtr<Ipopt::IpoptApplication> app = IpoptApplicationFactory();
   auto ipoptOptions = app->Options();
   // quiet unless asked: no banner, no iteration table
@@ -256,6 +257,12 @@ SolveReport solveWithIpopt(SparseNlp& nlp, const SolverOptions& options) {
   auto hess = options.stringOptions.find("hessian_approximation");
   if (hess != options.stringOptions.end()) exactHessian = exactHessian && hess->second == "exact";
   if (!exactHessian) ipoptOptions->SetStringValue("hessian_approximation", "limited-memory");
+  if (linearSolver) {
+    ipoptOptions->SetStringValue("linear_solver", linearSolver);
+    // MA27's interface is colloco's own solver here: no HSL scaling routine (MC19) exists
+    if (std::string(linearSolver) == "ma27")
+      ipoptOptions->SetStringValue("linear_system_scaling", "none");
+  }
   bool optionsOk = true;
   for (const auto& [name, value] : options.stringOptions)
     optionsOk = ipoptOptions->SetStringValue(name, value) && optionsOk;
@@ -284,6 +291,41 @@ SolveReport solveWithIpopt(SparseNlp& nlp, const SolverOptions& options) {
   report.status = statusName(status);
   report.converged =
       status == Ipopt::Solve_Succeeded || status == Ipopt::Solved_To_Acceptable_Level;
+}
+
+}  // namespace
+
+SolveReport solveWithIpopt(SparseNlp& nlp, const SolverOptions& options) {
+  const auto start = Clock::now();
+  const double cpuStart = threadCpuSeconds();
+  SolveReport report;
+  report.sizes = nlpSizes(nlp);
+  const auto chosen = options.stringOptions.find("linear_solver");
+  if (chosen != options.stringOptions.end() && chosen->second != "ma27") {
+    report.linearSolver = chosen->second;
+    runIpopt(nlp, options, nullptr, report);
+  } else {
+    // colloco's sparse LDLᵀ (see ipopt_linear_solver.hpp). Its order is static, so a badly
+    // conditioned KKT system (degenerate active sets at a tiny barrier parameter) can defeat it
+    // where MUMPS's threshold pivoting copes: when Ipopt fails in the step computation or the
+    // restoration phase, the problem is solved again from the start with MUMPS.
+    {
+      detail::NativeLinearSolverScope nativeLinearSolver;
+      report.linearSolver = "colloco";
+      runIpopt(nlp, options, "ma27", report);
+    }
+    const bool explicitChoice = chosen != options.stringOptions.end();
+    if (!explicitChoice &&
+        (report.status == "restoration_failed" || report.status == "error_in_step")) {
+      const std::string failed = report.status;
+      const NlpSizes sizes = report.sizes;
+      report = SolveReport{};
+      report.sizes = sizes;
+      report.linearSolver = "mumps";
+      report.linearSolverNote = "colloco's factorization ended in " + failed + "; solved again";
+      runIpopt(nlp, options, "mumps", report);
+    }
+  }
   report.wallSeconds = std::chrono::duration<double>(Clock::now() - start).count();
   report.cpuSeconds = threadCpuSeconds() - cpuStart;
   return report;

@@ -14,6 +14,7 @@
 
 #include "colloco/muscle/musculoskeletal_dynamics.hpp"
 #include "colloco/nlp/ipopt_solver.hpp"
+#include "colloco/nlp/report_json.hpp"
 #include "colloco/scenario/joint_space_dynamics.hpp"
 
 namespace colloco::scenario {
@@ -266,12 +267,6 @@ ScenarioSolution optimizeScenario(const Scenario& sc, int gridOverride,
   return sol;
 }
 
-namespace {
-nlohmann::json number(double x) {
-  return std::isfinite(x) ? nlohmann::json(x) : nlohmann::json();
-}
-}  // namespace
-
 nlohmann::json solutionJson(const Scenario& sc, const ScenarioSolution& sol) {
   using nlohmann::json;
   const SolveReport& rep = sol.result.report;
@@ -288,19 +283,9 @@ nlohmann::json solutionJson(const Scenario& sc, const ScenarioSolution& sol) {
     doc["model"]["muscles_file"] = sc.muscles;
     doc["model"]["muscles"] = names;
   }
-  doc["nlp"] = {{"variables", rep.sizes.variables},
-                {"equality_constraints", rep.sizes.equalityConstraints},
-                {"inequality_constraints", rep.sizes.inequalityConstraints},
-                {"jacobian_nonzeros", rep.sizes.jacobianNonZeros},
-                {"grid_points", rep.sizes.gridPoints}};
-  doc["solve"] = {{"status", rep.status},
-                  {"converged", rep.converged},
-                  {"iterations", rep.iterations},
-                  {"wall_s", rep.wallSeconds},
-                  {"cpu_s", rep.cpuSeconds},
-                  {"total_wall_s", sol.totalWallSeconds},
-                  {"objective", number(rep.objective)},
-                  {"constraint_violation", number(rep.constraintViolation)}};
+  doc["nlp"] = nlpSizesJson(rep.sizes);
+  doc["solve"] = solveReportJson(rep);
+  doc["solve"]["total_wall_s"] = sol.totalWallSeconds;
   if (!sol.refinementRounds.empty()) {
     json rounds = json::array();
     for (const auto& r : sol.refinementRounds) {
@@ -310,7 +295,7 @@ nlohmann::json solutionJson(const Scenario& sc, const ScenarioSolution& sol) {
                         {"status", r.report.status},
                         {"iterations", r.report.iterations},
                         {"wall_s", r.report.wallSeconds},
-                        {"max_error", number(r.maxError)},
+                        {"max_error", finiteOrNull(r.maxError)},
                         {"intervals_refined", r.intervalsRefined}});
     }
     doc["solve"]["refinement"] = rounds;

@@ -120,6 +120,7 @@ nlohmann::json solveJson(const SolveReport& r, double duration) {
           {"iterations", r.iterations},
           {"wall_s", r.wallSeconds},
           {"cpu_s", r.cpuSeconds},
+          {"linear_solver", r.linearSolver},
           {"objective", r.objective},
           {"t_f", duration},
           {"variables", r.sizes.variables},

@@ -81,7 +81,16 @@ TEST(Relations, DerivativesMatchCentralDifferences) {
     activationFactor(g, 7, &d);
     const double fd = (activationFactor(g + h, 7) - activationFactor(g - h, 7)) / (2 * h);
     EXPECT_NEAR(d, fd, 1e-7 * std::max(1.0, std::abs(fd))) << g;
+    // second derivative against central differences of the exact first derivative (same
+    // truncation error, O(h²) ~ 1e-10 relative for these smooth values)
+    double dp = 0, dm = 0;
+    activationFactor(g + h, 7, &dp);
+    activationFactor(g - h, 7, &dm);
+    const double fd2 = (dp - dm) / (2 * h);
+    EXPECT_NEAR(activationFactorSecondDerivative(g, 7), fd2, 1e-7 * std::max(1.0, std::abs(fd2)))
+        << g;
   }
+  EXPECT_EQ(activationFactorSecondDerivative(-0.1, 7), 0.0);
 }
 
 TEST(KickLegMuscles, FileAndMomentArms) {

@@ -7,6 +7,7 @@
 #include <set>
 
 #include "colloco/nlp/ipopt_solver.hpp"
+#include "colloco/nlp/report_json.hpp"
 #include "colloco/util/yaml_reader.hpp"
 
 namespace colloco::humanoid {
@@ -15,10 +16,6 @@ namespace {
 
 namespace fs = std::filesystem;
 using nlohmann::json;
-
-json number(double x) {
-  return std::isfinite(x) ? json(x) : json();
-}
 
 std::string resolve(const std::string& directory, const std::string& path) {
   const fs::path p(path);
@@ -264,19 +261,9 @@ HumanoidScenarioSolution optimizeHumanoidScenario(
       {"name", model.name},    {"urdf", sc.urdf},
       {"floating_base", true}, {"joints", model.jointName},
       {"feet", sc.soles},      {"sole_size", {sc.options.sole.length, sc.options.sole.width}}};
-  doc["nlp"] = {{"variables", rep.sizes.variables},
-                {"equality_constraints", rep.sizes.equalityConstraints},
-                {"inequality_constraints", rep.sizes.inequalityConstraints},
-                {"jacobian_nonzeros", rep.sizes.jacobianNonZeros},
-                {"grid_points", rep.sizes.gridPoints}};
-  doc["solve"] = {{"status", rep.status},
-                  {"converged", rep.converged},
-                  {"iterations", rep.iterations},
-                  {"wall_s", rep.wallSeconds},
-                  {"cpu_s", rep.cpuSeconds},
-                  {"total_wall_s", out.totalWallSeconds},
-                  {"objective", number(rep.objective)},
-                  {"constraint_violation", number(rep.constraintViolation)}};
+  doc["nlp"] = nlpSizesJson(rep.sizes);
+  doc["solve"] = solveReportJson(rep);
+  doc["solve"]["total_wall_s"] = out.totalWallSeconds;
   doc["phases"] = json::array();
   for (const auto& ph : cycle.phases)
     doc["phases"].push_back({{"name", ph.name},

@@ -36,6 +36,8 @@ double forceVelocity(double v, double vmax, double c3, double c4, double* dfdv =
 double tensionLength(double l, double l0, double c1, double c2, double* dfdl = nullptr);
 /// Activation factor f_AD(γ) = (b1 γ)³ / (1 + (b1 γ)³), γ ≥ 0 (0 below). dfdg: ∂f/∂γ.
 double activationFactor(double gamma, double b1, double* dfdg = nullptr);
+/// ∂²f_AD/∂γ² (0 for γ <= 0).
+double activationFactorSecondDerivative(double gamma, double b1);
 
 /// Moment arm of one muscle about one joint: d(q) = sign · r(q), with r constant
 /// (rMin == rMax) or r(q) = rMax cos(s (q − qAtMax)), s = acos(rMin / rMax) / (qAtMin − qAtMax),

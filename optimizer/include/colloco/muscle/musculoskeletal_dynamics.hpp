@@ -26,6 +26,13 @@ class MusculoskeletalDynamics : public Dynamics {
   void eval(double t, const CVecRef& x, const CVecRef& u, const CVecRef& p, VecRef xdot) override;
   void jacobian(double t, const CVecRef& x, const CVecRef& u, const CVecRef& p, VecRef xdot,
                 MatRef Jx, MatRef Ju, MatRef Jp) override;
+  /// f is linear in u and γ̇ in γ; q̈ = M⁻¹(q)(τ(q, v, γ) − b(q, v)) is differenced along q and v
+  /// only: its γγ block is diagonal (each muscle's force depends on its own γ_i through f_AD)
+  /// and has the closed form ∂²q̈/∂γ_i² = ∂q̈/∂γ_i · f_AD''(γ_i) / f_AD'(γ_i), from the Jacobian.
+  std::vector<int> hessianDifferenceCoordinates() const override;
+  void addWeightedHessianRest(double t, const CVecRef& x, const CVecRef& u, const CVecRef& p,
+                              const CVecRef& w, const Eigen::Ref<const Eigen::MatrixXd>& Jx,
+                              const Eigen::Ref<const Eigen::MatrixXd>& Ju, MatRef H) override;
 
   /// State names: joint names, then "<joint>_velocity", then "<muscle>_calcium".
   std::vector<std::string> stateNames() const;

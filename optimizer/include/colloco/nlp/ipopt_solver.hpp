@@ -58,6 +58,10 @@ struct SolveReport {
   double constraintViolation = 0.0;  ///< max over rows and bounds of the violation at x
   double wallSeconds = 0.0;
   double cpuSeconds = 0.0;  ///< CPU time of the calling thread (robust on a loaded machine)
+  /// The KKT factorization: "colloco" (its sparse LDLᵀ, the default), "mumps", or the solver
+  /// named by the linear_solver option. Times include a failed first attempt, if any.
+  std::string linearSolver;
+  std::string linearSolverNote;  ///< why the default was abandoned for MUMPS, else empty
   NlpSizes sizes;
   std::vector<double> x;            ///< last iterate (length n), also when not converged
   std::vector<double> multipliers;  ///< constraint multipliers (length m), if available
@@ -65,7 +69,10 @@ struct SolveReport {
 
 /// Solves `nlp` with Ipopt. Uses the exact Hessian if nlp.hasHessian() and the option
 /// hessian_approximation is not set to "limited-memory"; otherwise limited-memory BFGS.
-/// Never throws for solver failures: the status says what happened.
+/// Unless the option linear_solver is set, Ipopt factorizes its KKT systems with colloco's
+/// sparse LDLᵀ (colloco/nlp/sparse_ldl.hpp, through Ipopt's MA27 interface), and solves the
+/// problem again with MUMPS if that run fails in the step computation or the restoration
+/// phase. Never throws for solver failures: the status says what happened.
 SolveReport solveWithIpopt(SparseNlp& nlp, const SolverOptions& options = {});
 
 /// Process-wide allocator setting for programs that solve many small NLPs (glibc only; no-op

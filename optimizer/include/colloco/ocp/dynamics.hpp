@@ -3,6 +3,7 @@
 
 #include <Eigen/Core>
 #include <functional>
+#include <vector>
 
 namespace colloco {
 
@@ -30,6 +31,29 @@ class Dynamics {
   /// Jp = df/dp: nx x np.
   virtual void jacobian(double t, const CVecRef& x, const CVecRef& u, const CVecRef& p, VecRef xdot,
                         MatRef Jx, MatRef Ju, MatRef Jp) = 0;
+
+  /// Second derivatives, for the Hessian of the Lagrangian by differences of jacobian()
+  /// (HessianOption::JacobianDifferences). With z = [x; u] (dim nx + nu) and a weight w (dim
+  /// nx) the transcription needs H = Σ_k w_k ∂²f_k/∂z² (nx + nu square). It differences
+  /// wᵀ·jacobian() along the coordinates of z listed here, which gives every entry in their rows
+  /// and columns, and takes each entry between two coordinates not listed from
+  /// addWeightedHessianRest(). Each listed coordinate costs one jacobian() call per collocation
+  /// point: list fewer when f is linear in some coordinates or their block has a closed form.
+  /// Default: all of z. Called once, when a transcription is set up.
+  virtual std::vector<int> hessianDifferenceCoordinates() const {
+    std::vector<int> all(nx() + nu());
+    for (int i = 0; i < nx() + nu(); ++i) all[i] = i;
+    return all;
+  }
+  /// Adds to H (nx + nu square) the entries H(a, b) = Σ_k w_k ∂²f_k/∂z_a∂z_b for which neither
+  /// a nor b is listed by hessianDifferenceCoordinates(); leaves the other entries alone. w: dim
+  /// nx; Jx (nx × nx), Ju (nx × nu): jacobian() at (t, x, u, p), which the caller has at hand.
+  /// Default: adds nothing (those second derivatives vanish). Must not allocate.
+  virtual void addWeightedHessianRest(double /*t*/, const CVecRef& /*x*/, const CVecRef& /*u*/,
+                                      const CVecRef& /*p*/, const CVecRef& /*w*/,
+                                      const Eigen::Ref<const Eigen::MatrixXd>& /*Jx*/,
+                                      const Eigen::Ref<const Eigen::MatrixXd>& /*Ju*/,
+                                      MatRef /*H*/) {}
 
   /// true if f depends on t explicitly; then timeDerivative must be overridden.
   virtual bool timeDependent() const { return false; }

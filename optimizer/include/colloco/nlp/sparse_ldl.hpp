@@ -1,0 +1,79 @@
+#pragma once
+// Sparse LDLᵀ factorization of symmetric, possibly indefinite matrices, built for the KKT
+// systems of interior-point methods (Ipopt uses it through its MA27 interface; see
+// ipopt_linear_solver.hpp).
+//
+//   P A Pᵀ = L D Lᵀ,   L unit lower triangular, D diagonal (1×1 pivots only),
+//
+// with a fill-reducing permutation P chosen once (approximate minimum degree, Eigen's AMD) and
+// kept for every later factorization with the same pattern: no pivoting at factorization time.
+// An indefinite matrix with zero diagonal entries (the constraint rows of a KKT matrix) has no
+// such factorization in an arbitrary order, so the order is fixed up: a row whose diagonal is
+// zero in the first factorization is eliminated only after at least one of its neighbours, so
+// that its pivot receives that neighbour's update (−a²/d ≠ 0). By Sylvester's law of inertia the
+// signs of D are the inertia of A; a pivot smaller than the pivot tolerance times the largest
+// entry of its row makes the factorization report `Singular`, and the interior-point method then
+// regularises the matrix (Ipopt adds δ_w I and −δ_c I) and factorizes again.
+//
+// Up-looking algorithm: row k of L is found by solving with the rows above, its pattern by
+// walking the elimination tree from the non-zeros of column k. All memory is sized at the first
+// factorization; later factorizations and solves do not allocate.
+
+#include <vector>
+
+namespace colloco {
+
+class SparseLdl {
+ public:
+  enum class Status { Ok, Singular };
+
+  /// Sets the pattern of the n×n symmetric matrix: nnz triplets (rows[t], cols[t]) with indices
+  /// starting at `indexBase` (0 or 1), in either triangle; duplicates are summed. Throws
+  /// std::invalid_argument on an index out of range.
+  void analyze(int n, int nnz, const int* rows, const int* cols, int indexBase = 0);
+
+  /// Factorizes the matrix whose triplet values (length nnz, in the order given to analyze())
+  /// are `values`. The first call also chooses the ordering (it needs to know which diagonal
+  /// entries are zero). Returns Singular, leaving the factor unusable, when a pivot is tiny.
+  Status factorize(const double* values);
+
+  /// Solves A x = b in place: rhs (length n) holds b on entry and x on return.
+  void solve(double* rhs) const;
+
+  /// Negative entries of D after a successful factorization: the number of negative
+  /// eigenvalues of A.
+  int negativeEigenvalues() const { return negative_; }
+  /// Strictly lower non-zeros of L (0 before the first factorization).
+  long factorNonZeros() const { return ordered_ ? lp_[n_] : 0; }
+  int dimension() const { return n_; }
+  /// Whether the last factorize() succeeded (solve() needs it).
+  bool factorized() const { return factorized_; }
+
+  /// A pivot d_k is tiny, and the matrix reported singular, when
+  /// |d_k| <= tolerance × max_j |a_kj| (row k of A). Default 1e-14.
+  void setPivotTolerance(double tolerance) { pivotTolerance_ = tolerance; }
+  double pivotTolerance() const { return pivotTolerance_; }
+
+ private:
+  void order(const double* values);
+  void symbolic();
+
+  int n_ = 0, nnz_ = 0;
+  std::vector<int> tripletRow_, tripletCol_;  // 0-based
+  // symmetric adjacency of the pattern without the diagonal (CSC, both triangles)
+  std::vector<int> adjPtr_, adjIdx_;
+  bool ordered_ = false;
+  std::vector<int> perm_, iperm_;  // new index k holds old index perm_[k]
+  // upper triangle of P A Pᵀ by column: for column k, entries colPtr_[k]..colPtr_[k+1]-1 with
+  // row colRow_[e] <= k taking the value of triplet colTriplet_[e]
+  std::vector<int> colPtr_, colRow_, colTriplet_;
+  std::vector<int> parent_, lp_, li_;  // elimination tree; L by column
+  mutable std::vector<int> lnz_, flag_, pattern_;
+  std::vector<double> lx_, d_, rowMax_;
+  mutable std::vector<double> work_;
+  int negative_ = 0;
+  bool factorized_ = false;
+  double pivotTolerance_ = 1e-14;
+};
+
+}  // namespace colloco
