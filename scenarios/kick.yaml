@@ -22,10 +22,14 @@ objective: time
 guess:
   controls: 0.3
 # The Hessian of the Lagrangian from differences of the exact Jacobian (along hip and knee angles
-# and velocities; the calcium block is analytic, u enters linearly): 35 Newton iterations from
-# the guess, against 48 for limited-memory BFGS, each far cheaper in Ipopt (no low-rank solves).
+# and velocities; the calcium block is analytic, u enters linearly), and multiplier steps that
+# minimise the dual infeasibility: from this guess the multipliers otherwise jump (dual
+# infeasibility 3e5 after one step), the Hessian they weight turns strongly indefinite and Ipopt
+# regularises it for ~50 iterations. Measured (10 / 60 grid points): 31 / 30 iterations, against
+# 93 / 114 with Ipopt's default multiplier step and 42 / 43 with limited-memory BFGS.
 solver:
   hessian: jacobian_differences
+  ipopt: {alpha_for_y: min-dual-infeas}
 # Replay in MuJoCo with the muscles in the loop: the bridge integrates the calcium from the
 # planned excitations and applies the muscle torques at MuJoCo's own state; PD torques are the
 # reserve (reported separately from the muscle torques).

@@ -24,5 +24,6 @@ tracking:
 guess:
   controls: 0.2
 solver:
-  hessian: jacobian_differences    # 53 iterations; limited-memory BFGS needs 250-400
-  ipopt: {tol: 1.0e-6}             # same RMS to 4 digits as 1e-8
+  # 51 iterations; 103 with Ipopt's default multiplier step; limited-memory BFGS needs 360-440
+  hessian: jacobian_differences
+  ipopt: {tol: 1.0e-6, alpha_for_y: min-dual-infeas}  # tol: same RMS to 4 digits as 1e-8

@@ -994,8 +994,15 @@ bool Transcription::hessianValues(const double* x, bool newX, double sigma, cons
       D.block(0, s + nx, nx, nu) = (-h / 8) * w.Ju[j + 1];
       D.block(nx, nx, nu, nu).diagonal().setConstant(0.5);
       D.block(nx, s + nx, nu, nu).diagonal().setConstant(0.5);
-      hw.HD.noalias() = hw.Hm * D;
-      hw.Hi.noalias() = D.transpose() * hw.HD;
+      if (hw.Hm.bottomRows(nu).isZero(0.0)) {
+        // usual case (f linear in u, no control terms in the midpoint costs): the u rows of D
+        // meet only zeros of Hm, which is symmetric
+        hw.HD.topRows(nx).noalias() = hw.Hm.topLeftCorner(nx, nx) * D.topRows(nx);
+        hw.Hi.noalias() = D.topRows(nx).transpose() * hw.HD.topRows(nx);
+      } else {
+        hw.HD.noalias() = hw.Hm * D;
+        hw.Hi.noalias() = D.transpose() * hw.HD;
+      }
       ok = ok && hw.Hi.allFinite();
       scatterLower(hw.intervalSlots.data() + static_cast<size_t>(j) * 4 * s * s, hw.Hi, values);
     }

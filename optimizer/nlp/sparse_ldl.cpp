@@ -71,58 +71,63 @@ void SparseLdl::order(const double* values) {
   Eigen::PermutationMatrix<Eigen::Dynamic, Eigen::Dynamic, int> amd;
   Eigen::AMDOrdering<int>()(pattern, amd);  // amd.indices()[k]: the row eliminated k-th
 
-  // Rows with a zero diagonal in this (first) matrix, the constraint rows of a KKT matrix, must
-  // not be eliminated before the columns that make their pivot non-zero. Walk the AMD sequence;
-  // such a row waits until an already eliminated neighbour with a non-zero diagonal is free, and
-  // is then matched to it and placed. The matching keeps every leading block's constraint rows
-  // structurally independent, so with a positive definite (1,1) block every pivot is non-zero
-  // and has the sign of its kind (Sylvester), whatever the values.
+  // Rows with a zero diagonal in this (first) matrix, the constraint rows of a KKT matrix, are
+  // delayed: such a row is eliminated only after every neighbour with a non-zero diagonal (its
+  // variables), except dense ones (a free duration couples to every constraint; AMD orders it
+  // last), and after at least one neighbour of any kind. Then a leading block holds whole
+  // constraint rows over their local variables: with a positive definite (1,1) block and local
+  // Jacobian rows of full rank every leading block is non-singular, and every pivot has the sign
+  // of its kind (Sylvester). Matching each constraint to one variable is not enough: two muscles
+  // acting on the same joint give proportional rows.
   std::vector<double> diagonal(n, 0.0);
   for (int t = 0; t < nnz_; ++t)
     if (tripletRow_[t] == tripletCol_[t]) diagonal[tripletRow_[t]] += values[t];
+  const int denseDegree = std::max(16, static_cast<int>(10.0 * std::sqrt(static_cast<double>(n))));
+  auto isVariable = [&](int j) {
+    return diagonal[j] != 0.0 && adjPtr_[j + 1] - adjPtr_[j] <= denseDegree;
+  };
+  std::vector<int> pending(n, 0);  // of a delayed row: its variables not yet eliminated
+  std::vector<char> done(n, 0), waiting(n, 0), touched(n, 0);
+  for (int i = 0; i < n; ++i)
+    if (diagonal[i] == 0.0)
+      for (int p = adjPtr_[i]; p < adjPtr_[i + 1]; ++p) pending[i] += isVariable(adjIdx_[p]);
   perm_.clear();
   perm_.reserve(n);
-  std::vector<char> done(n, 0), waiting(n, 0), matched(n, 0);
-  auto freeNeighbour = [&](int i) {
-    for (int p = adjPtr_[i]; p < adjPtr_[i + 1]; ++p) {
-      const int j = adjIdx_[p];
-      if (done[j] && !matched[j] && diagonal[j] != 0.0) return j;
-    }
-    return -1;
-  };
-  auto place = [&](int i) {
-    perm_.push_back(i);
-    done[i] = 1;
-    if (diagonal[i] == 0.0) return;
-    // a new free column: the first waiting neighbour takes it
-    for (int p = adjPtr_[i]; p < adjPtr_[i + 1]; ++p) {
-      const int j = adjIdx_[p];
-      if (waiting[j]) {
-        waiting[j] = 0;
-        matched[i] = 1;
-        perm_.push_back(j);
-        done[j] = 1;
-        break;
+  std::vector<int> stack;
+  auto ready = [&](int i) { return diagonal[i] != 0.0 || (pending[i] == 0 && touched[i]); };
+  auto place = [&](int start) {
+    stack.push_back(start);
+    while (!stack.empty()) {
+      const int i = stack.back();
+      stack.pop_back();
+      perm_.push_back(i);
+      done[i] = 1;
+      const bool variable = isVariable(i);
+      for (int p = adjPtr_[i]; p < adjPtr_[i + 1]; ++p) {
+        const int j = adjIdx_[p];
+        if (done[j] || diagonal[j] != 0.0) continue;
+        touched[j] = 1;
+        if (variable) --pending[j];
+        if (waiting[j] && ready(j)) {
+          waiting[j] = 0;
+          stack.push_back(j);
+        }
       }
     }
   };
   for (int k = 0; k < n; ++k) {
     const int i = amd.indices()[k];
     if (done[i] || waiting[i]) continue;
-    if (diagonal[i] != 0.0) {
+    if (ready(i))
       place(i);
-      continue;
-    }
-    const int j = freeNeighbour(i);
-    if (j < 0) {
+    else
       waiting[i] = 1;
-      continue;
-    }
-    matched[j] = 1;
-    place(i);
   }
-  for (int i = 0; i < n; ++i)  // rows left without a free column (singular if really zero)
-    if (waiting[i]) place(i);
+  for (int i = 0; i < n; ++i)  // rows still waiting (singular if really zero)
+    if (waiting[i]) {
+      waiting[i] = 0;
+      place(i);
+    }
   iperm_.resize(n);
   for (int k = 0; k < n; ++k) iperm_[perm_[k]] = k;
   symbolic();
@@ -161,59 +166,73 @@ void SparseLdl::symbolic() {
   }
   lp_.assign(n + 1, 0);
   for (int k = 0; k < n; ++k) lp_[k + 1] = lp_[k] + lnz_[k];
+  // The pattern is static: row k of L (its columns in a topological order of the elimination
+  // tree, from the reach of column k of A) and so the rows of every column of L, in order.
   li_.resize(lp_[n]);
   lx_.resize(lp_[n]);
-  d_.resize(n);
-  rowMax_.resize(n);
+  rowPtr_.assign(n + 1, 0);
+  rowIdx_.resize(lp_[n]);
   pattern_.resize(n);
+  next.assign(lp_.begin(), lp_.end() - 1);
+  std::fill(flag_.begin(), flag_.end(), -1);
+  int count = 0;
+  for (int k = 0; k < n; ++k) {
+    int top = n;
+    flag_[k] = k;
+    for (int e = colPtr_[k]; e < colPtr_[k + 1]; ++e) {
+      int len = 0;
+      for (int i = colRow_[e]; flag_[i] != k; i = parent_[i]) {
+        pattern_[len++] = i;
+        flag_[i] = k;
+      }
+      while (len > 0) pattern_[--top] = pattern_[--len];
+    }
+    rowPtr_[k] = count;
+    for (; top < n; ++top) {
+      const int i = pattern_[top];
+      rowIdx_[count++] = i;
+      li_[next[i]++] = k;
+    }
+  }
+  rowPtr_[n] = count;
+  d_.resize(n);
   work_.assign(n, 0.0);
 }
 
 SparseLdl::Status SparseLdl::factorize(const double* values) {
   if (!ordered_) order(values);
   const int n = n_;
-  std::fill(rowMax_.begin(), rowMax_.end(), 0.0);
-  for (int t = 0; t < nnz_; ++t) {
-    const double a = std::abs(values[t]);
-    double& r = rowMax_[iperm_[tripletRow_[t]]];
-    double& c = rowMax_[iperm_[tripletCol_[t]]];
-    r = std::max(r, a);
-    c = std::max(c, a);
-  }
   double* y = work_.data();
+  const int* li = li_.data();
+  double* lx = lx_.data();
+  int* filled = lnz_.data();  // entries of each column of L computed so far
+  std::fill(lnz_.begin(), lnz_.end(), 0);
   negative_ = 0;
   factorized_ = false;
   for (int k = 0; k < n; ++k) {
-    // scatter column k of the upper triangle; find the pattern of row k of L (etree reach)
-    int top = n;
-    flag_[k] = k;
-    lnz_[k] = 0;
+    // scatter column k of the upper triangle of P A Pᵀ, noting its largest entry
+    double colMax = 0.0;
     for (int e = colPtr_[k]; e < colPtr_[k + 1]; ++e) {
-      int i = colRow_[e];
-      y[i] += values[colTriplet_[e]];
-      int len = 0;
-      for (; flag_[i] != k; i = parent_[i]) {
-        pattern_[len++] = i;
-        flag_[i] = k;
-      }
-      while (len > 0) pattern_[--top] = pattern_[--len];
+      const double a = values[colTriplet_[e]];
+      y[colRow_[e]] += a;
+      colMax = std::max(colMax, std::abs(a));
     }
+    // row k of L: solve with the rows above, in the static topological order
     double d = y[k];
     y[k] = 0.0;
-    for (; top < n; ++top) {
-      const int i = pattern_[top];
+    for (int t = rowPtr_[k]; t < rowPtr_[k + 1]; ++t) {
+      const int i = rowIdx_[t];
       const double yi = y[i];
       y[i] = 0.0;
-      const int end = lp_[i] + lnz_[i];
-      for (int p = lp_[i]; p < end; ++p) y[li_[p]] -= lx_[p] * yi;
+      const int begin = lp_[i], end = begin + filled[i];
+      for (int p = begin; p < end; ++p) y[li[p]] -= lx[p] * yi;
       const double lki = yi / d_[i];
       d -= lki * yi;
-      li_[end] = k;
-      lx_[end] = lki;
-      ++lnz_[i];
+      lx[end] = lki;
+      ++filled[i];
     }
     // (the work vector is clean here: row k touched only rows <= k, all reset above)
-    if (!(std::abs(d) > pivotTolerance_ * rowMax_[k])) return Status::Singular;  // also NaN
+    if (!(std::abs(d) > pivotTolerance_ * colMax)) return Status::Singular;  // also NaN
     d_[k] = d;
     if (d < 0.0) ++negative_;
   }

@@ -9,15 +9,18 @@
 // kept for every later factorization with the same pattern: no pivoting at factorization time.
 // An indefinite matrix with zero diagonal entries (the constraint rows of a KKT matrix) has no
 // such factorization in an arbitrary order, so the order is fixed up: a row whose diagonal is
-// zero in the first factorization is eliminated only after at least one of its neighbours, so
-// that its pivot receives that neighbour's update (−a²/d ≠ 0). By Sylvester's law of inertia the
+// zero in the first factorization is eliminated only after all its (non-dense) neighbours with a
+// non-zero diagonal, so that each leading block holds whole constraint rows over their
+// variables and is non-singular when the (1,1) block is positive definite and the Jacobian has
+// full rank. By Sylvester's law of inertia the
 // signs of D are the inertia of A; a pivot smaller than the pivot tolerance times the largest
-// entry of its row makes the factorization report `Singular`, and the interior-point method then
+// entry of its row (up to the diagonal, in the elimination order) makes the factorization report
+// `Singular`, and the interior-point method then
 // regularises the matrix (Ipopt adds δ_w I and −δ_c I) and factorizes again.
 //
-// Up-looking algorithm: row k of L is found by solving with the rows above, its pattern by
-// walking the elimination tree from the non-zeros of column k. All memory is sized at the first
-// factorization; later factorizations and solves do not allocate.
+// Up-looking algorithm: row k of L is found by solving with the rows above; its pattern (the
+// elimination-tree reach of column k) is fixed with the order and computed once. All memory is
+// sized at the first factorization; later factorizations and solves do not allocate.
 
 #include <vector>
 
@@ -49,8 +52,8 @@ class SparseLdl {
   /// Whether the last factorize() succeeded (solve() needs it).
   bool factorized() const { return factorized_; }
 
-  /// A pivot d_k is tiny, and the matrix reported singular, when
-  /// |d_k| <= tolerance × max_j |a_kj| (row k of A). Default 1e-14.
+  /// A pivot d_k is tiny, and the matrix reported singular, when |d_k| <= tolerance × the
+  /// largest entry of A in row k and the columns eliminated up to k. Default 1e-14.
   void setPivotTolerance(double tolerance) { pivotTolerance_ = tolerance; }
   double pivotTolerance() const { return pivotTolerance_; }
 
@@ -68,8 +71,9 @@ class SparseLdl {
   // row colRow_[e] <= k taking the value of triplet colTriplet_[e]
   std::vector<int> colPtr_, colRow_, colTriplet_;
   std::vector<int> parent_, lp_, li_;  // elimination tree; L by column
-  mutable std::vector<int> lnz_, flag_, pattern_;
-  std::vector<double> lx_, d_, rowMax_;
+  std::vector<int> rowPtr_, rowIdx_;   // L by row, each row in a topological order
+  std::vector<int> lnz_, flag_, pattern_;
+  std::vector<double> lx_, d_;
   mutable std::vector<double> work_;
   int negative_ = 0;
   bool factorized_ = false;
