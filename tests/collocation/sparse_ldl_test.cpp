@@ -9,6 +9,8 @@
 #include "colloco/collocation/transcription.hpp"
 #include "colloco/nlp/ipopt_solver.hpp"
 #include "colloco/nlp/sparse_ldl.hpp"
+#include "colloco/scenario/builder.hpp"
+#include "colloco/scenario/scenario.hpp"
 #include "test_problems.hpp"
 
 namespace colloco {
@@ -142,6 +144,44 @@ TEST(SparseLdl, FactorizeAndSolveDoNotAllocateAfterTheFirstFactorization) {
     ldl.solve(rhs.data());
   }
   EXPECT_EQ(guard.count(), 0u);
+}
+
+// The kick's KKT matrix at its initial guess, [I 1e3 + H(λ = 0), J'; J, 0]: positive definite
+// (1,1) block and J of full rank (smallest singular value 0.019), so it is non-singular with n
+// positive and m negative eigenvalues. Matching each constraint row to a single eliminated
+// variable made a leading block singular here: the hip flexors and glutei act on the hip only,
+// so two velocity-defect rows are proportional over the controls eliminated first.
+TEST(SparseLdl, FactorizesTheKickKktMatrixWithItsInertia) {
+  const scenario::Scenario sc = scenario::loadScenario(COLLOCO_SOURCE_DIR "/scenarios/kick.yaml");
+  for (int grid : {10, 60}) {
+    scenario::BuiltProblem built = scenario::buildProblem(sc, grid);
+    Transcription nlp(built.problem, built.collocation.scheme, built.collocation.grids,
+                      HessianOption::JacobianDifferences);
+    const int n = nlp.numVariables(), m = nlp.numConstraints();
+    std::vector<double> x(n), lambda(m, 0.0);
+    nlp.initialPoint(x.data());
+    const int nj = nlp.jacobianNonZeros(), nh = nlp.hessianNonZeros();
+    std::vector<int> jr(nj), jc(nj), hr(nh), hc(nh);
+    std::vector<double> jv(nj), hv(nh);
+    nlp.jacobianStructure(jr.data(), jc.data());
+    nlp.hessianStructure(hr.data(), hc.data());
+    ASSERT_TRUE(nlp.jacobianValues(x.data(), true, jv.data()));
+    ASSERT_TRUE(nlp.hessianValues(x.data(), false, 1.0, lambda.data(), true, hv.data()));
+    Triplets k;
+    k.n = n + m;
+    for (int t = 0; t < nh; ++t) k.add(hr[t], hc[t], hv[t]);
+    for (int i = 0; i < n; ++i) k.add(i, i, 1e3);
+    for (int t = 0; t < nj; ++t) k.add(n + jr[t], jc[t], jv[t]);
+    for (int i = 0; i < m; ++i) k.add(n + i, n + i, 0.0);  // Ipopt's -delta_c slot
+    SparseLdl ldl;
+    ldl.analyze(k.n, static_cast<int>(k.rows.size()), k.rows.data(), k.cols.data());
+    ASSERT_EQ(ldl.factorize(k.values.data()), SparseLdl::Status::Ok) << grid << " grid points";
+    EXPECT_EQ(ldl.negativeEigenvalues(), m);
+    const Eigen::MatrixXd A = k.dense();
+    Eigen::VectorXd b = Eigen::VectorXd::Random(k.n), sol = b;
+    ldl.solve(sol.data());
+    EXPECT_LT((A * sol - b).norm() / b.norm(), 1e-9) << grid << " grid points";
+  }
 }
 
 // The same problems solved through Ipopt with MUMPS and with colloco's factorization (the
