@@ -63,6 +63,7 @@ solver:
   # defaults) take 228 iterations, ~3.7 s CPU, objective 1.771e-3; tol 1e-3 / 1e-5 take 132,
   # objective 1.836e-3 (+3.7 %), and the replay passes with the same margins. The L-BFGS tail
   # only creeps the objective; constr_viol_tol is the binding criterion (tol alone changes nothing)
+  # (those counts with MUMPS; with colloco's LDLᵀ, the default since, 188 iterations, 1.6 s)
   ipopt:
     tol: 1e-3
     constr_viol_tol: 1e-5

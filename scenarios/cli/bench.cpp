@@ -143,6 +143,9 @@ nlohmann::json benchKick(const std::string& scenarioFile, int repeats, bool shoo
         bestOf(repeats, [&] { return solveCollocation(built.problem, built.collocation); });
     out["collocation_" + std::to_string(grid)] =
         solveJson(r.report, trajectoryDuration(r.trajectory));
+    out["collocation_" + std::to_string(grid)]["hessian"] =
+        built.collocation.hessian == HessianOption::JacobianDifferences ? "jacobian_differences"
+                                                                        : "limited_memory";
     // the same with finite-difference Jacobians of the dynamics (the paper's Section IV-D)
     scenario::BuiltProblem fd = scenario::buildProblem(sc, grid);
     for (auto& phase : fd.problem.phases) {
@@ -152,6 +155,8 @@ nlohmann::json benchKick(const std::string& scenarioFile, int repeats, bool shoo
         bestOf(repeats, [&] { return solveCollocation(fd.problem, fd.collocation); });
     out["collocation_" + std::to_string(grid) + "_finite_differences"] =
         solveJson(rf.report, trajectoryDuration(rf.trajectory));
+    out["collocation_" + std::to_string(grid) + "_finite_differences"]["hessian"] =
+        out["collocation_" + std::to_string(grid)]["hessian"];
   }
   out["finite_differences_over_exact_10"] =
       out["collocation_10_finite_differences"]["wall_s"].get<double>() /
