@@ -1,5 +1,7 @@
 #include "colloco/dynamics/derivatives.hpp"
 
+#include <cmath>
+
 #include "colloco/dynamics/crba.hpp"
 #include "colloco/dynamics/kinematics.hpp"
 #include "colloco/dynamics/rnea.hpp"
@@ -79,25 +81,118 @@ inline bool massless(const Inertia& I) {
   return I.mass <= 0.0 && I.inertiaCom.isZero(0.0);
 }
 
-// B = (v×*) Y − Y (v×) + [h]^f for the 6×6 inertia Y of `I` (world), h = Y v. With
-// (v×*) = −(v×)ᵀ and Y symmetric the first two terms are −(X + Xᵀ), X = Y (v×), computed by
-// 3×3 blocks: Y = [Ya Yb; Ybᵀ m1], v× = [W 0; U W]. [h]^f x = x ×* h.
-inline void velocityProductMatrix(const Inertia& I, const Mat6& Y, const Vec6& v, const Vec6& h,
-                                  Mat6& B) {
-  const Mat3 W = skew(v.head<3>()), U = skew(v.tail<3>());
-  const Mat3 Ya = Y.topLeftCorner<3, 3>(), Yb = Y.topRightCorner<3, 3>();
-  Mat3 X11, X12, X21;
-  X11.noalias() = Ya * W;
-  X11.noalias() += Yb * U;
-  X12.noalias() = Yb * W;
-  X21.noalias() = Yb.transpose() * W;
-  X21 += I.mass * U;
-  const Mat3 X22 = I.mass * W;  // antisymmetric: X22 + X22ᵀ = 0
-  const Mat3 hn = skew(h.head<3>()), hf = skew(h.tail<3>());
-  B.topLeftCorner<3, 3>() = -(X11 + X11.transpose()) - hn;
-  B.topRightCorner<3, 3>() = -(X12 + X21.transpose()) - hf;
-  B.bottomLeftCorner<3, 3>() = -(X21 + X12.transpose()) - hf;
-  B.bottomRightCorner<3, 3>() = -(X22 + X22.transpose());
+/// oR = pR · Rk(angle): the elementary rotation about axis e_k touches two columns only.
+inline void rotateAboutAxis(const Mat3& pR, int k, double s, double c, Mat3& oR) {
+  const int a = (k + 1) % 3, b = (k + 2) % 3;
+  oR.col(k) = pR.col(k);
+  oR.col(a) = c * pR.col(a) + s * pR.col(b);
+  oR.col(b) = c * pR.col(b) - s * pR.col(a);
+}
+
+/// R = Rk(angle), the elementary rotation about axis e_k.
+inline void elementaryRotation(int k, double s, double c, Mat3& R) {
+  const int a = (k + 1) % 3, b = (k + 2) % 3;
+  R.setZero();
+  R(k, k) = 1.0;
+  R(a, a) = c;
+  R(b, b) = c;
+  R(b, a) = s;
+  R(a, b) = -s;
+}
+
+// data.liMi[i], data.oMi[i] and the world-frame joint axis S for coordinate qi, from the joint
+// constants cached in Data (as aba does): detail::updatePlacement and oMi.actMotion(data.S[i])
+// up to rounding, without the general Rodrigues formula and 3×3 products for axis-aligned joints.
+inline void placeBody(const Model& model, Data& data, int i, double qi, Vec6& S) {
+  const Data::JointCache& jc = data.joint[i];
+  const SE3& X = model.jointPlacement[i];
+  const int p = model.parent[i];
+  SE3& li = data.liMi[i];
+  SE3& o = data.oMi[i];
+  if (model.jointType[i] == JointType::Revolute) {
+    const double s = std::sin(qi), c = std::cos(qi);
+    li.p = X.p;
+    if (jc.axisIndex >= 0) {
+      const int k = jc.axisIndex;
+      const double sk = jc.axisSign * s;
+      elementaryRotation(k, sk, c, li.R);
+      if (p >= 0) {
+        rotateAboutAxis(data.oMi[p].R, k, sk, c, o.R);
+      } else {
+        o.R = li.R;
+      }
+      S.head<3>() = jc.axisSign * o.R.col(k);
+    } else {
+      li.R = X.R + s * jc.Rs + (1.0 - c) * jc.Rc;
+      if (p >= 0) {
+        o.R.noalias() = data.oMi[p].R * li.R;
+      } else {
+        o.R = li.R;
+      }
+      S.head<3>().noalias() = o.R * model.axis[i];
+    }
+    if (p >= 0) {
+      o.p.noalias() = data.oMi[p].R * li.p;
+      o.p += data.oMi[p].p;
+    } else {
+      o.p = li.p;
+    }
+    S.tail<3>() = o.p.cross(S.head<3>());
+  } else {
+    li.R = X.R;
+    li.p = X.p + jc.parentAxis * qi;
+    if (p >= 0) {
+      const SE3& op = data.oMi[p];
+      if (jc.identityRotation) {
+        o.R = op.R;
+      } else {
+        o.R.noalias() = op.R * X.R;
+      }
+      o.p.noalias() = op.R * li.p;
+      o.p += op.p;
+      S.tail<3>().noalias() = op.R * jc.parentAxis;
+    } else {
+      o.R = li.R;
+      o.p = li.p;
+      S.tail<3>() = jc.parentAxis;
+    }
+    S.head<3>().setZero();
+  }
+}
+
+// For one body's world inertia I (mass m, centre of mass c, Ic about it) and velocity v = [ω; u]:
+// its 6×6 matrix Y = [Ic − m [c]x², m [c]x; −m [c]x, m 1], the momentum h = Y v, and
+// B = (v×*) Y − Y (v×) + [h]^f. With (v×*) = −(v×)ᵀ the first two terms are −(X + Xᵀ) for
+// X = Y (v×), v× = [W 0; U W] (W = [ω]x, U = [u]x), X = [Ya W + Yb U, Yb W; Ybᵀ W + m U, m W];
+// [h]^f x = x ×* h = [[h_n]x [h_f]x; [h_f]x 0] x. The blocks simplify with the momentum
+// h_f = m (u − c × ω) and [a]x [b]x − [b]x [a]x = [a × b]x:
+//   B = [−(X11 + X11ᵀ) − [h_n]x, 0; −2 [h_f]x, 0],  X11 = Ya W + m [c]x [u]x,
+// so a body's B (and every subtree sum of them) has zero right-hand column blocks.
+inline void bodyInertiaTerms(const Inertia& I, const Vec6& v, Mat6& Y, Vec6& h, Mat6& B) {
+  const double m = I.mass;
+  const Vec3& c = I.com;
+  const Vec3 mc = m * c;
+  const auto w = v.head<3>(), u = v.tail<3>();
+  Mat3 Ya = I.inertiaCom - mc * c.transpose();
+  Ya.diagonal().array() += mc.dot(c);
+  const Mat3 mcx = skew(mc);
+  Y.topLeftCorner<3, 3>() = Ya;
+  Y.topRightCorner<3, 3>() = mcx;
+  Y.bottomLeftCorner<3, 3>() = -mcx;
+  Y.bottomRightCorner<3, 3>() = Mat3::Identity() * m;
+  h.tail<3>() = m * u - mc.cross(w);
+  h.head<3>().noalias() = Ya * w;
+  h.head<3>() += mc.cross(u);
+  // X11 = Ya [ω]x + [mc]x [u]x, [a]x [b]x = b aᵀ − (a · b) 1
+  Mat3 X11;
+  X11.col(0) = Ya.col(1) * w.z() - Ya.col(2) * w.y();
+  X11.col(1) = Ya.col(2) * w.x() - Ya.col(0) * w.z();
+  X11.col(2) = Ya.col(0) * w.y() - Ya.col(1) * w.x();
+  X11.noalias() += u * mc.transpose();
+  X11.diagonal().array() -= mc.dot(u);
+  B.topLeftCorner<3, 3>() = -(X11 + X11.transpose()) - skew(h.head<3>());
+  B.bottomLeftCorner<3, 3>() = -2.0 * skew(h.tail<3>());
+  B.rightCols<3>().setZero();
 }
 
 // The RNEA derivatives in two sweeps pairs. The subtree of j turning about S_j is a rigid motion
@@ -110,41 +205,53 @@ inline void velocityProductMatrix(const Inertia& I, const Mat6& Y, const Vec6& v
 //   ∂τ_i/∂q̇_j = S_iᵀ (2 Ycrb_i dv_j + Bcrb_i S_j), resp. S_iᵀ (2 Ycrb_j dv_j + Bcrb_j S_j).
 // Everything but F and da is independent of a: velocityPasses computes it (with M = ∂τ/∂a, ∂τ/∂v
 // and the bias τ(a = 0) in dd.bias), accelerationPasses adds what a changes, so that forward
-// dynamics can solve for q̈ in between.
+// dynamics can solve for q̈ in between. Bcrb = [B1 0; B2 0] (bodyInertiaTerms): products with
+// it use its left column blocks only.
 void velocityPasses(const Model& model, Data& data, DerivativeData& dd,
                     const Eigen::Ref<const VecX>& q, const Eigen::Ref<const VecX>& v,
                     const std::vector<Vec6>* fext, bool updatePlacements) {
   const int n = model.nbodies;
   const Vec6 ag = detail::gravityOffset(model);
   for (int i = 0; i < n; ++i) {
-    if (updatePlacements) detail::updatePlacement(model, data, i, q[i]);
+    Vec6& S = dd.oS[i];
+    if (updatePlacements) {
+      placeBody(model, data, i, q[i], S);
+    } else {
+      S = data.oMi[i].actMotion(data.S[i]);
+    }
     const SE3& oMi = data.oMi[i];
-    const Vec6 S = oMi.actMotion(data.S[i]);
-    dd.oS[i] = S;
     const int p = model.parent[i];
+    Vec6& vi = dd.ov[i];
     if (p >= 0) {
       const Vec6& vp = dd.ov[p];
       dd.dv[i] = crossMotion(vp, S);
-      dd.ov[i] = vp + S * v[i];
+      vi = vp + S * v[i];
       dd.oa0[i] = dd.oa0[p] + dd.dv[i] * v[i];
     } else {
       dd.dv[i].setZero();
-      dd.ov[i] = S * v[i];
+      vi = S * v[i];
       dd.oa0[i].setZero();
     }
     const Inertia& Ib = model.inertia[i];
+    Inertia& I = dd.oI[i];
     if (massless(Ib)) {
-      dd.oI[i] = Inertia::Zero();
+      I = Inertia::Zero();
       dd.oYcrb[i].setZero();
       dd.oBcrb[i].setZero();
       dd.oF0[i].setZero();
     } else {
-      const Inertia& I = dd.oI[i] = Ib.transformedBy(oMi);
-      const Vec6& vi = dd.ov[i];
-      const Vec6 h = I * vi;
-      dd.oF0[i] = I * Vec6(dd.oa0[i] + ag) + crossForce(vi, h);
-      dd.oYcrb[i] = I.matrix();
-      velocityProductMatrix(I, dd.oYcrb[i], vi, h, dd.oBcrb[i]);
+      // world inertia: centre of mass R c + p, R Ic Rᵀ about it
+      I.mass = Ib.mass;
+      I.com.noalias() = oMi.R * Ib.com;
+      I.com += oMi.p;
+      Mat3 RI;
+      RI.noalias() = oMi.R * Ib.inertiaCom;
+      I.inertiaCom.noalias() = RI * oMi.R.transpose();
+      Vec6 h;
+      bodyInertiaTerms(I, vi, dd.oYcrb[i], h, dd.oBcrb[i]);
+      Vec6& F0 = dd.oF0[i];
+      F0.noalias() = dd.oYcrb[i] * Vec6(dd.oa0[i] + ag);
+      F0 += crossForce(vi, h);
     }
     if (fext) dd.oF0[i] -= oMi.actForce((*fext)[i]);
   }
@@ -152,22 +259,30 @@ void velocityPasses(const Model& model, Data& data, DerivativeData& dd,
     const Vec6& S = dd.oS[i];
     const Mat6& Y = dd.oYcrb[i];
     const Mat6& B = dd.oBcrb[i];
+    const auto B1 = B.topLeftCorner<3, 3>(), B2 = B.bottomLeftCorner<3, 3>();
     dd.bias[i] = S.dot(dd.oF0[i]);
-    const Vec6 r1 = dd.YS[i] = Y * S;               // (S_iᵀ Ycrb_i)ᵀ, Ycrb symmetric
-    const Vec6 r2 = dd.BtS[i] = B.transpose() * S;  // (S_iᵀ Bcrb_i)ᵀ
+    Vec6& r1 = dd.YS[i];  // (S_iᵀ Ycrb_i)ᵀ, Ycrb symmetric
+    r1.noalias() = Y * S;
+    Vec6& r2 = dd.BtS[i];  // (S_iᵀ Bcrb_i)ᵀ
+    r2.head<3>().noalias() = B1.transpose() * S.head<3>();
+    r2.head<3>().noalias() += B2.transpose() * S.tail<3>();
+    r2.tail<3>().setZero();
     for (int j = i; j >= 0; j = model.parent[j]) {
-      dd.dtau_dv(i, j) = 2.0 * r1.dot(dd.dv[j]) + r2.dot(dd.oS[j]);
-      const double mij = r1.dot(dd.oS[j]);
+      const Vec6& Sj = dd.oS[j];
+      dd.dtau_dv(i, j) = 2.0 * r1.dot(dd.dv[j]) + r2.head<3>().dot(Sj.head<3>());
+      const double mij = r1.dot(Sj);
       data.M(i, j) = mij;
       data.M(j, i) = mij;
     }
     const int p = model.parent[i];
     if (p < 0) continue;
-    Vec6 Gv = B * S;
+    Vec6 Gv;
+    Gv.head<3>().noalias() = B1 * S.head<3>();
+    Gv.tail<3>().noalias() = B2 * S.head<3>();
     Gv.noalias() += Y * Vec6(2.0 * dd.dv[i]);
     for (int j = p; j >= 0; j = model.parent[j]) dd.dtau_dv(j, i) = dd.oS[j].dot(Gv);
     dd.oYcrb[p] += Y;
-    dd.oBcrb[p] += B;
+    dd.oBcrb[p].leftCols<3>() += B.leftCols<3>();
     dd.oF0[p] += dd.oF0[i];
   }
 }
@@ -201,12 +316,12 @@ void accelerationPasses(const Model& model, Data& data, DerivativeData& dd,
     const Vec6& r1 = dd.YS[i];
     const Vec6& r2 = dd.BtS[i];
     for (int j = i; j >= 0; j = model.parent[j]) {
-      dd.dtau_dq(i, j) = r1.dot(dd.da[j]) + r2.dot(dd.dv[j]);
+      dd.dtau_dq(i, j) = r1.dot(dd.da[j]) + r2.head<3>().dot(dd.dv[j].head<3>());
     }
     if (p < 0) continue;
     Vec6 Gq = crossForce(S, F);
     Gq.noalias() += dd.oYcrb[i] * dd.da[i];
-    Gq.noalias() += dd.oBcrb[i] * dd.dv[i];
+    Gq.noalias() += dd.oBcrb[i].leftCols<3>() * dd.dv[i].head<3>();
     for (int j = p; j >= 0; j = model.parent[j]) dd.dtau_dq(j, i) = dd.oS[j].dot(Gq);
   }
 }

@@ -1,5 +1,6 @@
 #include "colloco/muscle/muscle.hpp"
 
+#include <algorithm>
 #include <cmath>
 
 namespace colloco {
@@ -56,12 +57,51 @@ double activationFactorSecondDerivative(double gamma, double b1) {
   return 6.0 * b1 * b1 * x * (1.0 - 2.0 * x * x * x) / (den * den * den);
 }
 
+namespace {
+
+// s and sin(s (qRef − qAtMax)) of a variable arm: from the cache while it matches the fields.
+struct ArmConstants {
+  double rate, sineAtRef;
+};
+
+inline bool cacheMatches(const MomentArm& a) {
+  const MomentArm::Constants& c = a.cached;
+  return c.rMin == a.rMin && c.rMax == a.rMax && c.qAtMin == a.qAtMin && c.qAtMax == a.qAtMax &&
+         c.qRef == a.qRef;
+}
+
+inline double phaseRate(const MomentArm& a) {
+  return cacheMatches(a) ? a.cached.rate : std::acos(a.rMin / a.rMax) / (a.qAtMin - a.qAtMax);
+}
+
+inline ArmConstants armConstants(const MomentArm& a) {
+  if (cacheMatches(a)) return {a.cached.rate, a.cached.sineAtRef};
+  const double s = std::acos(a.rMin / a.rMax) / (a.qAtMin - a.qAtMax);
+  return {s, std::sin(s * (a.qRef - a.qAtMax))};
+}
+
+}  // namespace
+
+void MomentArm::cacheConstants() {
+  cached.rMin = rMin;
+  cached.rMax = rMax;
+  cached.qAtMin = qAtMin;
+  cached.qAtMax = qAtMax;
+  cached.qRef = qRef;
+  if (rMin == rMax) {
+    cached.rate = cached.sineAtRef = 0.0;
+    return;
+  }
+  cached.rate = std::acos(rMin / rMax) / (qAtMin - qAtMax);
+  cached.sineAtRef = std::sin(cached.rate * (qRef - qAtMax));
+}
+
 double MomentArm::arm(double q, double* dd) const {
   if (rMin == rMax) {
     if (dd) *dd = 0.0;
     return sign * rMax;
   }
-  const double s = std::acos(rMin / rMax) / (qAtMin - qAtMax);
+  const double s = phaseRate(*this);
   const double phase = s * (q - qAtMax);
   if (dd) *dd = -sign * rMax * s * std::sin(phase);
   return sign * rMax * std::cos(phase);
@@ -69,8 +109,22 @@ double MomentArm::arm(double q, double* dd) const {
 
 double MomentArm::excursion(double q) const {
   if (rMin == rMax) return sign * rMax * (q - qRef);
-  const double s = std::acos(rMin / rMax) / (qAtMin - qAtMax);
-  return sign * rMax / s * (std::sin(s * (q - qAtMax)) - std::sin(s * (qRef - qAtMax)));
+  const ArmConstants k = armConstants(*this);
+  return sign * rMax / k.rate * (std::sin(k.rate * (q - qAtMax)) - k.sineAtRef);
+}
+
+double MomentArm::evaluate(double q, double* dd, double* excursionOut) const {
+  if (rMin == rMax) {
+    *dd = 0.0;
+    *excursionOut = sign * rMax * (q - qRef);
+    return sign * rMax;
+  }
+  const ArmConstants k = armConstants(*this);
+  const double phase = k.rate * (q - qAtMax);
+  const double sn = std::sin(phase), cs = std::cos(phase);
+  *dd = -sign * rMax * k.rate * sn;
+  *excursionOut = sign * rMax / k.rate * (sn - k.sineAtRef);
+  return sign * rMax * cs;
 }
 
 double PassiveTorque::torque(double q, double qd, double* dq, double* dqd) const {
@@ -95,6 +149,11 @@ MuscleData::MuscleData(const MuscleModel& mm) {
   activeTorque = passiveTorque = torque = VecX::Zero(nv);
   dtau_dq = dtau_dv = MatX::Zero(nv, nv);
   dtau_dgamma = MatX::Zero(nv, n);
+  Eigen::Index arms = 0;
+  for (const MuscleParameters& p : mm.muscles) {
+    arms = std::max<Eigen::Index>(arms, static_cast<Eigen::Index>(p.arms.size()));
+  }
+  armValue = armSlope = VecX::Zero(arms);
 }
 
 void muscleTorques(const MuscleModel& mm, MuscleData& md, const Eigen::Ref<const VecX>& q,
@@ -106,42 +165,47 @@ void muscleTorques(const MuscleModel& mm, MuscleData& md, const Eigen::Ref<const
     md.dtau_dv.setZero();
     md.dtau_dgamma.setZero();
   }
+  double* d = md.armValue.data();
+  double* dd = md.armSlope.data();
   for (int i = 0; i < mm.size(); ++i) {
     const MuscleParameters& p = mm.muscles[i];
+    const int na = static_cast<int>(p.arms.size());
+    // every arm once: d, ∂d/∂q and the fibre length and velocity
     double l = p.optimalLength, vel = 0.0;
-    for (const MomentArm& a : p.arms) {
-      l -= p.fibreFraction * a.excursion(q[a.joint]);
-      vel -= p.fibreFraction * a.arm(q[a.joint]) * v[a.joint];
+    for (int k = 0; k < na; ++k) {
+      const MomentArm& a = p.arms[k];
+      double e;
+      d[k] = a.evaluate(q[a.joint], &dd[k], &e);
+      l -= p.fibreFraction * e;
+      vel -= p.fibreFraction * d[k] * v[a.joint];
     }
     double dAD, dTL, dFV;
     const double l0 = p.optimalLength / 1.1;
-    md.fAD[i] = activationFactor(gamma[i], mm.b1, &dAD);
-    md.fTL[i] = tensionLength(l, l0, mm.c1, mm.c2, &dTL);
-    md.fFV[i] = forceVelocity(vel, p.maxVelocity, p.c3, p.c4, &dFV);
+    const double fAD = md.fAD[i] = activationFactor(gamma[i], mm.b1, &dAD);
+    const double fTL = md.fTL[i] = tensionLength(l, l0, mm.c1, mm.c2, &dTL);
+    const double fFV = md.fFV[i] = forceVelocity(vel, p.maxVelocity, p.c3, p.c4, &dFV);
     md.length[i] = l;
     md.velocity[i] = vel;
-    const double F = p.maxIsometricForce * md.fAD[i] * md.fTL[i] * md.fFV[i];
+    const double F = p.maxIsometricForce * fAD * fTL * fFV;
     md.force[i] = F;
-    for (const MomentArm& a : p.arms) md.activeTorque[a.joint] += a.arm(q[a.joint]) * F;
+    for (int k = 0; k < na; ++k) md.activeTorque[p.arms[k].joint] += d[k] * F;
     if (!derivatives) continue;
-    const double dF_dl = p.maxIsometricForce * md.fAD[i] * dTL * md.fFV[i];
-    const double dF_dv = p.maxIsometricForce * md.fAD[i] * md.fTL[i] * dFV;
-    const double dF_dg = p.maxIsometricForce * dAD * md.fTL[i] * md.fFV[i];
-    for (const MomentArm& a : p.arms) {
-      double dd;
-      const double d = a.arm(q[a.joint], &dd);
+    const double dF_dl = p.maxIsometricForce * fAD * dTL * fFV;
+    const double dF_dv = p.maxIsometricForce * fAD * fTL * dFV;
+    const double dF_dg = p.maxIsometricForce * dAD * fTL * fFV;
+    for (int ka = 0; ka < na; ++ka) {
+      const int ja = p.arms[ka].joint;
       // ∂l/∂q_k = −ρ d_k, ∂v/∂q_k = −ρ d'_k q̇_k, ∂v/∂q̇_k = −ρ d_k
-      for (const MomentArm& b : p.arms) {
-        double ddb;
-        const double db = b.arm(q[b.joint], &ddb);
+      for (int kb = 0; kb < na; ++kb) {
+        const int jb = p.arms[kb].joint;
         const double dFdqk =
-            dF_dl * (-p.fibreFraction * db) + dF_dv * (-p.fibreFraction * ddb * v[b.joint]);
-        const double dFdvk = dF_dv * (-p.fibreFraction * db);
-        md.dtau_dq(a.joint, b.joint) += d * dFdqk;
-        md.dtau_dv(a.joint, b.joint) += d * dFdvk;
+            dF_dl * (-p.fibreFraction * d[kb]) + dF_dv * (-p.fibreFraction * dd[kb] * v[jb]);
+        const double dFdvk = dF_dv * (-p.fibreFraction * d[kb]);
+        md.dtau_dq(ja, jb) += d[ka] * dFdqk;
+        md.dtau_dv(ja, jb) += d[ka] * dFdvk;
       }
-      md.dtau_dq(a.joint, a.joint) += dd * F;
-      md.dtau_dgamma(a.joint, i) += d * dF_dg;
+      md.dtau_dq(ja, ja) += dd[ka] * F;
+      md.dtau_dgamma(ja, i) += d[ka] * dF_dg;
     }
   }
   md.passiveTorque.setZero();

@@ -34,6 +34,7 @@ MomentArm readArm(const Model& model, const YamlNode& node, const std::string& j
     }
     if (a.qAtMin == a.qAtMax) node.fail("at_min and at_max must differ");
   }
+  a.cacheConstants();
   return a;
 }
 

@@ -33,15 +33,33 @@ void MusculoskeletalDynamics::jacobian(double, const CVecRef& x, const CVecRef& 
   activationDynamics(*muscles_, u, gamma, xdot.tail(nm_));
   Jx.setZero();
   Ju.setZero();
-  const MatX& Minv = ddata_.dqdd_dtau;
   Jx.block(0, nv_, nv_, nv_).setIdentity();
-  Jx.block(nv_, 0, nv_, nv_) = ddata_.dqdd_dq;
-  Jx.block(nv_, 0, nv_, nv_).noalias() += Minv * md_.dtau_dq;
-  Jx.block(nv_, nv_, nv_, nv_) = ddata_.dqdd_dv;
-  Jx.block(nv_, nv_, nv_, nv_).noalias() += Minv * md_.dtau_dv;
-  Jx.block(nv_, 2 * nv_, nv_, nm_).noalias() = Minv * md_.dtau_dgamma;
-  Jx.block(2 * nv_, 2 * nv_, nm_, nm_).diagonal().setConstant(-muscles_->b2);
-  Ju.block(2 * nv_, 0, nm_, nm_).diagonal().setConstant(muscles_->b2 * muscles_->b3);
+  // [∂q̈/∂q, ∂q̈/∂v, ∂q̈/∂γ] = [∂ABA/∂q, ∂ABA/∂v, 0] + M⁻¹ [∂τ/∂q, ∂τ/∂v, ∂τ/∂γ]: matrices
+  // nv (a few) rows tall, so coefficient loops (Eigen's dynamic-size products go through GEMM)
+  const MatX& Minv = ddata_.dqdd_dtau;
+  for (int c = 0; c < nv_; ++c) {
+    for (int r = 0; r < nv_; ++r) {
+      double dq = ddata_.dqdd_dq(r, c), dv = ddata_.dqdd_dv(r, c);
+      for (int k = 0; k < nv_; ++k) {
+        const double m = Minv(r, k);
+        dq += m * md_.dtau_dq(k, c);
+        dv += m * md_.dtau_dv(k, c);
+      }
+      Jx(nv_ + r, c) = dq;
+      Jx(nv_ + r, nv_ + c) = dv;
+    }
+  }
+  for (int c = 0; c < nm_; ++c) {
+    for (int r = 0; r < nv_; ++r) {
+      double dg = 0.0;
+      for (int k = 0; k < nv_; ++k) dg += Minv(r, k) * md_.dtau_dgamma(k, c);
+      Jx(nv_ + r, 2 * nv_ + c) = dg;
+    }
+  }
+  for (int i = 0; i < nm_; ++i) {
+    Jx(2 * nv_ + i, 2 * nv_ + i) = -muscles_->b2;
+    Ju(2 * nv_ + i, i) = muscles_->b2 * muscles_->b3;
+  }
 }
 
 std::vector<int> MusculoskeletalDynamics::hessianDifferenceCoordinates() const {

@@ -12,6 +12,7 @@
 // with the fibres at their optimal length l_opt,i = 1.1 l0_i at the reference posture q_ref,i.
 #pragma once
 
+#include <limits>
 #include <string>
 #include <vector>
 
@@ -55,6 +56,23 @@ struct MomentArm {
   double arm(double q, double* dd = nullptr) const;
   /// ∫_{qRef}^{q} d(s) ds [m].
   double excursion(double q) const;
+  /// d(q) [m], ∂d/∂q into *dd and ∫_{qRef}^{q} d(s) ds [m] into *excursion, from one sine and
+  /// cosine of the phase (what arm() and excursion() return, with fewer transcendentals).
+  double evaluate(double q, double* dd, double* excursion) const;
+
+  /// The constants of r(q), s and sin(s (qRef − qAtMax)), with the values of rMin, rMax, qAtMin,
+  /// qAtMax and qRef they were computed from. loadMuscles fills them (cacheConstants()); arm(),
+  /// excursion() and evaluate() use them only while those five fields are unchanged and compute
+  /// s (an acos) on each call otherwise, so a MomentArm set up or edited by hand stays correct.
+  struct Constants {
+    double rMin = std::numeric_limits<double>::quiet_NaN();  ///< NaN: nothing cached
+    double rMax = 0.0, qAtMin = 0.0, qAtMax = 0.0, qRef = 0.0;
+    double rate = 0.0;       ///< s = acos(rMin / rMax) / (qAtMin − qAtMax)
+    double sineAtRef = 0.0;  ///< sin(s (qRef − qAtMax))
+  };
+  Constants cached;
+  /// Computes `cached` from the current fields.
+  void cacheConstants();
 };
 
 struct MuscleParameters {
@@ -106,6 +124,7 @@ struct MuscleData {
   MatX dtau_dq, dtau_dv;         ///< nv × nv
   MatX dtau_dgamma;              ///< nv × nmuscles
   VecX dF_dl, dF_dv, dF_dgamma;  ///< scratch per muscle
+  VecX armValue, armSlope;       ///< scratch: d and ∂d/∂q of one muscle's arms (most arms)
 };
 
 /// Joint torques τ = τ_a + τ_p (dim nv) of the muscles at joint positions q, velocities v (dim nv)
