@@ -5,6 +5,7 @@
 #include <Eigen/SparseCore>
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <stdexcept>
 #include <string>
@@ -166,75 +167,151 @@ void SparseLdl::symbolic() {
   }
   lp_.assign(n + 1, 0);
   for (int k = 0; k < n; ++k) lp_[k + 1] = lp_[k] + lnz_[k];
-  // The pattern is static: row k of L (its columns in a topological order of the elimination
-  // tree, from the reach of column k of A) and so the rows of every column of L, in order.
+  // Rows of every column of L (ascending), from the elimination-tree reach of each row.
   li_.resize(lp_[n]);
-  lx_.resize(lp_[n]);
-  rowPtr_.assign(n + 1, 0);
-  rowIdx_.resize(lp_[n]);
   pattern_.resize(n);
   next.assign(lp_.begin(), lp_.end() - 1);
   std::fill(flag_.begin(), flag_.end(), -1);
-  int count = 0;
   for (int k = 0; k < n; ++k) {
-    int top = n;
     flag_[k] = k;
-    for (int e = colPtr_[k]; e < colPtr_[k + 1]; ++e) {
-      int len = 0;
+    for (int e = colPtr_[k]; e < colPtr_[k + 1]; ++e)
       for (int i = colRow_[e]; flag_[i] != k; i = parent_[i]) {
-        pattern_[len++] = i;
+        li_[next[i]++] = k;
         flag_[i] = k;
       }
-      while (len > 0) pattern_[--top] = pattern_[--len];
-    }
-    rowPtr_[k] = count;
-    for (; top < n; ++top) {
-      const int i = pattern_[top];
-      rowIdx_[count++] = i;
-      li_[next[i]++] = k;
+  }
+  // Fundamental supernodes: column j + 1 joins column j when it is j's parent and j's rows are
+  // j + 1 and the rows of j + 1. Each supernode is stored as a dense column-major panel over its
+  // rows: its own columns first, then the rows below, ascending.
+  snStart_.clear();
+  colSn_.assign(n, 0);
+  for (int j = 0; j < n; ++j) {
+    const bool joins = j > 0 && parent_[j - 1] == j && lnz_[j - 1] == lnz_[j] + 1;
+    if (!joins) snStart_.push_back(j);
+    colSn_[j] = static_cast<int>(snStart_.size()) - 1;
+  }
+  const int ns = static_cast<int>(snStart_.size());
+  snStart_.push_back(n);
+  snRowPtr_.assign(ns + 1, 0);
+  snPanelPtr_.assign(ns + 1, 0);
+  snRows_.clear();
+  maxWidth_ = 0;
+  for (int sn = 0; sn < ns; ++sn) {
+    const int f = snStart_[sn], l = snStart_[sn + 1] - 1, w = l - f + 1;
+    for (int j = f; j <= l; ++j) snRows_.push_back(j);
+    snRows_.insert(snRows_.end(), li_.begin() + lp_[l], li_.begin() + lp_[l + 1]);
+    snRowPtr_[sn + 1] = static_cast<int>(snRows_.size());
+    const long nr = snRowPtr_[sn + 1] - snRowPtr_[sn];
+    snPanelPtr_[sn + 1] = snPanelPtr_[sn] + nr * w;
+    maxWidth_ = std::max(maxWidth_, w);
+  }
+  panel_.assign(snPanelPtr_[ns], 0.0);
+  // updates: descendant d's rows [first, last) fall in target supernode s's columns
+  std::vector<std::vector<std::array<int, 3>>> updates(ns);
+  long maxUpdate = 0;
+  for (int d = 0; d < ns; ++d) {
+    const int w = snStart_[d + 1] - snStart_[d];
+    const int begin = snRowPtr_[d], end = snRowPtr_[d + 1];
+    for (int p = begin + w; p < end;) {
+      const int target = colSn_[snRows_[p]];
+      int q = p;
+      while (q < end && colSn_[snRows_[q]] == target) ++q;
+      updates[target].push_back({d, p - begin, q - begin});
+      maxUpdate = std::max(maxUpdate, static_cast<long>(end - p) * (q - p));
+      p = q;
     }
   }
-  rowPtr_[n] = count;
+  updPtr_.assign(ns + 1, 0);
+  upd_.clear();
+  for (int sn = 0; sn < ns; ++sn) {
+    upd_.insert(upd_.end(), updates[sn].begin(), updates[sn].end());
+    updPtr_[sn + 1] = static_cast<int>(upd_.size());
+  }
+  update_.assign(maxUpdate, 0.0);
+  colMax_.assign(maxWidth_, 0.0);
+  // lower triangle of P A Pᵀ by column (rows >= the column), pointing back to the triplets
+  lowPtr_.assign(n + 1, 0);
+  for (int t = 0; t < nnz_; ++t)
+    ++lowPtr_[std::min(iperm_[tripletRow_[t]], iperm_[tripletCol_[t]]) + 1];
+  for (int k = 0; k < n; ++k) lowPtr_[k + 1] += lowPtr_[k];
+  lowRow_.resize(nnz_);
+  lowTriplet_.resize(nnz_);
+  next.assign(lowPtr_.begin(), lowPtr_.end() - 1);
+  for (int t = 0; t < nnz_; ++t) {
+    const int a = iperm_[tripletRow_[t]], b = iperm_[tripletCol_[t]];
+    const int e = next[std::min(a, b)]++;
+    lowRow_[e] = std::max(a, b);
+    lowTriplet_[e] = t;
+  }
+  rowPos_.assign(n, 0);
   d_.resize(n);
   work_.assign(n, 0.0);
 }
 
 SparseLdl::Status SparseLdl::factorize(const double* values) {
   if (!ordered_) order(values);
-  const int n = n_;
-  double* y = work_.data();
-  const int* li = li_.data();
-  double* lx = lx_.data();
-  int* filled = lnz_.data();  // entries of each column of L computed so far
-  std::fill(lnz_.begin(), lnz_.end(), 0);
+  const int ns = static_cast<int>(snStart_.size()) - 1;
   negative_ = 0;
   factorized_ = false;
-  for (int k = 0; k < n; ++k) {
-    // scatter column k of the upper triangle of P A Pᵀ, noting its largest entry
-    double colMax = 0.0;
-    for (int e = colPtr_[k]; e < colPtr_[k + 1]; ++e) {
-      const double a = values[colTriplet_[e]];
-      y[colRow_[e]] += a;
-      colMax = std::max(colMax, std::abs(a));
+  for (int sn = 0; sn < ns; ++sn) {
+    const int f = snStart_[sn], w = snStart_[sn + 1] - f;
+    const int* rows = snRows_.data() + snRowPtr_[sn];
+    const int nr = snRowPtr_[sn + 1] - snRowPtr_[sn];
+    double* P = panel_.data() + snPanelPtr_[sn];
+    for (int i = 0; i < nr; ++i) rowPos_[rows[i]] = i;
+    std::fill(P, P + static_cast<long>(nr) * w, 0.0);
+    // this supernode's columns of A (lower triangle), noting each column's largest entry
+    for (int j = 0; j < w; ++j) {
+      double m = 0.0;
+      for (int e = lowPtr_[f + j]; e < lowPtr_[f + j + 1]; ++e) {
+        const double a = values[lowTriplet_[e]];
+        P[static_cast<long>(j) * nr + rowPos_[lowRow_[e]]] += a;
+        m = std::max(m, std::abs(a));
+      }
+      colMax_[j] = m;
     }
-    // row k of L: solve with the rows above, in the static topological order
-    double d = y[k];
-    y[k] = 0.0;
-    for (int t = rowPtr_[k]; t < rowPtr_[k + 1]; ++t) {
-      const int i = rowIdx_[t];
-      const double yi = y[i];
-      y[i] = 0.0;
-      const int begin = lp_[i], end = begin + filled[i];
-      for (int p = begin; p < end; ++p) y[li[p]] -= lx[p] * yi;
-      const double lki = yi / d_[i];
-      d -= lki * yi;
-      lx[end] = lki;
-      ++filled[i];
+    // updates from descendants: T = L_d(first:, :) D_d L_d(first:last, :)ᵀ, then scattered
+    for (int u = updPtr_[sn]; u < updPtr_[sn + 1]; ++u) {
+      const int d = upd_[u][0], first = upd_[u][1], last = upd_[u][2];
+      const int fd = snStart_[d], wd = snStart_[d + 1] - fd;
+      const int* rd = snRows_.data() + snRowPtr_[d];
+      const int nrd = snRowPtr_[d + 1] - snRowPtr_[d];
+      const double* Ld = panel_.data() + snPanelPtr_[d];
+      const int m1 = nrd - first, m2 = last - first;
+      double* T = update_.data();
+      std::fill(T, T + static_cast<long>(m1) * m2, 0.0);
+      for (int j = 0; j < wd; ++j) {
+        const double* col = Ld + static_cast<long>(j) * nrd + first;
+        const double dj = d_[fd + j];
+        for (int c = 0; c < m2; ++c) {
+          const double t = dj * col[c];
+          if (t == 0.0) continue;
+          double* tc = T + static_cast<long>(c) * m1;
+          for (int r = c; r < m1; ++r) tc[r] += col[r] * t;
+        }
+      }
+      for (int c = 0; c < m2; ++c) {
+        double* pc = P + static_cast<long>(rd[first + c] - f) * nr;
+        const double* tc = T + static_cast<long>(c) * m1;
+        for (int r = c; r < m1; ++r) pc[rowPos_[rd[first + r]]] -= tc[r];
+      }
     }
-    // (the work vector is clean here: row k touched only rows <= k, all reset above)
-    if (!(std::abs(d) > pivotTolerance_ * colMax)) return Status::Singular;  // also NaN
-    d_[k] = d;
-    if (d < 0.0) ++negative_;
+    // dense LDLᵀ of the panel, column by column (no pivoting)
+    for (int j = 0; j < w; ++j) {
+      double* cj = P + static_cast<long>(j) * nr;
+      const double dj = cj[j];
+      if (!(std::abs(dj) > pivotTolerance_ * colMax_[j])) return Status::Singular;  // also NaN
+      d_[f + j] = dj;
+      if (dj < 0.0) ++negative_;
+      for (int k = j + 1; k < w; ++k) {
+        const double t = cj[k] / dj;
+        if (t == 0.0) continue;
+        double* ck = P + static_cast<long>(k) * nr;
+        for (int r = k; r < nr; ++r) ck[r] -= cj[r] * t;
+      }
+      const double inv = 1.0 / dj;
+      for (int r = j + 1; r < nr; ++r) cj[r] *= inv;
+    }
   }
   factorized_ = true;
   return Status::Ok;
@@ -242,17 +319,32 @@ SparseLdl::Status SparseLdl::factorize(const double* values) {
 
 void SparseLdl::solve(double* rhs) const {
   const int n = n_;
+  const int ns = static_cast<int>(snStart_.size()) - 1;
   double* x = work_.data();
   for (int k = 0; k < n; ++k) x[k] = rhs[perm_[k]];
-  for (int j = 0; j < n; ++j) {
-    const double xj = x[j];
-    for (int p = lp_[j]; p < lp_[j + 1]; ++p) x[li_[p]] -= lx_[p] * xj;
+  for (int sn = 0; sn < ns; ++sn) {
+    const int f = snStart_[sn], w = snStart_[sn + 1] - f;
+    const int* rows = snRows_.data() + snRowPtr_[sn];
+    const int nr = snRowPtr_[sn + 1] - snRowPtr_[sn];
+    const double* P = panel_.data() + snPanelPtr_[sn];
+    for (int j = 0; j < w; ++j) {
+      const double xj = x[f + j];
+      const double* cj = P + static_cast<long>(j) * nr;
+      for (int r = j + 1; r < nr; ++r) x[rows[r]] -= cj[r] * xj;
+    }
   }
-  for (int j = 0; j < n; ++j) x[j] /= d_[j];
-  for (int j = n - 1; j >= 0; --j) {
-    double s = x[j];
-    for (int p = lp_[j]; p < lp_[j + 1]; ++p) s -= lx_[p] * x[li_[p]];
-    x[j] = s;
+  for (int k = 0; k < n; ++k) x[k] /= d_[k];
+  for (int sn = ns - 1; sn >= 0; --sn) {
+    const int f = snStart_[sn], w = snStart_[sn + 1] - f;
+    const int* rows = snRows_.data() + snRowPtr_[sn];
+    const int nr = snRowPtr_[sn + 1] - snRowPtr_[sn];
+    const double* P = panel_.data() + snPanelPtr_[sn];
+    for (int j = w - 1; j >= 0; --j) {
+      const double* cj = P + static_cast<long>(j) * nr;
+      double s = x[f + j];
+      for (int r = j + 1; r < nr; ++r) s -= cj[r] * x[rows[r]];
+      x[f + j] = s;
+    }
   }
   for (int k = 0; k < n; ++k) {
     rhs[perm_[k]] = x[k];

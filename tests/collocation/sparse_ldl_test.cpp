@@ -180,7 +180,9 @@ TEST(SparseLdl, FactorizesTheKickKktMatrixWithItsInertia) {
     const Eigen::MatrixXd A = k.dense();
     Eigen::VectorXd b = Eigen::VectorXd::Random(k.n), sol = b;
     ldl.solve(sol.data());
-    EXPECT_LT((A * sol - b).norm() / b.norm(), 1e-9) << grid << " grid points";
+    // backward error as in SolvesRandomKktSystemsAndCountsTheirInertia (measured 4e-16 here)
+    const double scale = (A.cwiseAbs() * sol.cwiseAbs() + b.cwiseAbs()).maxCoeff();
+    EXPECT_LT((A * sol - b).cwiseAbs().maxCoeff() / scale, 1e-11) << grid << " grid points";
   }
 }
 

@@ -18,10 +18,12 @@
 // `Singular`, and the interior-point method then
 // regularises the matrix (Ipopt adds δ_w I and −δ_c I) and factorizes again.
 //
-// Up-looking algorithm: row k of L is found by solving with the rows above; its pattern (the
-// elimination-tree reach of column k) is fixed with the order and computed once. All memory is
+// Left-looking supernodal algorithm: columns of L with the same rows below (fundamental
+// supernodes) are stored and factorized as dense panels, updated from their descendants through
+// a dense product; the structure is fixed with the order and computed once. All memory is
 // sized at the first factorization; later factorizations and solves do not allocate.
 
+#include <array>
 #include <vector>
 
 namespace colloco {
@@ -70,10 +72,22 @@ class SparseLdl {
   // upper triangle of P A Pᵀ by column: for column k, entries colPtr_[k]..colPtr_[k+1]-1 with
   // row colRow_[e] <= k taking the value of triplet colTriplet_[e]
   std::vector<int> colPtr_, colRow_, colTriplet_;
-  std::vector<int> parent_, lp_, li_;  // elimination tree; L by column
-  std::vector<int> rowPtr_, rowIdx_;   // L by row, each row in a topological order
+  std::vector<int> parent_, lp_, li_;  // elimination tree; rows of L by column
   std::vector<int> lnz_, flag_, pattern_;
-  std::vector<double> lx_, d_;
+  // supernodes: columns snStart_[s] .. snStart_[s+1]-1, rows snRows_[snRowPtr_[s] ..) (own
+  // columns first, then the rows below, ascending), a dense column-major panel at
+  // panel_[snPanelPtr_[s]]; colSn_: the supernode of each column
+  std::vector<int> snStart_, snRowPtr_, snRows_, colSn_;
+  std::vector<long> snPanelPtr_;
+  std::vector<double> panel_;
+  int maxWidth_ = 0;
+  // updates of supernode s: {descendant, first, last} for s in updPtr_[s] .. updPtr_[s+1]-1
+  std::vector<int> updPtr_;
+  std::vector<std::array<int, 3>> upd_;
+  // lower triangle of P A Pᵀ by column: rows lowRow_ >= the column, values of lowTriplet_
+  std::vector<int> lowPtr_, lowRow_, lowTriplet_;
+  std::vector<int> rowPos_;
+  std::vector<double> d_, update_, colMax_;
   mutable std::vector<double> work_;
   int negative_ = 0;
   bool factorized_ = false;
