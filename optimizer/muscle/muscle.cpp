@@ -5,35 +5,45 @@
 
 namespace colloco {
 
+// The three factors with one or two divisions each (their quotients share a denominator).
 double forceVelocity(double v, double vmax, double c3, double c4, double* dfdv) {
   if (v <= 0.0) {
     if (v <= vmax) {  // faster than the maximum contraction velocity: no force
       if (dfdv) *dfdv = 0.0;
       return 0.0;
     }
-    const double r = v / vmax;  // in [0, 1)
-    const double num = 1.0 - r, den = 1.0 + r / c3;
-    if (dfdv) *dfdv = (-den - num / c3) / (den * den) / vmax;
-    return num / den;
+    // (1 − r) / (1 + r/c3) = c3 (1 − r) / (c3 + r), r = v/vmax in [0, 1); the derivative's
+    // numerator −(1 + r/c3) − (1 − r)/c3 is −(1 + 1/c3)
+    const double ivmax = 1.0 / vmax;
+    const double r = v * ivmax;
+    const double g = 1.0 / (c3 + r);
+    if (dfdv) *dfdv = -(c3 + 1.0) * c3 * g * g * ivmax;
+    return c3 * (1.0 - r) * g;
   }
-  const double w = v / (vmax * c4);  // negative for lengthening, since vmax < 0
+  // (1 − 1.33 w) / (1 − w), w = v / (vmax c4) negative for lengthening, since vmax < 0
+  const double k = 1.0 / (vmax * c4);
+  const double w = v * k;
   const double num = 1.0 - 1.33 * w, den = 1.0 - w;
-  if (dfdv) *dfdv = (-1.33 * den + num) / (den * den) / (vmax * c4);
-  return num / den;
+  const double g = 1.0 / den;
+  if (dfdv) *dfdv = (num - 1.33 * den) * g * g * k;
+  return num * g;
 }
 
 double tensionLength(double l, double l0, double c1, double c2, double* dfdl) {
   const double peak = 1.1 * l0;
-  const double x = l / peak;
+  const double ipeak = 1.0 / peak;
+  const double x = l * ipeak;
   if (x <= 1.0) {
     const double d = 1.0 - x;
-    const double f = std::exp(-d * d * d / c1);
-    if (dfdl) *dfdl = f * (3.0 * d * d / c1) / peak;
+    const double t = d * d / c1;
+    const double f = std::exp(-d * t);
+    if (dfdl) *dfdl = f * 3.0 * t * ipeak;
     return f;
   }
   const double d = x - 1.0;
-  const double f = std::exp(-d * d * d / c2);
-  if (dfdl) *dfdl = -f * (3.0 * d * d / c2) / peak;
+  const double t = d * d / c2;
+  const double f = std::exp(-d * t);
+  if (dfdl) *dfdl = -f * 3.0 * t * ipeak;
   return f;
 }
 
@@ -44,9 +54,9 @@ double activationFactor(double gamma, double b1, double* dfdg) {
   }
   const double x = b1 * gamma;
   const double x3 = x * x * x;
-  const double den = 1.0 + x3;
-  if (dfdg) *dfdg = 3.0 * x * x * b1 / (den * den);
-  return x3 / den;
+  const double g = 1.0 / (1.0 + x3);
+  if (dfdg) *dfdg = 3.0 * x * x * b1 * g * g;
+  return x3 * g;
 }
 
 double activationFactorSecondDerivative(double gamma, double b1) {
