@@ -60,17 +60,22 @@ void SparseLdl::analyze(int n, int nnz, const int* rows, const int* cols, int in
 
 void SparseLdl::order(const double* values) {
   const int n = n_;
-  // approximate minimum degree on the pattern (Eigen's AMD needs the diagonal present)
-  std::vector<Eigen::Triplet<double, int>> entries;
-  entries.reserve(adjIdx_.size() + n);
+  // approximate minimum degree on the pattern, given as its lower triangle with the diagonal
+  // (Eigen's AMD needs the diagonal present), mapped without copying
+  std::vector<int> outer(n + 1, 0), inner;
+  inner.reserve(adjIdx_.size() / 2 + n);
   for (int i = 0; i < n; ++i) {
-    entries.emplace_back(i, i, 1.0);
-    for (int p = adjPtr_[i]; p < adjPtr_[i + 1]; ++p) entries.emplace_back(adjIdx_[p], i, 1.0);
+    inner.push_back(i);
+    for (int p = adjPtr_[i]; p < adjPtr_[i + 1]; ++p)
+      if (adjIdx_[p] > i) inner.push_back(adjIdx_[p]);
+    outer[i + 1] = static_cast<int>(inner.size());
   }
-  Eigen::SparseMatrix<double, Eigen::ColMajor, int> pattern(n, n);
-  pattern.setFromTriplets(entries.begin(), entries.end());
+  const std::vector<double> ones(inner.size(), 1.0);
+  const Eigen::Map<const Eigen::SparseMatrix<double, Eigen::ColMajor, int>> lower(
+      n, n, static_cast<int>(inner.size()), outer.data(), inner.data(), ones.data());
   Eigen::PermutationMatrix<Eigen::Dynamic, Eigen::Dynamic, int> amd;
-  Eigen::AMDOrdering<int>()(pattern, amd);  // amd.indices()[k]: the row eliminated k-th
+  Eigen::AMDOrdering<int>()(lower.selfadjointView<Eigen::Lower>(),
+                            amd);  // amd.indices()[k]: the row eliminated k-th
 
   // Rows with a zero diagonal in this (first) matrix, the constraint rows of a KKT matrix, are
   // delayed: such a row is eliminated only after every neighbour with a non-zero diagonal (its
