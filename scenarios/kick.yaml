@@ -27,9 +27,12 @@ guess:
 # infeasibility 3e5 after one step), the Hessian they weight turns strongly indefinite and Ipopt
 # regularises it for ~50 iterations. Measured (10 / 60 grid points): 31 / 30 iterations, against
 # 93 / 114 with Ipopt's default multiplier step and 42 / 43 with limited-memory BFGS.
+# colloco's factorization is accurate to ~1e-16 (backward error), so the iterative refinement
+# Ipopt does by default on every step and the second-order corrections of rejected steps are
+# skipped: same solution, 29 / 30 iterations, about a third less time at 10 points.
 solver:
   hessian: jacobian_differences
-  ipopt: {alpha_for_y: min-dual-infeas}
+  ipopt: {alpha_for_y: min-dual-infeas, min_refinement_steps: 0, max_soc: 0}
 # Replay in MuJoCo with the muscles in the loop: the bridge integrates the calcium from the
 # planned excitations and applies the muscle torques at MuJoCo's own state; PD torques are the
 # reserve (reported separately from the muscle torques).
