@@ -202,6 +202,9 @@ TEST(SparseLdl, IpoptWithTheNativeSolverMatchesMumps) {
     const auto native = solveWith(nullptr);
     ASSERT_EQ(mumps.report.status, "optimal");
     ASSERT_EQ(native.report.status, "optimal");
+    EXPECT_EQ(mumps.report.linearSolver, "mumps");
+    EXPECT_EQ(native.report.linearSolver, "colloco");  // no fallback needed here
+    EXPECT_TRUE(native.report.linearSolverNote.empty());
     EXPECT_NEAR(native.report.objective, mumps.report.objective,
                 1e-7 * std::abs(mumps.report.objective));
   }
