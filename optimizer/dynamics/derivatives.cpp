@@ -77,6 +77,31 @@ inline void kinematicsStep(const Model& model, const Data& data, DerivativeData&
   }
 }
 
+// Spatial cross products written out component-wise (always inlined, no temporaries).
+// m1 × m2 for motions.
+inline Vec6 motionCross(const Vec6& a, const Vec6& b) {
+  Vec6 o;
+  o[0] = a[1] * b[2] - a[2] * b[1];
+  o[1] = a[2] * b[0] - a[0] * b[2];
+  o[2] = a[0] * b[1] - a[1] * b[0];
+  o[3] = a[1] * b[5] - a[2] * b[4] + a[4] * b[2] - a[5] * b[1];
+  o[4] = a[2] * b[3] - a[0] * b[5] + a[5] * b[0] - a[3] * b[2];
+  o[5] = a[0] * b[4] - a[1] * b[3] + a[3] * b[1] - a[4] * b[0];
+  return o;
+}
+
+// m ×* f for a motion m and a force f.
+inline Vec6 forceCross(const Vec6& a, const Vec6& f) {
+  Vec6 o;
+  o[0] = a[1] * f[2] - a[2] * f[1] + a[4] * f[5] - a[5] * f[4];
+  o[1] = a[2] * f[0] - a[0] * f[2] + a[5] * f[3] - a[3] * f[5];
+  o[2] = a[0] * f[1] - a[1] * f[0] + a[3] * f[4] - a[4] * f[3];
+  o[3] = a[1] * f[5] - a[2] * f[4];
+  o[4] = a[2] * f[3] - a[0] * f[5];
+  o[5] = a[0] * f[4] - a[1] * f[3];
+  return o;
+}
+
 inline bool massless(const Inertia& I) {
   return I.mass <= 0.0 && I.inertiaCom.isZero(0.0);
 }
@@ -224,7 +249,7 @@ void velocityPasses(const Model& model, Data& data, DerivativeData& dd,
     Vec6& vi = dd.ov[i];
     if (p >= 0) {
       const Vec6& vp = dd.ov[p];
-      dd.dv[i] = crossMotion(vp, S);
+      dd.dv[i] = motionCross(vp, S);
       vi = vp + S * v[i];
       dd.oa0[i] = dd.oa0[p] + dd.dv[i] * v[i];
     } else {
@@ -251,7 +276,7 @@ void velocityPasses(const Model& model, Data& data, DerivativeData& dd,
       bodyInertiaTerms(I, vi, dd.oYcrb[i], h, dd.oBcrb[i]);
       Vec6& F0 = dd.oF0[i];
       F0.noalias() = dd.oYcrb[i] * Vec6(dd.oa0[i] + ag);
-      F0 += crossForce(vi, h);
+      F0 += forceCross(vi, h);
     }
     if (fext) dd.oF0[i] -= oMi.actForce((*fext)[i]);
   }
@@ -267,20 +292,23 @@ void velocityPasses(const Model& model, Data& data, DerivativeData& dd,
     r2.head<3>().noalias() = B1.transpose() * S.head<3>();
     r2.head<3>().noalias() += B2.transpose() * S.tail<3>();
     r2.tail<3>().setZero();
-    for (int j = i; j >= 0; j = model.parent[j]) {
-      const Vec6& Sj = dd.oS[j];
-      dd.dtau_dv(i, j) = 2.0 * r1.dot(dd.dv[j]) + r2.head<3>().dot(Sj.head<3>());
-      const double mij = r1.dot(Sj);
-      data.M(i, j) = mij;
-      data.M(j, i) = mij;
-    }
+    dd.dtau_dv(i, i) = 2.0 * r1.dot(dd.dv[i]) + r2.head<3>().dot(S.head<3>());
+    data.M(i, i) = r1.dot(S);
     const int p = model.parent[i];
     if (p < 0) continue;
     Vec6 Gv;
     Gv.head<3>().noalias() = B1 * S.head<3>();
     Gv.tail<3>().noalias() = B2 * S.head<3>();
     Gv.noalias() += Y * Vec6(2.0 * dd.dv[i]);
-    for (int j = p; j >= 0; j = model.parent[j]) dd.dtau_dv(j, i) = dd.oS[j].dot(Gv);
+    // row i and column i over the strict ancestors j in one walk
+    for (int j = p; j >= 0; j = model.parent[j]) {
+      const Vec6& Sj = dd.oS[j];
+      dd.dtau_dv(i, j) = 2.0 * r1.dot(dd.dv[j]) + r2.head<3>().dot(Sj.head<3>());
+      dd.dtau_dv(j, i) = Sj.dot(Gv);
+      const double mij = r1.dot(Sj);
+      data.M(i, j) = mij;
+      data.M(j, i) = mij;
+    }
     dd.oYcrb[p] += Y;
     dd.oBcrb[p].leftCols<3>() += B.leftCols<3>();
     dd.oF0[p] += dd.oF0[i];
@@ -299,12 +327,16 @@ void accelerationPasses(const Model& model, Data& data, DerivativeData& dd,
     Vec6 acc = S * a[i];
     if (p >= 0) {
       acc += dd.oa[p] - dd.oa0[p];
-      dd.da[i] = crossMotion(dd.oa[p] + ag, S) + crossMotion(dd.ov[p], dd.dv[i]);
+      dd.da[i] = motionCross(dd.oa[p] + ag, S) + motionCross(dd.ov[p], dd.dv[i]);
     } else {
-      dd.da[i] = crossMotion(ag, S);
+      dd.da[i] = motionCross(ag, S);
     }
     dd.oa[i] = dd.oa0[i] + acc;
-    dd.oF[i] = dd.oI[i] * acc;
+    if (massless(model.inertia[i])) {
+      dd.oF[i].setZero();  // the virtual bodies of a floating base
+    } else {
+      dd.oF[i] = dd.oI[i] * acc;
+    }
   }
   for (int i = n - 1; i >= 0; --i) {
     const Vec6& S = dd.oS[i];
@@ -315,57 +347,133 @@ void accelerationPasses(const Model& model, Data& data, DerivativeData& dd,
     data.tau[i] = S.dot(F);
     const Vec6& r1 = dd.YS[i];
     const Vec6& r2 = dd.BtS[i];
-    for (int j = i; j >= 0; j = model.parent[j]) {
-      dd.dtau_dq(i, j) = r1.dot(dd.da[j]) + r2.head<3>().dot(dd.dv[j].head<3>());
-    }
+    dd.dtau_dq(i, i) = r1.dot(dd.da[i]) + r2.head<3>().dot(dd.dv[i].head<3>());
     if (p < 0) continue;
-    Vec6 Gq = crossForce(S, F);
+    Vec6 Gq = forceCross(S, F);
     Gq.noalias() += dd.oYcrb[i] * dd.da[i];
     Gq.noalias() += dd.oBcrb[i].leftCols<3>() * dd.dv[i].head<3>();
-    for (int j = p; j >= 0; j = model.parent[j]) dd.dtau_dq(j, i) = dd.oS[j].dot(Gq);
+    for (int j = p; j >= 0; j = model.parent[j]) {
+      dd.dtau_dq(i, j) = r1.dot(dd.da[j]) + r2.head<3>().dot(dd.dv[j].head<3>());
+      dd.dtau_dq(j, i) = dd.oS[j].dot(Gq);
+    }
   }
+}
+
+// choleskyFactor (crba.cpp) without the full copy of M: H = M on the entries of related bodies
+// (the only non-zero ones), then the same tree-sparse LᵀDL elimination with one reciprocal per
+// pivot.
+void factorMassMatrix(const Model& model, Data& data) {
+  MatX& H = data.Mfac;
+  const MatX& M = data.M;
+  const int n = model.nbodies;
+  for (int i = 0; i < n; ++i) {
+    for (int j = i; j >= 0; j = model.parent[j]) {
+      H(i, j) = M(i, j);
+      H(j, i) = M(j, i);
+    }
+  }
+  for (int k = n - 1; k >= 0; --k) {
+    const double dinv = 1.0 / H(k, k);
+    for (int i = model.parent[k]; i >= 0; i = model.parent[i]) {
+      const double a = H(k, i) * dinv;
+      for (int j = i; j >= 0; j = model.parent[j]) H(i, j) -= a * H(k, j);
+      H(k, i) = a;
+    }
+  }
+}
+
+// y[0, len) −= h x[0, len) on two different rows.
+inline void subtractScaled(double* __restrict y, const double* __restrict x, double h, int len) {
+  for (int c = 0; c < len; ++c) y[c] -= h * x[c];
+}
+
+// out[c] = dinv out[c] − Σ_k coefficients[k] rows[k][c] for c in [c0, c0 + W), in registers.
+template <int W>
+inline void combineRows(double* out, const double* const* rows, const double* coefficients, int m,
+                        double dinv, int c0) {
+  using Chunk = Eigen::Array<double, W, 1>;
+  Chunk acc = dinv * Eigen::Map<const Chunk>(out + c0);
+  for (int k = 0; k < m; ++k) acc -= coefficients[k] * Eigen::Map<const Chunk>(rows[k] + c0);
+  Eigen::Map<Chunk>(out + c0) = acc;
 }
 
 // Solves M X = B in place for the rows of B = [B1 B2 I] (blocks nv wide), with the tree-sparse
 // LᵀDL factor H of M (choleskyFactor's packing). Row operations on a row-major B touch contiguous
-// memory. In the first sweep row i of B1, B2 is non-zero only in columns < subtreeEnd[i] (the
-// right-hand sides have the sparsity of M) and row i of the identity block only in
-// [i, subtreeEnd[i]); the second sweep fills the rows.
-void solveRows(const Model& model, const MatX& H, RowMatX& B, std::vector<int>& rows,
+// memory. In the first sweep row i of B1, B2 is non-zero only in the columns of the ancestors of
+// i and of its subtree [i, subtreeEnd[i]) (the right-hand sides have the sparsity of M, and the
+// sweep adds descendants' rows to ancestors' rows), which in depth-first order form a few runs of
+// consecutive columns; row i of the identity block is non-zero only in [i, subtreeEnd[i]). The
+// second sweep fills the rows.
+void solveRows(const Model& model, const MatX& H, RowMatX& B, std::vector<int>& ancestors,
                VecX& coefficients) {
   const int n = model.nbodies;
+  const int width = static_cast<int>(B.cols());
+  double* const base = B.data();
+  const Eigen::Index stride = B.outerStride();
+  constexpr int kMaxRuns = 32;
+  int runStart[kMaxRuns], runEnd[kMaxRuns];
   for (int i = n - 1; i >= 0; --i) {
     const int end = model.subtreeEnd[i];
-    for (int j = model.parent[i]; j >= 0; j = model.parent[j]) {
+    const int p = model.parent[i];
+    if (p < 0) continue;
+    // column runs of row i: the subtree [i, end) extended by the ancestor chain (descending)
+    int runs = 0;
+    runStart[0] = i;
+    runEnd[0] = end;
+    for (int j = p; j >= 0; j = model.parent[j]) {
+      if (j == runStart[runs] - 1) {
+        runStart[runs] = j;
+      } else if (runs + 1 < kMaxRuns) {
+        ++runs;
+        runStart[runs] = j;
+        runEnd[runs] = j + 1;
+      } else {  // too many runs: one covering run (the columns in between are zero)
+        runStart[runs] = 0;
+        break;
+      }
+    }
+    ++runs;
+    const double* bi = base + i * stride;
+    for (int j = p; j >= 0; j = model.parent[j]) {
       const double h = H(i, j);
-      B.row(j).segment(0, end).noalias() -= h * B.row(i).segment(0, end);
-      B.row(j).segment(n, end).noalias() -= h * B.row(i).segment(n, end);
-      B.row(j).segment(2 * n + i, end - i).noalias() -= h * B.row(i).segment(2 * n + i, end - i);
+      double* bj = base + j * stride;
+      for (int r = 0; r < runs; ++r) {
+        const int c0 = runStart[r], len = runEnd[r] - runStart[r];
+        subtractScaled(bj + c0, bi + c0, h, len);
+        subtractScaled(bj + n + c0, bi + n + c0, h, len);
+      }
+      subtractScaled(bj + 2 * n + i, bi + 2 * n + i, h, end - i);
     }
   }
   // row i = row i / D_i − Σ_{j ancestor of i} L_ij row j, eight columns at a time in registers
-  using Chunk = Eigen::Array<double, 8, 1>;
-  const int width = static_cast<int>(B.cols());
+  const double* rows[64];
   for (int i = 0; i < n; ++i) {
     int m = 0;
+    double* out = base + i * stride;
     for (int j = model.parent[i]; j >= 0; j = model.parent[j], ++m) {
-      rows[m] = j;
+      ancestors[m] = j;
       coefficients[m] = H(i, j);
     }
     const double dinv = 1.0 / H(i, i);
-    double* out = B.row(i).data();
-    int c = 0;
-    for (; c + 8 <= width; c += 8) {
-      Chunk acc = dinv * Eigen::Map<const Chunk>(out + c);
-      for (int k = 0; k < m; ++k) {
-        acc -= coefficients[k] * Eigen::Map<const Chunk>(B.row(rows[k]).data() + c);
+    if (m <= 64) {
+      for (int k = 0; k < m; ++k) rows[k] = base + ancestors[k] * stride;
+      int c = 0;
+      for (; c + 8 <= width; c += 8) combineRows<8>(out, rows, coefficients.data(), m, dinv, c);
+      if (c + 4 <= width) {
+        combineRows<4>(out, rows, coefficients.data(), m, dinv, c);
+        c += 4;
       }
-      Eigen::Map<Chunk>(out + c) = acc;
-    }
-    for (; c < width; ++c) {
-      double acc = dinv * out[c];
-      for (int k = 0; k < m; ++k) acc -= coefficients[k] * B(rows[k], c);
-      out[c] = acc;
+      if (c + 2 <= width) {
+        combineRows<2>(out, rows, coefficients.data(), m, dinv, c);
+        c += 2;
+      }
+      if (c < width) combineRows<1>(out, rows, coefficients.data(), m, dinv, c);
+    } else {
+      for (int c = 0; c < width; ++c) {
+        double acc = dinv * out[c];
+        for (int k = 0; k < m; ++k) acc -= coefficients[k] * base[ancestors[k] * stride + c];
+        out[c] = acc;
+      }
     }
   }
 }
@@ -394,14 +502,14 @@ void abaDerivatives(const Model& model, Data& data, DerivativeData& ddata,
   const int n = model.nv;
   // M, ∂τ/∂v and τ(a = 0), then q̈ = M⁻¹ (τ − τ(a = 0)) with the LᵀDL factor, then ∂τ/∂q at q̈
   velocityPasses(model, data, ddata, q, v, fext, true);
-  choleskyFactor(model, data);
+  factorMassMatrix(model, data);
   data.qdd = tau - ddata.bias;
   choleskySolve(model, data, data.qdd);
   accelerationPasses(model, data, ddata, data.qdd);
   solveForwardDynamicsRows(model, data, ddata);
   ddata.dqdd_dq = ddata.rhs.leftCols(n);
   ddata.dqdd_dv = ddata.rhs.middleCols(n, n);
-  ddata.dqdd_dtau = ddata.rhs.rightCols(n);
+  ddata.dqdd_dtau = ddata.rhs.rightCols(n).transpose();  // M⁻¹ is symmetric: contiguous copy
 }
 
 void kinematicsDerivatives(const Model& model, Data& data, DerivativeData& ddata,
