@@ -384,7 +384,10 @@ void factorMassMatrix(const Model& model, Data& data) {
 
 // y[0, len) −= h x[0, len) on two different rows.
 inline void subtractScaled(double* __restrict y, const double* __restrict x, double h, int len) {
-  for (int c = 0; c < len; ++c) y[c] -= h * x[c];
+  using Pair = Eigen::Array2d;
+  int c = 0;
+  for (; c + 2 <= len; c += 2) Eigen::Map<Pair>(y + c) -= h * Eigen::Map<const Pair>(x + c);
+  if (c < len) y[c] -= h * x[c];
 }
 
 // out[c] = dinv out[c] − Σ_k coefficients[k] rows[k][c] for c in [c0, c0 + W), in registers.
@@ -405,7 +408,7 @@ inline void combineRows(double* out, const double* const* rows, const double* co
 // consecutive columns; row i of the identity block is non-zero only in [i, subtreeEnd[i]). The
 // second sweep fills the rows.
 void solveRows(const Model& model, const MatX& H, RowMatX& B, std::vector<int>& ancestors,
-               VecX& coefficients) {
+               VecX& coefficients, bool interleaved) {
   const int n = model.nbodies;
   const int width = static_cast<int>(B.cols());
   double* const base = B.data();
@@ -439,8 +442,12 @@ void solveRows(const Model& model, const MatX& H, RowMatX& B, std::vector<int>& 
       double* bj = base + j * stride;
       for (int r = 0; r < runs; ++r) {
         const int c0 = runStart[r], len = runEnd[r] - runStart[r];
-        subtractScaled(bj + c0, bi + c0, h, len);
-        subtractScaled(bj + n + c0, bi + n + c0, h, len);
+        if (interleaved) {
+          subtractScaled(bj + 2 * c0, bi + 2 * c0, h, 2 * len);
+        } else {
+          subtractScaled(bj + c0, bi + c0, h, len);
+          subtractScaled(bj + n + c0, bi + n + c0, h, len);
+        }
       }
       subtractScaled(bj + 2 * n + i, bi + 2 * n + i, h, end - i);
     }
@@ -484,7 +491,28 @@ void solveForwardDynamicsRows(const Model& model, const Data& data, DerivativeDa
   dd.rhs.leftCols(n) = -dd.dtau_dq;
   dd.rhs.middleCols(n, n) = -dd.dtau_dv;
   dd.rhs.rightCols(n).setIdentity();
-  solveRows(model, data.Mfac, dd.rhs, dd.ancestorRows, dd.ancestorCoefficients);
+  solveRows(model, data.Mfac, dd.rhs, dd.ancestorRows, dd.ancestorCoefficients, false);
+}
+
+// The columns of −∂τ/∂q and −∂τ/∂v interleaved in the left 2 nv columns of rhs (so that the
+// first sweep's column runs are twice as long and of even length), I in the right nv columns.
+using InterleavedBlock = Eigen::Map<RowMatX, 0, Eigen::Stride<Eigen::Dynamic, 2>>;
+
+InterleavedBlock interleavedColumns(RowMatX& rhs, int n, int offset) {
+  return InterleavedBlock(rhs.data() + offset, n, n,
+                          Eigen::Stride<Eigen::Dynamic, 2>(rhs.outerStride(), 2));
+}
+
+// abaDerivatives: M⁻¹ [−∂τ/∂q, −∂τ/∂v, I] into dqdd_dq, dqdd_dv, dqdd_dtau.
+void solveForwardDynamicsInterleaved(const Model& model, const Data& data, DerivativeData& dd) {
+  const int n = model.nv;
+  interleavedColumns(dd.rhs, n, 0) = -dd.dtau_dq;
+  interleavedColumns(dd.rhs, n, 1) = -dd.dtau_dv;
+  dd.rhs.rightCols(n).setIdentity();
+  solveRows(model, data.Mfac, dd.rhs, dd.ancestorRows, dd.ancestorCoefficients, true);
+  dd.dqdd_dq = interleavedColumns(dd.rhs, n, 0);
+  dd.dqdd_dv = interleavedColumns(dd.rhs, n, 1);
+  dd.dqdd_dtau = dd.rhs.rightCols(n).transpose();  // M⁻¹ is symmetric: contiguous copy
 }
 
 }  // namespace
@@ -499,17 +527,13 @@ void rneaDerivatives(const Model& model, Data& data, DerivativeData& ddata,
 void abaDerivatives(const Model& model, Data& data, DerivativeData& ddata,
                     const Eigen::Ref<const VecX>& q, const Eigen::Ref<const VecX>& v,
                     const Eigen::Ref<const VecX>& tau, const std::vector<Vec6>* fext) {
-  const int n = model.nv;
   // M, ∂τ/∂v and τ(a = 0), then q̈ = M⁻¹ (τ − τ(a = 0)) with the LᵀDL factor, then ∂τ/∂q at q̈
   velocityPasses(model, data, ddata, q, v, fext, true);
   factorMassMatrix(model, data);
   data.qdd = tau - ddata.bias;
   choleskySolve(model, data, data.qdd);
   accelerationPasses(model, data, ddata, data.qdd);
-  solveForwardDynamicsRows(model, data, ddata);
-  ddata.dqdd_dq = ddata.rhs.leftCols(n);
-  ddata.dqdd_dv = ddata.rhs.middleCols(n, n);
-  ddata.dqdd_dtau = ddata.rhs.rightCols(n).transpose();  // M⁻¹ is symmetric: contiguous copy
+  solveForwardDynamicsInterleaved(model, data, ddata);
 }
 
 void kinematicsDerivatives(const Model& model, Data& data, DerivativeData& ddata,
