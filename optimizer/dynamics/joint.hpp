@@ -30,6 +30,86 @@ inline void updatePlacement(const Model& model, Data& data, int i, double qi) {
   data.oMi[i] = p >= 0 ? data.oMi[p] * data.liMi[i] : data.liMi[i];
 }
 
+/// oR = pR · Rk(angle): the elementary rotation about axis e_k touches two columns only.
+inline void rotateAboutAxis(const Mat3& pR, int k, double s, double c, Mat3& oR) {
+  const int a = (k + 1) % 3, b = (k + 2) % 3;
+  oR.col(k) = pR.col(k);
+  oR.col(a) = c * pR.col(a) + s * pR.col(b);
+  oR.col(b) = c * pR.col(b) - s * pR.col(a);
+}
+
+/// R = Rk(angle), the elementary rotation about axis e_k.
+inline void elementaryRotation(int k, double s, double c, Mat3& R) {
+  const int a = (k + 1) % 3, b = (k + 2) % 3;
+  R.setZero();
+  R(k, k) = 1.0;
+  R(a, a) = c;
+  R(b, b) = c;
+  R(b, a) = s;
+  R(a, b) = -s;
+}
+
+/// data.liMi[i], data.oMi[i] and the world-frame joint axis S (motion subspace, 6-vector) for
+/// coordinate qi, from the joint constants cached in Data: updatePlacement and
+/// oMi.actMotion(data.S[i]) up to rounding, without the general Rodrigues formula and the 3×3
+/// products for axis-aligned joints. The parent's placement must be current.
+inline void placeBody(const Model& model, Data& data, int i, double qi, Vec6& S) {
+  const Data::JointCache& jc = data.joint[i];
+  const SE3& X = model.jointPlacement[i];
+  const int p = model.parent[i];
+  SE3& li = data.liMi[i];
+  SE3& o = data.oMi[i];
+  if (model.jointType[i] == JointType::Revolute) {
+    const double s = std::sin(qi), c = std::cos(qi);
+    li.p = X.p;
+    if (jc.axisIndex >= 0) {
+      const int k = jc.axisIndex;
+      const double sk = jc.axisSign * s;
+      elementaryRotation(k, sk, c, li.R);
+      if (p >= 0) {
+        rotateAboutAxis(data.oMi[p].R, k, sk, c, o.R);
+      } else {
+        o.R = li.R;
+      }
+      S.head<3>() = jc.axisSign * o.R.col(k);
+    } else {
+      li.R = X.R + s * jc.Rs + (1.0 - c) * jc.Rc;
+      if (p >= 0) {
+        o.R.noalias() = data.oMi[p].R * li.R;
+      } else {
+        o.R = li.R;
+      }
+      S.head<3>().noalias() = o.R * model.axis[i];
+    }
+    if (p >= 0) {
+      o.p.noalias() = data.oMi[p].R * li.p;
+      o.p += data.oMi[p].p;
+    } else {
+      o.p = li.p;
+    }
+    S.tail<3>() = o.p.cross(S.head<3>());
+  } else {
+    li.R = X.R;
+    li.p = X.p + jc.parentAxis * qi;
+    if (p >= 0) {
+      const SE3& op = data.oMi[p];
+      if (jc.identityRotation) {
+        o.R = op.R;
+      } else {
+        o.R.noalias() = op.R * X.R;
+      }
+      o.p.noalias() = op.R * li.p;
+      o.p += op.p;
+      S.tail<3>().noalias() = op.R * jc.parentAxis;
+    } else {
+      o.R = li.R;
+      o.p = li.p;
+      S.tail<3>() = jc.parentAxis;
+    }
+    S.head<3>().setZero();
+  }
+}
+
 /// World gravity as a spatial acceleration offset [0; −g] (world frame).
 inline Vec6 gravityOffset(const Model& model) {
   Vec6 a0 = Vec6::Zero();
