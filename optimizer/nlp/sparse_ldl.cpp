@@ -233,7 +233,7 @@ void SparseLdl::symbolic() {
     updPtr_[sn + 1] = static_cast<int>(upd_.size());
   }
   update_.assign(maxUpdate, 0.0);
-  colMax_.assign(maxWidth_, 0.0);
+  rowMax_.assign(n, 0.0);
   // lower triangle of P A Pᵀ by column (rows >= the column), pointing back to the triplets
   lowPtr_.assign(n + 1, 0);
   for (int t = 0; t < nnz_; ++t)
@@ -258,6 +258,15 @@ SparseLdl::Status SparseLdl::factorize(const double* values) {
   const int ns = static_cast<int>(snStart_.size()) - 1;
   negative_ = 0;
   factorized_ = false;
+  // the largest entry of each row of P A Pᵀ: the reference of the tiny-pivot test
+  std::fill(rowMax_.begin(), rowMax_.end(), 0.0);
+  for (int t = 0; t < nnz_; ++t) {
+    const double a = std::abs(values[t]);
+    double& r = rowMax_[iperm_[tripletRow_[t]]];
+    double& c = rowMax_[iperm_[tripletCol_[t]]];
+    r = std::max(r, a);
+    c = std::max(c, a);
+  }
   for (int sn = 0; sn < ns; ++sn) {
     const int f = snStart_[sn], w = snStart_[sn + 1] - f;
     const int* rows = snRows_.data() + snRowPtr_[sn];
@@ -265,16 +274,10 @@ SparseLdl::Status SparseLdl::factorize(const double* values) {
     double* P = panel_.data() + snPanelPtr_[sn];
     for (int i = 0; i < nr; ++i) rowPos_[rows[i]] = i;
     std::fill(P, P + static_cast<long>(nr) * w, 0.0);
-    // this supernode's columns of A (lower triangle), noting each column's largest entry
-    for (int j = 0; j < w; ++j) {
-      double m = 0.0;
-      for (int e = lowPtr_[f + j]; e < lowPtr_[f + j + 1]; ++e) {
-        const double a = values[lowTriplet_[e]];
-        P[static_cast<long>(j) * nr + rowPos_[lowRow_[e]]] += a;
-        m = std::max(m, std::abs(a));
-      }
-      colMax_[j] = m;
-    }
+    // this supernode's columns of A (lower triangle)
+    for (int j = 0; j < w; ++j)
+      for (int e = lowPtr_[f + j]; e < lowPtr_[f + j + 1]; ++e)
+        P[static_cast<long>(j) * nr + rowPos_[lowRow_[e]]] += values[lowTriplet_[e]];
     // updates from descendants: T = L_d(first:, :) D_d L_d(first:last, :)ᵀ, then scattered
     for (int u = updPtr_[sn]; u < updPtr_[sn + 1]; ++u) {
       const int d = upd_[u][0], first = upd_[u][1], last = upd_[u][2];
@@ -305,7 +308,7 @@ SparseLdl::Status SparseLdl::factorize(const double* values) {
     for (int j = 0; j < w; ++j) {
       double* cj = P + static_cast<long>(j) * nr;
       const double dj = cj[j];
-      if (!(std::abs(dj) > pivotTolerance_ * colMax_[j])) return Status::Singular;  // also NaN
+      if (!(std::abs(dj) > pivotTolerance_ * rowMax_[f + j])) return Status::Singular;  // also NaN
       d_[f + j] = dj;
       if (dj < 0.0) ++negative_;
       for (int k = j + 1; k < w; ++k) {

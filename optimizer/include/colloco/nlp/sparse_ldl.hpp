@@ -14,8 +14,8 @@
 // variables and is non-singular when the (1,1) block is positive definite and the Jacobian has
 // full rank. By Sylvester's law of inertia the
 // signs of D are the inertia of A; a pivot smaller than the pivot tolerance times the largest
-// entry of its column of A at or below the diagonal (in the elimination order) makes the
-// factorization report `Singular`, and the interior-point method then
+// entry of its row of A makes the factorization report `Singular`, and the interior-point
+// method then
 // regularises the matrix (Ipopt adds δ_w I and −δ_c I) and factorizes again.
 //
 // Left-looking supernodal algorithm: columns of L with the same rows below (fundamental
@@ -55,9 +55,7 @@ class SparseLdl {
   bool factorized() const { return factorized_; }
 
   /// A pivot d_k is tiny, and the matrix reported singular, when |d_k| <= tolerance × the
-  /// largest entry of column k of P A Pᵀ at or below the diagonal (a constraint row eliminated
-  /// after all its variables has few such entries, so for it this is close to a test for an
-  /// exactly zero pivot). Default 1e-14.
+  /// largest entry of row k of P A Pᵀ. Default 1e-14.
   void setPivotTolerance(double tolerance) { pivotTolerance_ = tolerance; }
   double pivotTolerance() const { return pivotTolerance_; }
 
@@ -89,7 +87,7 @@ class SparseLdl {
   // lower triangle of P A Pᵀ by column: rows lowRow_ >= the column, values of lowTriplet_
   std::vector<int> lowPtr_, lowRow_, lowTriplet_;
   std::vector<int> rowPos_;
-  std::vector<double> d_, update_, colMax_;
+  std::vector<double> d_, update_, rowMax_;
   mutable std::vector<double> work_;
   int negative_ = 0;
   bool factorized_ = false;
