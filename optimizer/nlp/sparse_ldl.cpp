@@ -174,7 +174,6 @@ void SparseLdl::symbolic() {
   for (int k = 0; k < n; ++k) lp_[k + 1] = lp_[k] + lnz_[k];
   // Rows of every column of L (ascending), from the elimination-tree reach of each row.
   li_.resize(lp_[n]);
-  pattern_.resize(n);
   next.assign(lp_.begin(), lp_.end() - 1);
   std::fill(flag_.begin(), flag_.end(), -1);
   for (int k = 0; k < n; ++k) {
@@ -200,7 +199,6 @@ void SparseLdl::symbolic() {
   snRowPtr_.assign(ns + 1, 0);
   snPanelPtr_.assign(ns + 1, 0);
   snRows_.clear();
-  maxWidth_ = 0;
   for (int sn = 0; sn < ns; ++sn) {
     const int f = snStart_[sn], l = snStart_[sn + 1] - 1, w = l - f + 1;
     for (int j = f; j <= l; ++j) snRows_.push_back(j);
@@ -208,7 +206,6 @@ void SparseLdl::symbolic() {
     snRowPtr_[sn + 1] = static_cast<int>(snRows_.size());
     const long nr = snRowPtr_[sn + 1] - snRowPtr_[sn];
     snPanelPtr_[sn + 1] = snPanelPtr_[sn] + nr * w;
-    maxWidth_ = std::max(maxWidth_, w);
   }
   panel_.assign(snPanelPtr_[ns], 0.0);
   // updates: descendant d's rows [first, last) fall in target supernode s's columns

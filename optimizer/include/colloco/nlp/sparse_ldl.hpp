@@ -73,14 +73,13 @@ class SparseLdl {
   // row colRow_[e] <= k taking the value of triplet colTriplet_[e]
   std::vector<int> colPtr_, colRow_, colTriplet_;
   std::vector<int> parent_, lp_, li_;  // elimination tree; rows of L by column
-  std::vector<int> lnz_, flag_, pattern_;
+  std::vector<int> lnz_, flag_;
   // supernodes: columns snStart_[s] .. snStart_[s+1]-1, rows snRows_[snRowPtr_[s] ..) (own
   // columns first, then the rows below, ascending), a dense column-major panel at
   // panel_[snPanelPtr_[s]]; colSn_: the supernode of each column
   std::vector<int> snStart_, snRowPtr_, snRows_, colSn_;
   std::vector<long> snPanelPtr_;
   std::vector<double> panel_;
-  int maxWidth_ = 0;
   // updates of supernode s: {descendant, first, last} for s in updPtr_[s] .. updPtr_[s+1]-1
   std::vector<int> updPtr_;
   std::vector<std::array<int, 3>> upd_;
