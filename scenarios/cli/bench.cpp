@@ -132,7 +132,8 @@ double trajectoryDuration(const Trajectory& t) {
   return t.phases.empty() ? 0.0 : t.phases.back().endTime() - t.phases.front().startTime;
 }
 
-nlohmann::json benchKick(const std::string& scenarioFile, int repeats, bool shooting) {
+nlohmann::json benchKick(const std::string& scenarioFile, int repeats, bool shooting,
+                         bool finiteDifferences) {
   const scenario::Scenario sc = scenario::loadScenario(scenarioFile);
   nlohmann::json out;
   out["scenario"] = scenarioFile;
@@ -146,6 +147,7 @@ nlohmann::json benchKick(const std::string& scenarioFile, int repeats, bool shoo
     out["collocation_" + std::to_string(grid)]["hessian"] =
         built.collocation.hessian == HessianOption::JacobianDifferences ? "jacobian_differences"
                                                                         : "limited_memory";
+    if (!finiteDifferences) continue;
     // the same with finite-difference Jacobians of the dynamics (the paper's Section IV-D)
     scenario::BuiltProblem fd = scenario::buildProblem(sc, grid);
     for (auto& phase : fd.problem.phases) {
@@ -158,12 +160,14 @@ nlohmann::json benchKick(const std::string& scenarioFile, int repeats, bool shoo
     out["collocation_" + std::to_string(grid) + "_finite_differences"]["hessian"] =
         out["collocation_" + std::to_string(grid)]["hessian"];
   }
-  out["finite_differences_over_exact_10"] =
-      out["collocation_10_finite_differences"]["wall_s"].get<double>() /
-      out["collocation_10"]["wall_s"].get<double>();
-  out["finite_differences_over_exact_60"] =
-      out["collocation_60_finite_differences"]["wall_s"].get<double>() /
-      out["collocation_60"]["wall_s"].get<double>();
+  if (finiteDifferences) {
+    out["finite_differences_over_exact_10"] =
+        out["collocation_10_finite_differences"]["wall_s"].get<double>() /
+        out["collocation_10"]["wall_s"].get<double>();
+    out["finite_differences_over_exact_60"] =
+        out["collocation_60_finite_differences"]["wall_s"].get<double>() /
+        out["collocation_60"]["wall_s"].get<double>();
+  }
   out["paper_s"] = {{"collocation_10", 1.2}, {"collocation_60", 6.3}};
   if (!shooting) return out;
   // the direct-shooting baseline: 11 control grid points, RK45, forward differences
@@ -254,9 +258,12 @@ void addBenchCommand(CLI::App& app, int& exitCode) {
   kick->add_flag("--json", kickJson, "print JSON");
   static bool noShooting = false;
   kick->add_flag("--no-shooting", noShooting, "skip the (slow) direct-shooting baseline");
+  static bool noFiniteDifferences = false;
+  kick->add_flag("--no-finite-differences", noFiniteDifferences,
+                 "skip collocation with finite-difference Jacobians");
   kick->callback([&exitCode] {
     if (refuseDebug(exitCode)) return;
-    nlohmann::json out = benchKick(kickScenario, repeats, !noShooting);
+    nlohmann::json out = benchKick(kickScenario, repeats, !noShooting, !noFiniteDifferences);
     out["build_type"] = COLLOCO_BUILD_TYPE;
     if (kickJson) {
       std::cout << out.dump(2) << "\n";
