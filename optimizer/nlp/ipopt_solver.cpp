@@ -14,9 +14,11 @@
 #include <chrono>
 #include <cmath>
 #include <limits>
+#include <optional>
 #include <stdexcept>
 #include <string>
 
+#include "ipopt_clock.hpp"
 #include "ipopt_linear_solver.hpp"
 
 namespace colloco {
@@ -245,6 +247,18 @@ NlpSizes nlpSizes(const SparseNlp& nlp) {
 
 namespace {
 
+// Whether anything Ipopt prints or decides uses its CPU clock: then the real one runs (see
+// ipopt_clock.hpp).
+bool reportsIpoptCpuTimes(const SolverOptions& options) {
+  if (options.verbose) return true;
+  const auto printLevel = options.intOptions.find("print_level");
+  if (printLevel != options.intOptions.end() && printLevel->second > 0) return true;
+  const auto timing = options.stringOptions.find("print_timing_statistics");
+  if (timing != options.stringOptions.end() && timing->second == "yes") return true;
+  return options.stringOptions.count("output_file") > 0 ||
+         options.numericOptions.count("max_cpu_time") > 0;
+}
+
 // One Ipopt run; `linearSolver` empty: the caller's options decide.
 void runIpopt(SparseNlp& nlp, const SolverOptions& options, const char* linearSolver,
               SolveReport& report) {
@@ -277,7 +291,11 @@ void runIpopt(SparseNlp& nlp, const SolverOptions& options, const char* linearSo
   if (!optionsOk) status = Ipopt::Invalid_Option;
   if (status == Ipopt::Solve_Succeeded) {
     Ipopt::SmartPtr<TnlpAdapter> tnlp = new TnlpAdapter(nlp, options, exactHessian, report);
-    status = app->OptimizeTNLP(Ipopt::SmartPtr<Ipopt::TNLP>(GetRawPtr(tnlp)));
+    {
+      std::optional<detail::IpoptCheapClockScope> cheapClock;
+      if (!reportsIpoptCpuTimes(options)) cheapClock.emplace();
+      status = app->OptimizeTNLP(Ipopt::SmartPtr<Ipopt::TNLP>(GetRawPtr(tnlp)));
+    }
     auto stats = app->Statistics();
     if (IsValid(stats)) report.iterations = stats->IterationCount();
     if (!tnlp->finalized()) {
