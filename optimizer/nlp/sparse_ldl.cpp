@@ -11,6 +11,31 @@
 #include <string>
 
 namespace colloco {
+namespace {
+
+// y[r] -= sum over j < w of A[j * ld + r] * t[j], for r in [r0, r1): the columns of a dense
+// column-major block combined four at a time (one pass over y per four columns); a group of
+// columns whose weights are all zero is skipped.
+void subtractColumns(const double* A, long ld, int w, const double* t, int r0, int r1, double* y) {
+  int j = 0;
+  for (; j + 4 <= w; j += 4) {
+    const double t0 = t[j], t1 = t[j + 1], t2 = t[j + 2], t3 = t[j + 3];
+    if (t0 == 0.0 && t1 == 0.0 && t2 == 0.0 && t3 == 0.0) continue;
+    const double* a0 = A + j * ld;
+    const double* a1 = a0 + ld;
+    const double* a2 = a1 + ld;
+    const double* a3 = a2 + ld;
+    for (int r = r0; r < r1; ++r) y[r] -= (a0[r] * t0 + a1[r] * t1) + (a2[r] * t2 + a3[r] * t3);
+  }
+  for (; j < w; ++j) {
+    const double tj = t[j];
+    if (tj == 0.0) continue;
+    const double* a = A + j * ld;
+    for (int r = r0; r < r1; ++r) y[r] -= a[r] * tj;
+  }
+}
+
+}  // namespace
 
 void SparseLdl::analyze(int n, int nnz, const int* rows, const int* cols, int indexBase) {
   if (n < 0 || nnz < 0) throw std::invalid_argument("SparseLdl: negative size");
@@ -210,7 +235,6 @@ void SparseLdl::symbolic() {
   panel_.assign(snPanelPtr_[ns], 0.0);
   // updates: descendant d's rows [first, last) fall in target supernode s's columns
   std::vector<std::vector<std::array<int, 3>>> updates(ns);
-  long maxUpdate = 0;
   for (int d = 0; d < ns; ++d) {
     const int w = snStart_[d + 1] - snStart_[d];
     const int begin = snRowPtr_[d], end = snRowPtr_[d + 1];
@@ -219,7 +243,6 @@ void SparseLdl::symbolic() {
       int q = p;
       while (q < end && colSn_[snRows_[q]] == target) ++q;
       updates[target].push_back({d, p - begin, q - begin});
-      maxUpdate = std::max(maxUpdate, static_cast<long>(end - p) * (q - p));
       p = q;
     }
   }
@@ -229,23 +252,53 @@ void SparseLdl::symbolic() {
     upd_.insert(upd_.end(), updates[sn].begin(), updates[sn].end());
     updPtr_[sn + 1] = static_cast<int>(upd_.size());
   }
-  update_.assign(maxUpdate, 0.0);
   rowMax_.assign(n, 0.0);
-  // lower triangle of P A Pᵀ by column (rows >= the column), pointing back to the triplets
+  // the permuted row and column of every triplet (the reference of the tiny-pivot test)
+  tripletRowP_.resize(nnz_);
+  tripletColP_.resize(nnz_);
+  for (int t = 0; t < nnz_; ++t) {
+    tripletRowP_[t] = iperm_[tripletRow_[t]];
+    tripletColP_[t] = iperm_[tripletCol_[t]];
+  }
+  // lower triangle of P A Pᵀ by column, as (place in panel_, triplet) pairs
   lowPtr_.assign(n + 1, 0);
-  for (int t = 0; t < nnz_; ++t)
-    ++lowPtr_[std::min(iperm_[tripletRow_[t]], iperm_[tripletCol_[t]]) + 1];
+  for (int t = 0; t < nnz_; ++t) ++lowPtr_[std::min(tripletRowP_[t], tripletColP_[t]) + 1];
   for (int k = 0; k < n; ++k) lowPtr_[k + 1] += lowPtr_[k];
-  lowRow_.resize(nnz_);
+  lowDest_.resize(nnz_);
   lowTriplet_.resize(nnz_);
   next.assign(lowPtr_.begin(), lowPtr_.end() - 1);
-  for (int t = 0; t < nnz_; ++t) {
-    const int a = iperm_[tripletRow_[t]], b = iperm_[tripletCol_[t]];
-    const int e = next[std::min(a, b)]++;
-    lowRow_[e] = std::max(a, b);
-    lowTriplet_[e] = t;
+  for (int t = 0; t < nnz_; ++t)
+    lowTriplet_[next[std::min(tripletRowP_[t], tripletColP_[t])]++] = t;
+  std::vector<int> rowPos(n, 0);
+  for (int sn = 0; sn < ns; ++sn) {
+    const int f = snStart_[sn], w = snStart_[sn + 1] - f;
+    const int nr = snRowPtr_[sn + 1] - snRowPtr_[sn];
+    for (int i = 0; i < nr; ++i) rowPos[snRows_[snRowPtr_[sn] + i]] = i;
+    for (int e = lowPtr_[f]; e < lowPtr_[f + w]; ++e) {
+      const int t = lowTriplet_[e];
+      const int a = tripletRowP_[t], b = tripletColP_[t];
+      lowDest_[e] =
+          snPanelPtr_[sn] + static_cast<long>(std::min(a, b) - f) * nr + rowPos[std::max(a, b)];
+    }
   }
-  rowPos_.assign(n, 0);
+  // place in the target's panel of each row an update brings, relative to the target column
+  updRelPtr_.assign(upd_.size() + 1, 0);
+  updRel_.clear();
+  int maxRows = 1, maxWidth = 1;
+  for (int sn = 0; sn < ns; ++sn) {
+    const int nr = snRowPtr_[sn + 1] - snRowPtr_[sn];
+    maxRows = std::max(maxRows, nr);
+    maxWidth = std::max(maxWidth, snStart_[sn + 1] - snStart_[sn]);
+    for (int i = 0; i < nr; ++i) rowPos[snRows_[snRowPtr_[sn] + i]] = i;
+    for (int u = updPtr_[sn]; u < updPtr_[sn + 1]; ++u) {
+      const int d = upd_[u][0], first = upd_[u][1];
+      for (int p = snRowPtr_[d] + first; p < snRowPtr_[d + 1]; ++p)
+        updRel_.push_back(rowPos[snRows_[p]]);
+      updRelPtr_[u + 1] = static_cast<int>(updRel_.size());
+    }
+  }
+  update_.assign(maxRows, 0.0);
+  scale_.assign(maxWidth, 0.0);
   d_.resize(n);
   work_.assign(n, 0.0);
 }
@@ -255,67 +308,54 @@ SparseLdl::Status SparseLdl::factorize(const double* values) {
   const int ns = static_cast<int>(snStart_.size()) - 1;
   negative_ = 0;
   factorized_ = false;
-  // the largest entry of each row of P A Pᵀ: the reference of the tiny-pivot test
   std::fill(rowMax_.begin(), rowMax_.end(), 0.0);
-  for (int t = 0; t < nnz_; ++t) {
-    const double a = std::abs(values[t]);
-    double& r = rowMax_[iperm_[tripletRow_[t]]];
-    double& c = rowMax_[iperm_[tripletCol_[t]]];
-    r = std::max(r, a);
-    c = std::max(c, a);
-  }
+  double* const panel = panel_.data();
+  double* const scale = scale_.data();
+  double* const tmp = update_.data();
   for (int sn = 0; sn < ns; ++sn) {
     const int f = snStart_[sn], w = snStart_[sn + 1] - f;
-    const int* rows = snRows_.data() + snRowPtr_[sn];
     const int nr = snRowPtr_[sn + 1] - snRowPtr_[sn];
-    double* P = panel_.data() + snPanelPtr_[sn];
-    for (int i = 0; i < nr; ++i) rowPos_[rows[i]] = i;
+    double* P = panel + snPanelPtr_[sn];
     std::fill(P, P + static_cast<long>(nr) * w, 0.0);
-    // this supernode's columns of A (lower triangle)
-    for (int j = 0; j < w; ++j)
-      for (int e = lowPtr_[f + j]; e < lowPtr_[f + j + 1]; ++e)
-        P[static_cast<long>(j) * nr + rowPos_[lowRow_[e]]] += values[lowTriplet_[e]];
-    // updates from descendants: T = L_d(first:, :) D_d L_d(first:last, :)ᵀ, then scattered
+    // this supernode's columns of A (lower triangle), and the largest entry of each row of
+    // P A Pᵀ, the reference of the tiny-pivot test: every entry of a row k is in column k or
+    // in a column before it, so the row's maximum is complete when column k is factorized
+    for (int e = lowPtr_[f]; e < lowPtr_[f + w]; ++e) {
+      const int t = lowTriplet_[e];
+      const double v = values[t], a = std::abs(v);
+      panel[lowDest_[e]] += v;
+      double& r = rowMax_[tripletRowP_[t]];
+      double& c = rowMax_[tripletColP_[t]];
+      r = std::max(r, a);
+      c = std::max(c, a);
+    }
+    // updates from descendants d: column c of the target loses L_d(first:, :) D_d L_d(c, :)ᵀ
     for (int u = updPtr_[sn]; u < updPtr_[sn + 1]; ++u) {
       const int d = upd_[u][0], first = upd_[u][1], last = upd_[u][2];
       const int fd = snStart_[d], wd = snStart_[d + 1] - fd;
-      const int* rd = snRows_.data() + snRowPtr_[d];
       const int nrd = snRowPtr_[d + 1] - snRowPtr_[d];
-      const double* Ld = panel_.data() + snPanelPtr_[d];
+      const double* Ld = panel + snPanelPtr_[d] + first;
+      const int* rel = updRel_.data() + updRelPtr_[u];
       const int m1 = nrd - first, m2 = last - first;
-      double* T = update_.data();
-      std::fill(T, T + static_cast<long>(m1) * m2, 0.0);
-      for (int j = 0; j < wd; ++j) {
-        const double* col = Ld + static_cast<long>(j) * nrd + first;
-        const double dj = d_[fd + j];
-        for (int c = 0; c < m2; ++c) {
-          const double t = dj * col[c];
-          if (t == 0.0) continue;
-          double* tc = T + static_cast<long>(c) * m1;
-          for (int r = c; r < m1; ++r) tc[r] += col[r] * t;
-        }
-      }
       for (int c = 0; c < m2; ++c) {
-        double* pc = P + static_cast<long>(rd[first + c] - f) * nr;
-        const double* tc = T + static_cast<long>(c) * m1;
-        for (int r = c; r < m1; ++r) pc[rowPos_[rd[first + r]]] -= tc[r];
+        for (int j = 0; j < wd; ++j) scale[j] = d_[fd + j] * Ld[static_cast<long>(j) * nrd + c];
+        std::fill(tmp + c, tmp + m1, 0.0);
+        subtractColumns(Ld, nrd, wd, scale, c, m1, tmp);
+        double* pc = P + static_cast<long>(rel[c]) * nr;
+        for (int r = c; r < m1; ++r) pc[rel[r]] += tmp[r];
       }
     }
-    // dense LDLᵀ of the panel, column by column (no pivoting)
-    for (int j = 0; j < w; ++j) {
-      double* cj = P + static_cast<long>(j) * nr;
-      const double dj = cj[j];
-      if (!(std::abs(dj) > pivotTolerance_ * rowMax_[f + j])) return Status::Singular;  // also NaN
-      d_[f + j] = dj;
-      if (dj < 0.0) ++negative_;
-      for (int k = j + 1; k < w; ++k) {
-        const double t = cj[k] / dj;
-        if (t == 0.0) continue;
-        double* ck = P + static_cast<long>(k) * nr;
-        for (int r = k; r < nr; ++r) ck[r] -= cj[r] * t;
-      }
-      const double inv = 1.0 / dj;
-      for (int r = j + 1; r < nr; ++r) cj[r] *= inv;
+    // dense LDLᵀ of the panel, column by column, left-looking (no pivoting)
+    for (int k = 0; k < w; ++k) {
+      double* ck = P + static_cast<long>(k) * nr;
+      for (int j = 0; j < k; ++j) scale[j] = d_[f + j] * P[static_cast<long>(j) * nr + k];
+      subtractColumns(P, nr, k, scale, k, nr, ck);
+      const double dk = ck[k];
+      if (!(std::abs(dk) > pivotTolerance_ * rowMax_[f + k])) return Status::Singular;  // also NaN
+      d_[f + k] = dk;
+      if (dk < 0.0) ++negative_;
+      const double inv = 1.0 / dk;
+      for (int r = k + 1; r < nr; ++r) ck[r] *= inv;
     }
   }
   factorized_ = true;

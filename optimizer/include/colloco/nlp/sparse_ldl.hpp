@@ -83,10 +83,15 @@ class SparseLdl {
   // updates of supernode s: {descendant, first, last} for s in updPtr_[s] .. updPtr_[s+1]-1
   std::vector<int> updPtr_;
   std::vector<std::array<int, 3>> upd_;
-  // lower triangle of P A Pᵀ by column: rows lowRow_ >= the column, values of lowTriplet_
-  std::vector<int> lowPtr_, lowRow_, lowTriplet_;
-  std::vector<int> rowPos_;
-  std::vector<double> d_, update_, rowMax_;
+  // updates' rows: their places in the target's panel (updRel_[updRelPtr_[u] ..), per update)
+  std::vector<int> updRelPtr_, updRel_;
+  // lower triangle of P A Pᵀ by column k: entries lowPtr_[k] .. lowPtr_[k+1]-1, the value of
+  // triplet lowTriplet_[e] added at panel_[lowDest_[e]]
+  std::vector<int> lowPtr_, lowTriplet_;
+  std::vector<long> lowDest_;
+  std::vector<int> tripletRowP_, tripletColP_;  // the triplets' rows and columns in P A Pᵀ
+  // d_: D; update_: one column of an update; scale_: D times a row of L, for one supernode
+  std::vector<double> d_, update_, scale_, rowMax_;
   mutable std::vector<double> work_;
   int negative_ = 0;
   bool factorized_ = false;
