@@ -76,7 +76,7 @@ struct HessianPhaseWork {
   std::vector<int> intervalSlots;  // N-1 blocks of 2s x 2s over [x_j u_j x_j+1 u_j+1]
   Eigen::MatrixXd W;               // nx x N: accumulated multipliers of f at the grid points
   Eigen::VectorXd costW;           // N: weight of the Lagrange-cost Hessian at the grid points
-  Eigen::MatrixXd Hn, Hm, Hc, D, HD, Hi, Jxs, Jus, Jps;
+  Eigen::MatrixXd Hn, Hm, Hc, D, HD, Jxs, Jus, Jps;
   Eigen::VectorXd xs, us, fs, g0, g1, gBase, a, mu, Lx, Lu, Lp, dx, dp;
   Directions all, states, dynamics;  // of z = [x; u]: all, the states, the dynamics' own
 };
@@ -370,7 +370,6 @@ void Transcription::Impl::buildHessian() {
     for (auto* M : {&hw.Hn, &hw.Hm, &hw.Hc}) M->setZero(s, s);
     hw.D.setZero(s, 2 * s);
     hw.HD.setZero(s, 2 * s);
-    hw.Hi.setZero(2 * s, 2 * s);
     hw.Jxs.setZero(nx, nx);
     hw.Jus.setZero(nx, nu);
     hw.Jps.setZero(nx, np);
@@ -836,6 +835,40 @@ void scatterLower(const int* slots, const Eigen::MatrixXd& M, double* values) {
     }
 }
 
+// values[slots] += the lower triangle of Dᵀ H D, with only the first k rows and columns of the
+// symmetric H (s × s) non-zero, D s × c, slots c × c column-major (-1: not stored); HD is
+// workspace (at least k × c). False if a result is not finite. Hand loops: the blocks are small
+// (c = 2s), D has many zeros, and only the lower triangle is needed.
+bool addLowerCongruence(const Eigen::MatrixXd& H, const Eigen::MatrixXd& D, int k,
+                        Eigen::MatrixXd& HD, const int* slots, double* values) {
+  const int c = static_cast<int>(D.cols());
+  for (int b = 0; b < c; ++b) {
+    double* hd = HD.col(b).data();
+    std::fill(hd, hd + k, 0.0);
+    const double* db = D.col(b).data();
+    for (int i = 0; i < k; ++i) {
+      const double dib = db[i];
+      if (dib == 0.0) continue;
+      const double* hi = H.col(i).data();
+      for (int r = 0; r < k; ++r) hd[r] += hi[r] * dib;
+    }
+  }
+  bool finite = true;
+  for (int b = 0; b < c; ++b) {
+    const double* hd = HD.col(b).data();
+    for (int a = b; a < c; ++a) {
+      const int slot = slots[b * c + a];
+      if (slot < 0) continue;
+      const double* da = D.col(a).data();
+      double sum = 0.0;
+      for (int r = 0; r < k; ++r) sum += da[r] * hd[r];
+      finite = finite && std::isfinite(sum);
+      values[slot] += sum;
+    }
+  }
+  return finite;
+}
+
 // Step of a difference in a variable of value v: eps^(1/2) forward, eps^(1/3) central, relative
 // to 1 + |v|, rounded so that v + step is exact.
 double differenceStep(double v, bool central) {
@@ -994,17 +1027,13 @@ bool Transcription::hessianValues(const double* x, bool newX, double sigma, cons
       D.block(0, s + nx, nx, nu) = (-h / 8) * w.Ju[j + 1];
       D.block(nx, nx, nu, nu).diagonal().setConstant(0.5);
       D.block(nx, s + nx, nu, nu).diagonal().setConstant(0.5);
-      if (hw.Hm.bottomRows(nu).isZero(0.0)) {
-        // usual case (f linear in u, no control terms in the midpoint costs): the u rows of D
-        // meet only zeros of Hm, which is symmetric
-        hw.HD.topRows(nx).noalias() = hw.Hm.topLeftCorner(nx, nx) * D.topRows(nx);
-        hw.Hi.noalias() = D.topRows(nx).transpose() * hw.HD.topRows(nx);
-      } else {
-        hw.HD.noalias() = hw.Hm * D;
-        hw.Hi.noalias() = D.transpose() * hw.HD;
-      }
-      ok = ok && hw.Hi.allFinite();
-      scatterLower(hw.intervalSlots.data() + static_cast<size_t>(j) * 4 * s * s, hw.Hi, values);
+      // usual case (f linear in u, no control terms in the midpoint costs): the u rows of D
+      // meet only zeros of Hm, which is symmetric
+      const int k = hw.Hm.bottomRows(nu).isZero(0.0) ? nx : s;
+      ok = addLowerCongruence(hw.Hm, D, k, hw.HD,
+                              hw.intervalSlots.data() + static_cast<size_t>(j) * 4 * s * s,
+                              values) &&
+           ok;
     }
     for (int j = 0; j < w.N; ++j) {
       const double t = Tk * tau[j];
