@@ -2,6 +2,7 @@
 #include <iostream>
 
 #include "colloco/model/model.hpp"
+#include "colloco/nlp/ipopt_solver.hpp"
 #include "commands.hpp"
 
 int main(int argc, char** argv) {
@@ -9,6 +10,9 @@ int main(int argc, char** argv) {
   CLI::App app{"colloco: optimal motions with a native multibody engine, validated in MuJoCo"};
   app.require_subcommand(1);
   int exitCode = kOk;
+  // every command may solve NLPs or replay in MuJoCo: keep freed memory for reuse (see
+  // ipopt_solver.hpp); the benchmarks then measure what the commands run
+  colloco::keepFreedMemoryForReuse();
   addModelCommands(app, exitCode);
   addBenchCommand(app, exitCode);
   addOptimizeCommand(app, exitCode);

@@ -61,7 +61,6 @@ int runOptimizeGait(const OptimizeArgs& args, const char* what, Solve solve) {
 }
 
 int runOptimize(const OptimizeArgs& args) {
-  keepFreedMemoryForReuse();
   if (humanoid::isHumanoidScenario(args.scenario)) {
     return runOptimizeGait(
         args, "walk", [&] { return humanoid::optimizeHumanoidScenario(args.scenario, args.grid); });
