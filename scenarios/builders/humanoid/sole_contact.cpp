@@ -11,13 +11,6 @@ namespace colloco::humanoid {
 
 namespace {
 
-std::vector<int> actuatedJointsOf(const Model& model) {
-  std::vector<int> out;
-  for (int i = 0; i < model.nv; ++i)
-    if (model.actuated[i]) out.push_back(i);
-  return out;
-}
-
 int checkedFrame(const Model& model, int frame) {
   if (frame < 0 || frame >= static_cast<int>(model.frames.size()) || model.frames[frame].body < 0)
     throw ContactError("sole contact: frame " + std::to_string(frame) +
@@ -117,43 +110,23 @@ void soleContactDerivatives(const Model& model, Data& data, DerivativeData& ddat
 
 // ---------------------------------------------------------------------------------------------
 SolePhaseDynamics::SolePhaseDynamics(std::shared_ptr<const Model> model, int soleFrame)
-    : model_(std::move(model)),
-      actuated_(actuatedJointsOf(*model_)),
-      data_(*model_),
-      ddata_(*model_),
-      sd_(*model_, soleFrame),
-      tau_(VecX::Zero(model_->nv)) {}
+    : ContactEliminatedDynamics(std::move(model)), sd_(*model_, soleFrame) {}
 
-void SolePhaseDynamics::eval(double, const CVecRef& x, const CVecRef& u, const CVecRef&,
-                             VecRef xdot) {
-  const int nv = model_->nv;
-  for (size_t c = 0; c < actuated_.size(); ++c) tau_[actuated_[c]] = u[c];
-  soleContactDynamics(*model_, data_, sd_, x.head(nv), x.segment(nv, nv), tau_);
-  xdot.head(nv) = x.segment(nv, nv);
-  xdot.tail(nv) = sd_.qdd;
-}
-
-void SolePhaseDynamics::jacobian(double, const CVecRef& x, const CVecRef& u, const CVecRef&,
-                                 VecRef xdot, MatRef Jx, MatRef Ju, MatRef) {
-  const int nv = model_->nv;
-  for (size_t c = 0; c < actuated_.size(); ++c) tau_[actuated_[c]] = u[c];
-  soleContactDerivatives(*model_, data_, ddata_, sd_, x.head(nv), x.segment(nv, nv), tau_);
-  xdot.head(nv) = x.segment(nv, nv);
-  xdot.tail(nv) = sd_.qdd;
-  Jx.setZero();
-  Jx.block(0, nv, nv, nv).setIdentity();
-  Jx.block(nv, 0, nv, nv) = sd_.dqdd_dq;
-  Jx.block(nv, nv, nv, nv) = sd_.dqdd_dv;
-  Ju.topRows(nv).setZero();
-  for (size_t c = 0; c < actuated_.size(); ++c)
-    Ju.block(nv, c, nv, 1) = sd_.dqdd_dtau.col(actuated_[c]);
+legged::ContactEliminatedDynamics::Accelerations SolePhaseDynamics::accelerations(
+    const CVecRef& q, const CVecRef& v, const VecX& tau, bool derivatives) {
+  if (!derivatives) {
+    soleContactDynamics(*model_, data_, sd_, q, v, tau);
+    return {sd_.qdd};
+  }
+  soleContactDerivatives(*model_, data_, ddata_, sd_, q, v, tau);
+  return {sd_.qdd, &sd_.dqdd_dq, &sd_.dqdd_dv, &sd_.dqdd_dtau};
 }
 
 // ---------------------------------------------------------------------------------------------
 SoleWrenchConstraint::SoleWrenchConstraint(std::shared_ptr<const Model> model, int soleFrame,
                                            SoleLimits limits)
     : model_(std::move(model)),
-      actuated_(actuatedJointsOf(*model_)),
+      actuated_(legged::actuatedJoints(*model_)),
       lim_(limits),
       data_(*model_),
       ddata_(*model_),

@@ -6,9 +6,13 @@
 #include "colloco/dynamics/kinematics.hpp"
 #include "colloco/dynamics/rnea.hpp"
 #include "colloco/legged/contact_phase.hpp"
+#include "colloco/legged/periodic_gait.hpp"
 #include "colloco/ocp/costs.hpp"
 
 namespace colloco::humanoid {
+
+using legged::requireFrame;
+using legged::requireJoint;
 
 namespace {
 
@@ -23,18 +27,6 @@ std::string mirrorName(const std::string& name) {
     return out;
   }
   return name;
-}
-
-int requireJoint(const Model& model, const std::string& name) {
-  const int j = model.jointIndex(name);
-  if (j < 0) throw ModelError(model.sourceFile + ": no joint named '" + name + "'");
-  return j;
-}
-
-int requireFrame(const Model& model, const std::string& name) {
-  const int f = model.frameIndex(name);
-  if (f < 0) throw ModelError(model.sourceFile + ": no frame named '" + name + "'");
-  return f;
 }
 
 /// Orientation error e with R_target ≈ exp([e]×) R for small errors.
@@ -79,15 +71,8 @@ std::vector<std::string> soleCorners(const std::string& side) {
 }
 
 void humanoidMirrorMap(const Model& model, std::vector<int>& perm, std::vector<double>& sign) {
-  perm.assign(model.nv, 0);
-  sign.assign(model.nv, 1.0);
-  for (int i = 0; i < model.nv; ++i) {
-    const std::string& n = model.jointName[i];
-    perm[i] = requireJoint(model, mirrorName(n));
-    // reflection y → −y: base_y and rotations about z and x flip; the URDF mirrors the yaw and
-    // roll axes of the right leg, so every leg angle maps with +1 onto its partner's
-    if (n == "base_y" || n == "base_yaw" || n == "base_roll") sign[i] = -1.0;
-  }
+  // the URDF mirrors the yaw and roll axes of the right leg, so every leg angle maps with +1
+  legged::reflectionJointMap(model, mirrorName, perm, sign);
 }
 
 WalkProblem buildWalkProblem(const WalkOptions& options) {
@@ -111,6 +96,7 @@ WalkProblem buildWalkProblem(const WalkOptions& options) {
   }
   walk.model = model;
   const int nv = model->nv, nx = 2 * nv;
+  const int nu = static_cast<int>(legged::actuatedJoints(*model).size());
   const double T = options.stepTime;
   walk.stepLength = options.speed * T;
   walk.stanceSole = {"l_sole", "r_sole"};
@@ -119,54 +105,16 @@ WalkProblem buildWalkProblem(const WalkOptions& options) {
   std::vector<int> jperm;
   std::vector<double> jsign;
   humanoidMirrorMap(*model, jperm, jsign);
-  walk.mirrorPermutation.resize(nx);
-  walk.mirrorSign.resize(nx);
-  for (int i = 0; i < nv; ++i) {
-    walk.mirrorPermutation[i] = jperm[i];
-    walk.mirrorPermutation[nv + i] = nv + jperm[i];
-    walk.mirrorSign[i] = walk.mirrorSign[nv + i] = jsign[i];
-  }
-  std::vector<int> actuated;
-  for (int i = 0; i < nv; ++i)
-    if (model->actuated[i]) actuated.push_back(i);
-  const int nu = static_cast<int>(actuated.size());
-  for (int c = 0; c < nu; ++c) {
-    const int partner = jperm[actuated[c]];
-    int pc = 0;
-    while (actuated[pc] != partner) ++pc;
-    walk.controlPermutation.push_back(pc);
-    walk.controlSign.push_back(jsign[actuated[c]]);
-  }
+  legged::setMirrorMaps(walk, jperm, jsign);
 
   const int stance = requireFrame(*model, "l_sole"), swing = requireFrame(*model, "r_sole");
-  Phase ph(std::make_shared<SolePhaseDynamics>(model, stance), "step_left_stance");
-  for (const auto& j : model->jointName) ph.stateNames.push_back(j);
-  for (const auto& j : model->jointName) ph.stateNames.push_back(j + "_velocity");
-  for (int i : actuated) ph.controlNames.push_back(model->jointName[i] + "_effort");
-  ph.contacts = {"l_sole"};
-  for (int i = 0; i < nv; ++i) {
-    if (!model->actuated[i]) continue;
-    ph.stateLower[i] = model->lowerLimit[i];
-    ph.stateUpper[i] = model->upperLimit[i];
-    const double vmax = options.velocityLimitScale * model->velocityLimit[i];
-    ph.stateLower[nv + i] = -vmax;
-    ph.stateUpper[nv + i] = vmax;
-  }
-  const int bz = requireJoint(*model, "base_z");
-  ph.stateLower[bz] = 0.10;
-  ph.stateUpper[bz] = 0.35;
-  for (const char* r : {"base_yaw", "base_pitch", "base_roll"}) {
-    const int i = requireJoint(*model, r);
-    ph.stateLower[i] = -0.5;
-    ph.stateUpper[i] = 0.5;
-  }
-  for (int c = 0; c < nu; ++c) {
-    ph.controlLower[c] = -model->effortLimit[actuated[c]];
-    ph.controlUpper[c] = model->effortLimit[actuated[c]];
-  }
-  ph.fixDuration(T);
-  ph.fixInitialState(requireJoint(*model, "base_x"), 0.0);
-  ph.gridPoints = options.gridPoints;
+  legged::GaitPhaseBounds bounds;
+  bounds.velocityLimitScale = options.velocityLimitScale;
+  bounds.baseHeightMin = 0.10;
+  bounds.baseHeightMax = 0.35;
+  Phase ph =
+      legged::periodicGaitPhase(*model, std::make_shared<SolePhaseDynamics>(model, stance),
+                                "step_left_stance", {"l_sole"}, bounds, T, options.gridPoints);
 
   // stance sole flat on the ground and at rest at the phase start
   ph.initialConstraints.push_back(std::make_shared<SoleOnGroundConstraint>(model, stance));
@@ -188,20 +136,8 @@ WalkProblem buildWalkProblem(const WalkOptions& options) {
         StateTrackingCost::constant(Q, Eigen::VectorXd::Zero(nx))));
   }
 
-  walk.problem.addPhase(std::move(ph));
-  std::vector<double> offset(nx, 0.0);
-  offset[requireJoint(*model, "base_x")] = -walk.stepLength;
-  PhaseLinkage link = PhaseLinkage::periodic(0, 0, walk.mirrorPermutation, walk.mirrorSign, offset);
-  link.name = "mirror_periodicity";
-  walk.problem.linkages.push_back(link);
-
-  walk.guess = walkInitialGuess(walk);
-  Phase& p0 = walk.problem.phases[0];
-  p0.guessInitial = walk.guess.phases[0].states.col(0);
-  p0.guessFinal = walk.guess.phases[0].states.rightCols(1);
-  p0.guessControl = walk.guess.phases[0].controls.col(0);
-  p0.guessDuration = T;
-  walk.problem.validate();
+  legged::addMirroredPhase(walk, std::move(ph), walk.stepLength);
+  legged::setGaitGuess(walk, walkInitialGuess(walk), T);
   return walk;
 }
 
@@ -235,16 +171,9 @@ Trajectory walkInitialGuess(const WalkProblem& walk) {
     legInverseKinematics(model, data, "r", swing, q);
   };
 
-  TrajectoryPhase ph;
-  ph.name = "step_left_stance";
-  ph.startTime = 0.0;
-  ph.states.resize(2 * nv, N);
-  ph.stateDerivatives.setZero(2 * nv, N);
-  std::vector<int> actuated;
-  for (int i = 0; i < nv; ++i)
-    if (model.actuated[i]) actuated.push_back(i);
+  TrajectoryPhase ph = legged::guessPhase(walk, "step_left_stance", N, {walk.stanceSole[0]});
+  const std::vector<int> actuated = legged::actuatedJoints(model);
   const int nu = static_cast<int>(actuated.size());
-  ph.controls.resize(nu, N);
   const int stance = model.frameIndex(walk.stanceSole[0]);
   MatX J6(6, nv);
   VecX q = seed, qa = seed, qb = seed;
@@ -273,11 +202,6 @@ Trajectory walkInitialGuess(const WalkProblem& walk) {
       ph.controls(c, j) = std::min(std::max(tau[i], -model.effortLimit[i]), model.effortLimit[i]);
     }
   }
-  if (!walk.problem.phases.empty()) {
-    ph.stateNames = walk.problem.phases[0].stateNames;
-    ph.controlNames = walk.problem.phases[0].controlNames;
-  }
-  ph.contacts = {walk.stanceSole[0]};
   Trajectory guess;
   guess.phases.push_back(ph);
   return guess;
@@ -285,40 +209,15 @@ Trajectory walkInitialGuess(const WalkProblem& walk) {
 
 Trajectory mirroredCycle(const WalkProblem& walk, const Trajectory& step) {
   Trajectory out = step;
-  const TrajectoryPhase& a = step.phases.at(0);
-  TrajectoryPhase b = a;
-  const double T = a.duration();
-  const int nx = a.nx(), nu = a.nu();
-  const int bx = walk.model->jointIndex("base_x");
+  TrajectoryPhase b = legged::mirroredPhase(walk, step.phases.at(0), walk.stepLength);
   b.name = "step_right_stance";
-  b.startTime = a.startTime + T;
-  for (auto& t : b.times) t += T;
-  for (int j = 0; j < a.gridPoints(); ++j) {
-    for (int i = 0; i < nx; ++i) {
-      b.states(i, j) = walk.mirrorSign[i] * a.states(walk.mirrorPermutation[i], j);
-      b.stateDerivatives(i, j) =
-          walk.mirrorSign[i] * a.stateDerivatives(walk.mirrorPermutation[i], j);
-    }
-    b.states(bx, j) += walk.stepLength;
-    for (int c = 0; c < nu; ++c)
-      b.controls(c, j) = walk.controlSign[c] * a.controls(walk.controlPermutation[c], j);
-  }
   b.contacts = {walk.stanceSole[1]};
   out.phases.push_back(b);
   return out;
 }
 
 WalkSolution solveWalk(WalkProblem& walk, const CollocationOptions& options) {
-  CollocationOptions opt = options;
-  auto setDefault = [&](const std::string& name, double value) {
-    if (!opt.solver.numericOptions.count(name)) opt.solver.numericOptions[name] = value;
-  };
-  setDefault("tol", 1e-4);
-  setDefault("constr_viol_tol", 1e-6);
-  if (!opt.solver.intOptions.count("max_iter")) opt.solver.intOptions["max_iter"] = 1000;
-  if (!opt.solver.stringOptions.count("mu_strategy"))
-    opt.solver.stringOptions["mu_strategy"] = "adaptive";
-  CollocationResult r = solveCollocation(walk.problem, opt, &walk.guess);
+  CollocationResult r = legged::solvePeriodicGait(walk, options);
   WalkSolution sol;
   sol.report = r.report;
   sol.step = r.trajectory;

@@ -6,62 +6,81 @@
 
 namespace colloco::legged {
 
-namespace {
+int requireJoint(const Model& model, const std::string& name) {
+  const int j = model.jointIndex(name);
+  if (j < 0) throw ModelError(model.sourceFile + ": no joint named '" + name + "'");
+  return j;
+}
 
-std::vector<int> actuatedJointsOf(const Model& model) {
+int requireFrame(const Model& model, const std::string& name) {
+  const int f = model.frameIndex(name);
+  if (f < 0) throw ModelError(model.sourceFile + ": no frame named '" + name + "'");
+  return f;
+}
+
+std::vector<int> frameIndices(const Model& model, const std::vector<std::string>& names) {
+  std::vector<int> out;
+  for (const auto& n : names) out.push_back(requireFrame(model, n));
+  return out;
+}
+
+std::vector<int> actuatedJoints(const Model& model) {
   std::vector<int> out;
   for (int i = 0; i < model.nv; ++i)
     if (model.actuated[i]) out.push_back(i);
   return out;
 }
 
-}  // namespace
+// ---------------------------------------------------------------------------------------------
+ContactEliminatedDynamics::ContactEliminatedDynamics(std::shared_ptr<const Model> model)
+    : model_(std::move(model)),
+      actuated_(legged::actuatedJoints(*model_)),
+      data_(*model_),
+      ddata_(*model_),
+      tau_(VecX::Zero(model_->nv)) {}
 
-std::vector<int> frameIndices(const Model& model, const std::vector<std::string>& names) {
-  std::vector<int> out;
-  for (const auto& n : names) {
-    const int f = model.frameIndex(n);
-    if (f < 0) throw ModelError(model.sourceFile + ": no frame named '" + n + "'");
-    out.push_back(f);
-  }
-  return out;
+void ContactEliminatedDynamics::eval(double, const CVecRef& x, const CVecRef& u, const CVecRef&,
+                                     VecRef xdot) {
+  const int nv = model_->nv;
+  for (size_t c = 0; c < actuated_.size(); ++c) tau_[actuated_[c]] = u[c];
+  const Accelerations a = accelerations(x.head(nv), x.segment(nv, nv), tau_, false);
+  xdot.head(nv) = x.segment(nv, nv);
+  xdot.tail(nv) = a.qdd;
+}
+
+void ContactEliminatedDynamics::jacobian(double, const CVecRef& x, const CVecRef& u, const CVecRef&,
+                                         VecRef xdot, MatRef Jx, MatRef Ju, MatRef) {
+  const int nv = model_->nv;
+  for (size_t c = 0; c < actuated_.size(); ++c) tau_[actuated_[c]] = u[c];
+  const Accelerations a = accelerations(x.head(nv), x.segment(nv, nv), tau_, true);
+  xdot.head(nv) = x.segment(nv, nv);
+  xdot.tail(nv) = a.qdd;
+  Jx.setZero();
+  Jx.block(0, nv, nv, nv).setIdentity();
+  Jx.block(nv, 0, nv, nv) = *a.dqdd_dq;
+  Jx.block(nv, nv, nv, nv) = *a.dqdd_dv;
+  Ju.topRows(nv).setZero();
+  for (size_t c = 0; c < actuated_.size(); ++c)
+    Ju.block(nv, c, nv, 1) = a.dqdd_dtau->col(actuated_[c]);
 }
 
 // ---------------------------------------------------------------------------------------------
 ContactPhaseDynamics::ContactPhaseDynamics(std::shared_ptr<const Model> model,
                                            std::vector<int> stanceFeet)
-    : model_(std::move(model)),
-      actuated_(actuatedJointsOf(*model_)),
-      data_(*model_),
-      ddata_(*model_),
+    : ContactEliminatedDynamics(std::move(model)),
       cdata_(*model_, std::move(stanceFeet)),
-      cddata_(*model_, cdata_),
-      tau_(VecX::Zero(model_->nv)) {}
+      cddata_(*model_, cdata_) {}
 
-void ContactPhaseDynamics::eval(double, const CVecRef& x, const CVecRef& u, const CVecRef&,
-                                VecRef xdot) {
-  const int nv = model_->nv;
-  for (size_t c = 0; c < actuated_.size(); ++c) tau_[actuated_[c]] = u[c];
-  contactDynamics(*model_, data_, cdata_, x.head(nv), x.segment(nv, nv), tau_);
-  xdot.head(nv) = x.segment(nv, nv);
-  xdot.tail(nv) = data_.qdd;
-}
-
-void ContactPhaseDynamics::jacobian(double, const CVecRef& x, const CVecRef& u, const CVecRef&,
-                                    VecRef xdot, MatRef Jx, MatRef Ju, MatRef) {
-  const int nv = model_->nv;
-  for (size_t c = 0; c < actuated_.size(); ++c) tau_[actuated_[c]] = u[c];
-  contactDynamicsDerivatives(*model_, data_, cdata_, ddata_, cddata_, x.head(nv), x.segment(nv, nv),
-                             tau_);
-  xdot.head(nv) = x.segment(nv, nv);
-  xdot.tail(nv) = data_.qdd;
-  Jx.setZero();
-  Jx.block(0, nv, nv, nv).setIdentity();
-  Jx.block(nv, 0, nv, nv) = cddata_.dqdd_dq;
-  Jx.block(nv, nv, nv, nv) = cddata_.dqdd_dv;
-  Ju.topRows(nv).setZero();
-  for (size_t c = 0; c < actuated_.size(); ++c)
-    Ju.block(nv, c, nv, 1) = cddata_.dqdd_dtau.col(actuated_[c]);
+ContactEliminatedDynamics::Accelerations ContactPhaseDynamics::accelerations(const CVecRef& q,
+                                                                             const CVecRef& v,
+                                                                             const VecX& tau,
+                                                                             bool derivatives) {
+  if (!derivatives) {
+    contactDynamics(*model_, data_, cdata_, q, v, tau);
+    return {data_.qdd};
+  }
+  contactDynamicsDerivatives(*model_, data_, cdata_, ddata_, cddata_, q, v, tau);
+  return {data_.qdd, &cddata_.dqdd_dq, &cddata_.dqdd_dv, &cddata_.dqdd_dtau};
 }
 
 // ---------------------------------------------------------------------------------------------
@@ -70,7 +89,7 @@ ContactForceConstraint::ContactForceConstraint(std::shared_ptr<const Model> mode
                                                double minNormalForce)
     : model_(std::move(model)),
       feet_(stanceFeet),
-      actuated_(actuatedJointsOf(*model_)),
+      actuated_(actuatedJoints(*model_)),
       mu_(friction),
       fmin_(minNormalForce),
       data_(*model_),

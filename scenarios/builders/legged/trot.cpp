@@ -29,12 +29,6 @@ std::vector<std::string> feetOf(const std::vector<std::string>& legs) {
   return out;
 }
 
-int requireJoint(const Model& model, const std::string& name) {
-  const int j = model.jointIndex(name);
-  if (j < 0) throw ModelError(model.sourceFile + ": no joint named '" + name + "'");
-  return j;
-}
-
 /// Per-leg inverse kinematics: moves the three joints of `leg` so that its foot reaches the world
 /// point `target` (Gauss–Newton with a small damping, within the joint limits).
 void legInverseKinematics(const Model& model, Data& data, const std::string& leg,
@@ -62,15 +56,7 @@ void legInverseKinematics(const Model& model, Data& data, const std::string& leg
 }  // namespace
 
 void jointMirrorMap(const Model& model, std::vector<int>& perm, std::vector<double>& sign) {
-  perm.assign(model.nv, 0);
-  sign.assign(model.nv, 1.0);
-  for (int i = 0; i < model.nv; ++i) {
-    const std::string& n = model.jointName[i];
-    perm[i] = requireJoint(model, mirrorName(n));
-    // reflection y → −y: base_y and the rotations about z and x change sign; the legs' joint
-    // axes are mirrored in the URDF, so every leg angle maps with +1 onto its partner's
-    if (n == "base_y" || n == "base_yaw" || n == "base_roll") sign[i] = -1.0;
-  }
+  reflectionJointMap(model, mirrorName, perm, sign);
 }
 
 TrotProblem buildTrotProblem(const TrotOptions& options) {
@@ -85,69 +71,25 @@ TrotProblem buildTrotProblem(const TrotOptions& options) {
       throw ModelError(options.urdf + ": no foot link '" + leg + "_foot'");
   }
   trot.model = model;
-  const int nv = model->nv, nx = 2 * nv;
+  const int nu = static_cast<int>(actuatedJoints(*model).size());
   const double half = 0.5 * options.period;
   trot.strideLength = options.speed * options.period;
   trot.stanceFeet = {feetOf(options.stanceLegs), feetOf(options.swingLegs)};
   trot.swingFeet = {feetOf(options.swingLegs), feetOf(options.stanceLegs)};
 
-  // mirror maps of state and control
   std::vector<int> jperm;
   std::vector<double> jsign;
   jointMirrorMap(*model, jperm, jsign);
-  trot.mirrorPermutation.resize(nx);
-  trot.mirrorSign.resize(nx);
-  for (int i = 0; i < nv; ++i) {
-    trot.mirrorPermutation[i] = jperm[i];
-    trot.mirrorPermutation[nv + i] = nv + jperm[i];
-    trot.mirrorSign[i] = trot.mirrorSign[nv + i] = jsign[i];
-  }
-  std::vector<int> actuated;
-  for (int i = 0; i < nv; ++i)
-    if (model->actuated[i]) actuated.push_back(i);
-  const int nu = static_cast<int>(actuated.size());
-  for (int c = 0; c < nu; ++c) {
-    const int partner = jperm[actuated[c]];
-    int pc = 0;
-    while (actuated[pc] != partner) ++pc;
-    trot.controlPermutation.push_back(pc);
-    trot.controlSign.push_back(jsign[actuated[c]]);
-  }
+  setMirrorMaps(trot, jperm, jsign);
 
   const std::vector<int> stance = frameIndices(*model, trot.stanceFeet[0]);
   const std::vector<int> swing = frameIndices(*model, trot.swingFeet[0]);
-
-  Phase ph(std::make_shared<ContactPhaseDynamics>(model, stance), "trot_half");
-  for (const auto& j : model->jointName) ph.stateNames.push_back(j);
-  for (const auto& j : model->jointName) ph.stateNames.push_back(j + "_velocity");
-  for (int i : actuated) ph.controlNames.push_back(model->jointName[i] + "_effort");
-  ph.contacts = trot.stanceFeet[0];
-
-  // limits from the URDF; the base is kept within a generous box
-  for (int i = 0; i < nv; ++i) {
-    if (model->actuated[i]) {
-      ph.stateLower[i] = model->lowerLimit[i];
-      ph.stateUpper[i] = model->upperLimit[i];
-      const double vmax = options.velocityLimitScale * model->velocityLimit[i];
-      ph.stateLower[nv + i] = -vmax;
-      ph.stateUpper[nv + i] = vmax;
-    }
-  }
-  const int bz = requireJoint(*model, "base_z");
-  ph.stateLower[bz] = options.footRadius;
-  ph.stateUpper[bz] = 0.3;
-  for (const char* r : {"base_yaw", "base_pitch", "base_roll"}) {
-    const int i = requireJoint(*model, r);
-    ph.stateLower[i] = -0.5;
-    ph.stateUpper[i] = 0.5;
-  }
-  for (int c = 0; c < nu; ++c) {
-    ph.controlLower[c] = -model->effortLimit[actuated[c]];
-    ph.controlUpper[c] = model->effortLimit[actuated[c]];
-  }
-  ph.fixDuration(half);
-  ph.fixInitialState(requireJoint(*model, "base_x"), 0.0);
-  ph.gridPoints = options.gridPoints;
+  GaitPhaseBounds bounds;
+  bounds.velocityLimitScale = options.velocityLimitScale;
+  bounds.baseHeightMin = options.footRadius;
+  bounds.baseHeightMax = 0.3;
+  Phase ph = periodicGaitPhase(*model, std::make_shared<ContactPhaseDynamics>(model, stance),
+                               "trot_half", trot.stanceFeet[0], bounds, half, options.gridPoints);
 
   // stance feet on the ground and at rest at the phase start
   auto onGround = std::make_shared<FootHeightConstraint>(model, stance, options.footRadius);
@@ -162,20 +104,8 @@ TrotProblem buildTrotProblem(const TrotOptions& options) {
   ph.lagrangeCosts.push_back(std::make_shared<ControlEffortCost>(
       options.effortWeight * Eigen::MatrixXd::Identity(nu, nu)));
 
-  trot.problem.addPhase(std::move(ph));
-  std::vector<double> offset(nx, 0.0);
-  offset[requireJoint(*model, "base_x")] = -0.5 * trot.strideLength;
-  PhaseLinkage link = PhaseLinkage::periodic(0, 0, trot.mirrorPermutation, trot.mirrorSign, offset);
-  link.name = "mirror_periodicity";
-  trot.problem.linkages.push_back(link);
-
-  trot.guess = trotInitialGuess(trot);
-  Phase& p0 = trot.problem.phases[0];
-  p0.guessInitial = trot.guess.phases[0].states.col(0);
-  p0.guessFinal = trot.guess.phases[0].states.rightCols(1);
-  p0.guessControl = trot.guess.phases[0].controls.col(0);
-  p0.guessDuration = half;
-  trot.problem.validate();
+  addMirroredPhase(trot, std::move(ph), 0.5 * trot.strideLength);
+  setGaitGuess(trot, trotInitialGuess(trot), half);
   return trot;
 }
 
@@ -221,16 +151,9 @@ Trajectory trotInitialGuess(const TrotProblem& trot) {
     }
   };
 
-  TrajectoryPhase ph;
-  ph.name = "trot_half";
-  ph.startTime = 0.0;
-  ph.states.resize(2 * nv, N);
-  ph.stateDerivatives.setZero(2 * nv, N);
-  std::vector<int> actuated;
-  for (int i = 0; i < nv; ++i)
-    if (model.actuated[i]) actuated.push_back(i);
+  TrajectoryPhase ph = guessPhase(trot, "trot_half", N, trot.stanceFeet[0]);
+  const std::vector<int> actuated = actuatedJoints(model);
   const int nu = static_cast<int>(actuated.size());
-  ph.controls.resize(nu, N);
   const std::vector<int> stance = frameIndices(model, trot.stanceFeet[0]);
   const int k = static_cast<int>(stance.size());
   MatX Jc(3 * k, nv), Jp(3, nv);
@@ -261,11 +184,6 @@ Trajectory trotInitialGuess(const TrotProblem& trot) {
     const VecX tau = g - Jc.transpose() * f;
     for (int c = 0; c < nu; ++c) ph.controls(c, j) = tau[actuated[c]];
   }
-  ph.stateNames =
-      trot.problem.phases.empty() ? std::vector<std::string>{} : trot.problem.phases[0].stateNames;
-  ph.controlNames = trot.problem.phases.empty() ? std::vector<std::string>{}
-                                                : trot.problem.phases[0].controlNames;
-  ph.contacts = trot.stanceFeet[0];
   Trajectory guess;
   guess.phases.push_back(ph);
   return guess;
@@ -274,23 +192,8 @@ Trajectory trotInitialGuess(const TrotProblem& trot) {
 Trajectory mirroredCycle(const TrotProblem& trot, const Trajectory& halfCycle) {
   Trajectory out = halfCycle;
   const TrajectoryPhase& a = halfCycle.phases.at(0);
-  TrajectoryPhase b = a;
-  const double half = a.duration();
-  const int nx = a.nx(), nu = a.nu();
-  const int bx = trot.model->jointIndex("base_x");
+  TrajectoryPhase b = mirroredPhase(trot, a, 0.5 * trot.strideLength);
   b.name = a.name + "_mirror";
-  b.startTime = a.startTime + half;
-  for (auto& t : b.times) t += half;
-  for (int j = 0; j < a.gridPoints(); ++j) {
-    for (int i = 0; i < nx; ++i) {
-      b.states(i, j) = trot.mirrorSign[i] * a.states(trot.mirrorPermutation[i], j);
-      b.stateDerivatives(i, j) =
-          trot.mirrorSign[i] * a.stateDerivatives(trot.mirrorPermutation[i], j);
-    }
-    b.states(bx, j) += 0.5 * trot.strideLength;
-    for (int c = 0; c < nu; ++c)
-      b.controls(c, j) = trot.controlSign[c] * a.controls(trot.controlPermutation[c], j);
-  }
   b.contacts.clear();
   for (const auto& c : a.contacts) b.contacts.push_back(mirrorName(c));
   out.phases.push_back(b);
@@ -298,18 +201,7 @@ Trajectory mirroredCycle(const TrotProblem& trot, const Trajectory& halfCycle) {
 }
 
 TrotSolution solveTrot(TrotProblem& trot, const CollocationOptions& options) {
-  CollocationOptions opt = options;
-  auto setDefault = [&](const std::string& name, double value) {
-    if (!opt.solver.numericOptions.count(name)) opt.solver.numericOptions[name] = value;
-  };
-  // tol 1e-4 (scaled KKT error) stops within 1 % of the objective of a 1e-6 solve in less than
-  // half the iterations; constraints are still met to 1e-6 (absolute)
-  setDefault("tol", 1e-4);
-  setDefault("constr_viol_tol", 1e-6);
-  if (!opt.solver.intOptions.count("max_iter")) opt.solver.intOptions["max_iter"] = 1000;
-  if (!opt.solver.stringOptions.count("mu_strategy"))
-    opt.solver.stringOptions["mu_strategy"] = "adaptive";
-  CollocationResult r = solveCollocation(trot.problem, opt, &trot.guess);
+  CollocationResult r = solvePeriodicGait(trot, options);
   TrotSolution sol;
   sol.report = r.report;
   sol.halfCycle = r.trajectory;

@@ -20,6 +20,7 @@
 
 #include "colloco/dynamics/data.hpp"
 #include "colloco/dynamics/derivatives.hpp"
+#include "colloco/legged/contact_phase.hpp"
 #include "colloco/model/model.hpp"
 #include "colloco/ocp/constraints.hpp"
 #include "colloco/ocp/dynamics.hpp"
@@ -64,24 +65,19 @@ void soleContactDerivatives(const Model& model, Data& data, DerivativeData& ddat
                             SoleContactData& sd, const Eigen::Ref<const VecX>& q,
                             const Eigen::Ref<const VecX>& v, const Eigen::Ref<const VecX>& tau);
 
-/// ẋ = [v; q̈(q, v, S u)] with the stance sole held (S: selection of the actuated joints).
-class SolePhaseDynamics : public Dynamics {
+/// ẋ = [v; q̈(q, v, S u)] with the stance sole held (S: selection of the actuated joints; the
+/// state layout and Jacobians of legged::ContactEliminatedDynamics).
+class SolePhaseDynamics : public legged::ContactEliminatedDynamics {
  public:
   SolePhaseDynamics(std::shared_ptr<const Model> model, int soleFrame);
-  int nx() const override { return 2 * model_->nv; }
-  int nu() const override { return static_cast<int>(actuated_.size()); }
-  void eval(double t, const CVecRef& x, const CVecRef& u, const CVecRef& p, VecRef xdot) override;
-  void jacobian(double t, const CVecRef& x, const CVecRef& u, const CVecRef& p, VecRef xdot,
-                MatRef Jx, MatRef Ju, MatRef Jp) override;
+  /// Wrench w = [n; f] of the last eval()/jacobian() call at the sole origin, world axes.
   const Vec6& wrench() const { return sd_.wrench; }
 
  private:
-  std::shared_ptr<const Model> model_;
-  std::vector<int> actuated_;
-  Data data_;
-  DerivativeData ddata_;
+  Accelerations accelerations(const CVecRef& q, const CVecRef& v, const VecX& tau,
+                              bool derivatives) override;
+
   SoleContactData sd_;
-  VecX tau_;
 };
 
 /// Sole dimensions and friction for the wrench constraint.

@@ -27,6 +27,7 @@
 
 #include "colloco/collocation/transcription.hpp"
 #include "colloco/humanoid/sole_contact.hpp"
+#include "colloco/legged/periodic_gait.hpp"
 #include "colloco/model/model.hpp"
 #include "colloco/ocp/problem.hpp"
 #include "colloco/trajectory/trajectory.hpp"
@@ -50,18 +51,14 @@ struct WalkOptions {
   double velocityLimitScale = 1.0;  ///< scales the URDF joint velocity limits
 };
 
-struct WalkProblem {
-  OptimalControlProblem problem;       ///< one phase (a step) with mirror periodicity
-  std::shared_ptr<const Model> model;  ///< 18 dof floating base, with sole corner frames added
+/// A built walk: the problem (one phase, a step, with mirror periodicity), its model (18 dof
+/// floating base, with the sole corner frames added), mirror maps and guess (the
+/// legged::PeriodicGaitProblem parts), and what is needed to read the solution.
+struct WalkProblem : legged::PeriodicGaitProblem {
   WalkOptions options;
   double stepLength = 0.0;  ///< L = speed · stepTime [m]
   /// Stance / swing sole per step: [0] the optimized step (l_sole / r_sole), [1] its mirror.
   std::vector<std::string> stanceSole, swingSole;
-  std::vector<int> mirrorPermutation;  ///< state mirror map, dim 2 nv
-  std::vector<double> mirrorSign;
-  std::vector<int> controlPermutation;  ///< control mirror map, dim nu
-  std::vector<double> controlSign;
-  Trajectory guess;
 };
 
 /// The corner frames added to each sole: "<side>_sole_<fl|fr|hl|hr>" (front/hind, left/right).

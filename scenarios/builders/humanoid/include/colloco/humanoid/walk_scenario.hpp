@@ -4,7 +4,8 @@
 // (the same arrangement as colloco::legged's trot_scenario.hpp, whose structs these mirror).
 //
 // A humanoid walk is recognised by `gait: {type: walk}` (the trot uses the same top-level `gait`
-// key with `type: trot`; `colloco run` asks isHumanoidScenario first). The file is read strictly
+// key with `type: trot`; `colloco run` asks isHumanoidScenario first). The keys every gait file
+// shares are read by colloco::legged's gait_scenario.hpp. The file is read strictly
 // (colloco::YamlNode: unknown keys, wrong types and bad values are InputFileError
 // "FILE:LINE: key 'a.b': reason"). Schema, every key optional except model.urdf and gait.type
 // (defaults: WalkOptions):
@@ -42,15 +43,13 @@
 //   render: {...}
 #pragma once
 
-#include <yaml-cpp/yaml.h>
-
 #include <functional>
-#include <nlohmann/json.hpp>
 #include <string>
 #include <vector>
 
 #include "colloco/collocation/transcription.hpp"
 #include "colloco/humanoid/walk.hpp"
+#include "colloco/legged/gait_scenario.hpp"
 
 namespace colloco::humanoid {
 
@@ -58,32 +57,20 @@ namespace colloco::humanoid {
 /// anything else, including unreadable files (the other loaders then report the error).
 bool isHumanoidScenario(const std::string& path);
 
-/// A parsed humanoid walk scenario.
-struct HumanoidScenario {
-  std::string file, name, description;
-  std::string urdf;                ///< resolved path (relative to the scenario's folder)
-  std::string phaseName;           ///< name of the optimized step
+/// A parsed humanoid walk scenario: the shared parts (legged::GaitScenario; phaseName: the
+/// optimized step) and the walk's own.
+struct HumanoidScenario : legged::GaitScenario {
   std::vector<std::string> soles;  ///< model.soles.frames
   WalkOptions options;
-  CollocationOptions collocation;  ///< Ipopt options (solveWalk adds its defaults)
-  /// Sections owned by later stages (null node when absent); `replay` has its defaults filled.
-  YAML::Node replay, validation, render;
 };
 
 /// Reads and checks `path`. gridOverride > 0 replaces the phase's grid points (at least 3).
 /// Throws InputFileError.
 HumanoidScenario loadHumanoidScenario(const std::string& path, int gridOverride = 0);
 
-/// The outcome of optimizing a humanoid walk scenario.
-struct HumanoidScenarioSolution {
-  HumanoidScenario scenario;
-  WalkSolution solution;
-  double totalWallSeconds = 0.0;  ///< building + solving
-  /// The solution document, in the format of scenario::solutionJson: "scenario", "model",
-  /// "nlp", "solve", "phases", "trajectory" (the full cycle: the step and its mirror, with the
-  /// stance sole per phase), plus "gait" (step time, period, speed, step length, mirror maps).
-  nlohmann::json document;
-};
+/// The outcome of optimizing a humanoid walk scenario; its document's "gait" block holds the
+/// step time, period, speed, step length and mirror maps, and "model" the sole size.
+using HumanoidScenarioSolution = legged::GaitScenarioSolution<HumanoidScenario, WalkSolution>;
 
 /// Loads, builds, solves from the default guess. `progress`, if set, receives each iteration.
 HumanoidScenarioSolution optimizeHumanoidScenario(

@@ -22,33 +22,70 @@
 
 namespace colloco::legged {
 
+/// Index of the joint `name` in `model`; throws ModelError naming the model file and the joint.
+int requireJoint(const Model& model, const std::string& name);
+
+/// Index of the frame `name` in `model`; throws ModelError naming the model file and the frame.
+int requireFrame(const Model& model, const std::string& name);
+
 /// Frame indices of `names` in `model`; throws ModelError naming an unknown frame.
 std::vector<int> frameIndices(const Model& model, const std::vector<std::string>& names);
 
-/// ẋ = [v; q̈] under holonomic point contacts at `stanceFeet` (may be empty: flight).
-///   ∂ẋ/∂x = [0 I; ∂q̈/∂q ∂q̈/∂v],   ∂ẋ/∂u = [0; ∂q̈/∂τ S].
-class ContactPhaseDynamics : public Dynamics {
- public:
-  ContactPhaseDynamics(std::shared_ptr<const Model> model, std::vector<int> stanceFeet);
+/// The actuated joints of `model` in model order: column c of the selection S (nv × nu) is the
+/// unit vector of joint actuatedJoints(model)[c], so that τ = S u (dim nu).
+std::vector<int> actuatedJoints(const Model& model);
 
+/// ẋ = [v; q̈(q, v, S u)] of a whole-body model whose contact forces are eliminated by a
+/// constrained forward dynamics that the subclass supplies (point contacts below; the humanoid's
+/// 6-D sole contact in colloco::humanoid):
+///   ∂ẋ/∂x = [0 I; ∂q̈/∂q ∂q̈/∂v],   ∂ẋ/∂u = [0; ∂q̈/∂τ S],
+/// x = [q; v] (dim 2 nv), u = τ on the actuated joints (dim nu).
+class ContactEliminatedDynamics : public Dynamics {
+ public:
   int nx() const override { return 2 * model_->nv; }
   int nu() const override { return static_cast<int>(actuated_.size()); }
-  void eval(double t, const CVecRef& x, const CVecRef& u, const CVecRef& p, VecRef xdot) override;
+  void eval(double t, const CVecRef& x, const CVecRef& u, const CVecRef& p, VecRef xdot) final;
   void jacobian(double t, const CVecRef& x, const CVecRef& u, const CVecRef& p, VecRef xdot,
-                MatRef Jx, MatRef Ju, MatRef Jp) override;
-
-  /// Contact forces of the last eval()/jacobian() call, 3 per stance foot, world axes [N].
-  const VecX& contactForces() const { return cdata_.force; }
+                MatRef Jx, MatRef Ju, MatRef Jp) final;
   const std::vector<int>& actuatedJoints() const { return actuated_; }
 
- private:
+ protected:
+  explicit ContactEliminatedDynamics(std::shared_ptr<const Model> model);
+
+  /// The constrained accelerations q̈ and their derivatives (each nv × nv), owned by the subclass.
+  struct Accelerations {
+    const VecX& qdd;
+    const MatX* dqdd_dq = nullptr;
+    const MatX* dqdd_dv = nullptr;
+    const MatX* dqdd_dtau = nullptr;
+  };
+  /// q̈(q, v, τ) (q, v, tau: dim nv); with `derivatives` also ∂q̈/∂q, ∂q̈/∂v, ∂q̈/∂τ.
+  virtual Accelerations accelerations(const CVecRef& q, const CVecRef& v, const VecX& tau,
+                                      bool derivatives) = 0;
+
   std::shared_ptr<const Model> model_;
   std::vector<int> actuated_;
   Data data_;
   DerivativeData ddata_;
+
+ private:
+  VecX tau_;  ///< nv, S u
+};
+
+/// ẋ = [v; q̈] under holonomic point contacts at `stanceFeet` (may be empty: flight).
+class ContactPhaseDynamics : public ContactEliminatedDynamics {
+ public:
+  ContactPhaseDynamics(std::shared_ptr<const Model> model, std::vector<int> stanceFeet);
+
+  /// Contact forces of the last eval()/jacobian() call, 3 per stance foot, world axes [N].
+  const VecX& contactForces() const { return cdata_.force; }
+
+ private:
+  Accelerations accelerations(const CVecRef& q, const CVecRef& v, const VecX& tau,
+                              bool derivatives) override;
+
   ContactData cdata_;
   ContactDerivativeData cddata_;
-  VecX tau_;  ///< nv, S u
 };
 
 /// Unilateral normal force and linearized friction pyramid, per stance foot k (5 rows each):

@@ -29,6 +29,7 @@
 #include <vector>
 
 #include "colloco/collocation/transcription.hpp"
+#include "colloco/legged/periodic_gait.hpp"
 #include "colloco/model/model.hpp"
 #include "colloco/ocp/problem.hpp"
 #include "colloco/trajectory/trajectory.hpp"
@@ -53,22 +54,15 @@ struct TrotOptions {
   std::vector<std::string> swingLegs = {"fr", "hl"};
 };
 
-/// A built trot: the problem, its model and what is needed to read the solution.
-struct TrotProblem {
-  OptimalControlProblem problem;       ///< one phase, the half cycle, with mirror periodicity
-  std::shared_ptr<const Model> model;  ///< floating-base model (18 dof)
+/// A built trot: the problem (one phase, the half cycle, with mirror periodicity), its model
+/// (floating base, 18 dof), mirror maps and guess (PeriodicGaitProblem), and what is needed to read
+/// the solution.
+struct TrotProblem : PeriodicGaitProblem {
   TrotOptions options;
   double strideLength = 0.0;  ///< D = speed · period [m]
   /// Contact frames in stance per half cycle: [0] the optimized phase, [1] its mirror.
   std::vector<std::vector<std::string>> stanceFeet;
   std::vector<std::vector<std::string>> swingFeet;
-  /// Mirror map of the state: (P x)[i] = mirrorSign[i] · x[mirrorPermutation[i]], dim 2 nv.
-  std::vector<int> mirrorPermutation;
-  std::vector<double> mirrorSign;
-  /// The same for the controls (actuated joints), dim nu.
-  std::vector<int> controlPermutation;
-  std::vector<double> controlSign;
-  Trajectory guess;  ///< default initial guess on the phase's uniform grid
 };
 
 /// Loads the model (floating base) and builds the problem and its initial guess.

@@ -3,7 +3,8 @@
 // `colloco optimize` replay, validate and render it with the generic code.
 //
 // A legged scenario is recognised by a top-level `gait:` key (the generic single-phase schema
-// has none). The file is read strictly (colloco::YamlNode: unknown keys, wrong types and bad
+// has none). The keys every gait file shares are read by gait_scenario.hpp. The file is read
+// strictly (colloco::YamlNode: unknown keys, wrong types and bad
 // values are InputFileError "FILE:LINE: key 'a.b': reason"). Schema, every key optional except
 // model.urdf and gait (defaults: TrotOptions):
 //   name: trot                         # default: the file's stem
@@ -35,15 +36,13 @@
 //   render: {...}
 #pragma once
 
-#include <yaml-cpp/yaml.h>
-
 #include <functional>
-#include <nlohmann/json.hpp>
 #include <string>
+#include <vector>
 
 #include "colloco/collocation/transcription.hpp"
+#include "colloco/legged/gait_scenario.hpp"
 #include "colloco/legged/trot.hpp"
-#include "colloco/util/yaml_reader.hpp"
 
 namespace colloco::legged {
 
@@ -51,32 +50,20 @@ namespace colloco::legged {
 /// including unreadable files (the generic loader then reports the error).
 bool isLeggedScenario(const std::string& path);
 
-/// A parsed legged scenario.
-struct LeggedScenario {
-  std::string file, name, description;
-  std::string urdf;               ///< resolved path (relative to the scenario's folder)
-  std::string phaseName;          ///< name of the optimized half-cycle phase
+/// A parsed legged scenario: the shared parts (GaitScenario; phaseName: the optimized
+/// half-cycle phase) and the trot's own.
+struct LeggedScenario : GaitScenario {
   std::vector<std::string> feet;  ///< model.feet.frames
   TrotOptions options;
-  CollocationOptions collocation;  ///< Ipopt options (solveTrot adds its defaults)
-  /// Sections owned by later stages (null node when absent); `replay` has its defaults filled.
-  YAML::Node replay, validation, render;
 };
 
 /// Reads and checks `path`. gridOverride > 0 replaces the phase's grid points. Throws
 /// InputFileError.
 LeggedScenario loadLeggedScenario(const std::string& path, int gridOverride = 0);
 
-/// The outcome of optimizing a legged scenario.
-struct LeggedScenarioSolution {
-  LeggedScenario scenario;
-  TrotSolution solution;
-  double totalWallSeconds = 0.0;  ///< building + solving
-  /// The solution document, in the format of scenario::solutionJson: "scenario", "model",
-  /// "nlp", "solve", "phases", "trajectory" (the full cycle: the half cycle and its mirror, with
-  /// the stance feet per phase), plus "gait" (period, speed, stride, mirror maps).
-  nlohmann::json document;
-};
+/// The outcome of optimizing a legged scenario; its document's "gait" block holds the period,
+/// speed, stride and mirror maps.
+using LeggedScenarioSolution = GaitScenarioSolution<LeggedScenario, TrotSolution>;
 
 /// Loads, builds, solves from the default guess. `progress`, if set, receives each iteration.
 LeggedScenarioSolution optimizeLeggedScenario(
