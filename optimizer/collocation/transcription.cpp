@@ -315,6 +315,10 @@ void Transcription::Impl::build() {
 void Transcription::Impl::buildHessian() {
   // lower-triangle pairs (row >= col, reduced indices; the reduction keeps the order)
   std::vector<std::pair<int, int>> pairs;
+  size_t expected = 0;
+  for (const PhaseWork& w : phases)
+    expected += static_cast<size_t>(w.N) * w.stride * (2 * w.stride + 1) + w.tIndex - w.offset + np;
+  pairs.reserve(expected);
   auto add = [&](int fa, int fb) {
     const int ra = fullToReduced[fa], rb = fullToReduced[fb];
     if (ra >= 0 && rb >= 0) pairs.emplace_back(std::max(ra, rb), std::min(ra, rb));
@@ -336,17 +340,34 @@ void Transcription::Impl::buildHessian() {
     dense[fullToReduced[pOffset + i]] = 1;
     for (int f = 0; f < nFull; ++f) add(f, pOffset + i);
   }
-  std::sort(pairs.begin(), pairs.end());
-  pairs.erase(std::unique(pairs.begin(), pairs.end()), pairs.end());
-  for (const auto& [r, c] : pairs) {
-    hessRows.push_back(r);
-    hessCols.push_back(c);
+  // sort by row (buckets), then each row's columns; drop repeats
+  std::vector<int> rowStart(n + 1, 0), next, cols(pairs.size());
+  for (const auto& pr : pairs) ++rowStart[pr.first + 1];
+  for (int r = 0; r < n; ++r) rowStart[r + 1] += rowStart[r];
+  next.assign(rowStart.begin(), rowStart.end() - 1);
+  for (const auto& [r, c] : pairs) cols[next[r]++] = c;
+  hessRows.reserve(pairs.size());
+  hessCols.reserve(pairs.size());
+  std::vector<int> hessRowStart(n + 1, 0);
+  for (int r = 0; r < n; ++r) {
+    std::sort(cols.begin() + rowStart[r], cols.begin() + rowStart[r + 1]);
+    for (int e = rowStart[r]; e < rowStart[r + 1]; ++e) {
+      if (e > rowStart[r] && cols[e] == cols[e - 1]) continue;
+      hessRows.push_back(r);
+      hessCols.push_back(cols[e]);
+    }
+    hessRowStart[r + 1] = static_cast<int>(hessRows.size());
   }
+  // the slot of lower-triangle entry (ra, rb), ra >= rb, reduced indices
+  auto reducedSlot = [&](int ra, int rb) {
+    const auto first = hessCols.begin() + hessRowStart[ra];
+    return static_cast<int>(std::lower_bound(first, hessCols.begin() + hessRowStart[ra + 1], rb) -
+                            hessCols.begin());
+  };
   auto slotOf = [&](int fa, int fb) {
     const int ra = fullToReduced[fa], rb = fullToReduced[fb];
     if (ra < 0 || rb < 0 || ra < rb) return -1;
-    const auto it = std::lower_bound(pairs.begin(), pairs.end(), std::make_pair(ra, rb));
-    return static_cast<int>(it - pairs.begin());
+    return reducedSlot(ra, rb);
   };
   hessPhases.resize(phases.size());
   for (size_t k = 0; k < phases.size(); ++k) {
@@ -389,8 +410,8 @@ void Transcription::Impl::buildHessian() {
   }
   // dense columns: durations and parameters, from differences of the Lagrangian gradient
   std::vector<std::vector<int>> coupled(n);  // rows coupled to each dense column
-  for (size_t i = 0; i < pairs.size(); ++i) {
-    const auto [r, c] = pairs[i];
+  for (size_t i = 0; i < hessRows.size(); ++i) {
+    const int r = hessRows[i], c = hessCols[i];
     if (dense[c]) coupled[c].push_back(r);
     if (dense[r] && r != c) coupled[r].push_back(c);
   }
@@ -400,9 +421,7 @@ void Transcription::Impl::buildHessian() {
     col.index = d;
     for (int r : coupled[d]) {
       if (dense[r] && r < d) continue;  // taken from column r
-      const auto key = std::make_pair(std::max(r, d), std::min(r, d));
-      const auto it = std::lower_bound(pairs.begin(), pairs.end(), key);
-      col.entries.emplace_back(r, static_cast<int>(it - pairs.begin()));
+      col.entries.emplace_back(r, reducedSlot(std::max(r, d), std::min(r, d)));
     }
     denseColumns.push_back(std::move(col));
   }
