@@ -484,6 +484,25 @@ void Transcription::Impl::computeJacobians() {
 }
 
 // B = d(defect_j)/d[x_j u_j x_{j+1} u_{j+1} T p]
+namespace {
+
+// out = A B for small dense blocks whose B has many exact zeros (the Jacobians of dynamics:
+// identity blocks q̇ = v, diagonal activation dynamics): column by column, skipping B's zeros.
+template <class MA, class MB, class MO>
+void productSkippingZeros(const MA& A, const MB& B, MO&& out) {
+  const Eigen::Index rows = A.rows(), inner = A.cols();
+  for (Eigen::Index c = 0; c < B.cols(); ++c) {
+    out.col(c).setZero();
+    for (Eigen::Index i = 0; i < inner; ++i) {
+      const double b = B(i, c);
+      if (b == 0.0) continue;
+      for (Eigen::Index r = 0; r < rows; ++r) out(r, c) += A(r, i) * b;
+    }
+  }
+}
+
+}  // namespace
+
 void Transcription::Impl::fillDefectBlock(PhaseWork& w, int j) {
   const int nx = w.nx, nu = w.nu, s = w.stride, np_ = np;
   const auto& tau = *w.tau;
@@ -510,16 +529,16 @@ void Transcription::Impl::fillDefectBlock(PhaseWork& w, int j) {
   const auto& A = w.Jxm[j];
   const double c1 = h / 6, c2 = h / 3, c3 = h * h / 12;
   auto AJx = w.AJ.leftCols(nx);
-  AJx.noalias() = A * w.Jx[j];
+  productSkippingZeros(A, w.Jx[j], AJx);
   Bx0 = -c1 * w.Jx[j] - c2 * A - c3 * AJx;
   Bx0.diagonal().array() -= 1.0;
-  AJx.noalias() = A * w.Jx[j + 1];
+  productSkippingZeros(A, w.Jx[j + 1], AJx);
   Bx1 = -c1 * w.Jx[j + 1] - c2 * A + c3 * AJx;
   Bx1.diagonal().array() += 1.0;
   auto AJu = w.AJ.leftCols(nu);
-  AJu.noalias() = A * w.Ju[j];
+  productSkippingZeros(A, w.Ju[j], AJu);
   Bu0 = -c1 * w.Ju[j] - c3 * AJu - c2 * w.Jum[j];
-  AJu.noalias() = A * w.Ju[j + 1];
+  productSkippingZeros(A, w.Ju[j + 1], AJu);
   Bu1 = -c1 * w.Ju[j + 1] + c3 * AJu - c2 * w.Jum[j];
   if (np_ > 0) {
     auto AJp = w.AJ.leftCols(np_);
