@@ -35,6 +35,37 @@ void subtractColumns(const double* A, long ld, int w, const double* t, int r0, i
   }
 }
 
+// The same for two targets at once, y0 with weights t0 and y1 with t1, sharing the loads of A.
+void subtractColumns2(const double* A, long ld, int w, const double* t0, const double* t1, int r0,
+                      int r1, double* y0, double* y1) {
+  int j = 0;
+  for (; j + 4 <= w; j += 4) {
+    const double p0 = t0[j], p1 = t0[j + 1], p2 = t0[j + 2], p3 = t0[j + 3];
+    const double q0 = t1[j], q1 = t1[j + 1], q2 = t1[j + 2], q3 = t1[j + 3];
+    if (p0 == 0.0 && p1 == 0.0 && p2 == 0.0 && p3 == 0.0 && q0 == 0.0 && q1 == 0.0 && q2 == 0.0 &&
+        q3 == 0.0)
+      continue;
+    const double* a0 = A + j * ld;
+    const double* a1 = a0 + ld;
+    const double* a2 = a1 + ld;
+    const double* a3 = a2 + ld;
+    for (int r = r0; r < r1; ++r) {
+      const double x0 = a0[r], x1 = a1[r], x2 = a2[r], x3 = a3[r];
+      y0[r] -= (x0 * p0 + x1 * p1) + (x2 * p2 + x3 * p3);
+      y1[r] -= (x0 * q0 + x1 * q1) + (x2 * q2 + x3 * q3);
+    }
+  }
+  for (; j < w; ++j) {
+    const double p = t0[j], q = t1[j];
+    if (p == 0.0 && q == 0.0) continue;
+    const double* a = A + j * ld;
+    for (int r = r0; r < r1; ++r) {
+      y0[r] -= a[r] * p;
+      y1[r] -= a[r] * q;
+    }
+  }
+}
+
 }  // namespace
 
 void SparseLdl::analyze(int n, int nnz, const int* rows, const int* cols, int indexBase) {
@@ -297,8 +328,8 @@ void SparseLdl::symbolic() {
       updRelPtr_[u + 1] = static_cast<int>(updRel_.size());
     }
   }
-  update_.assign(maxRows, 0.0);
-  scale_.assign(maxWidth, 0.0);
+  update_.assign(2 * static_cast<size_t>(maxRows), 0.0);
+  scale_.assign(2 * static_cast<size_t>(maxWidth), 0.0);
   d_.resize(n);
   work_.assign(n, 0.0);
 }
@@ -337,7 +368,30 @@ SparseLdl::Status SparseLdl::factorize(const double* values) {
       const double* Ld = panel + snPanelPtr_[d] + first;
       const int* rel = updRel_.data() + updRelPtr_[u];
       const int m1 = nrd - first, m2 = last - first;
-      for (int c = 0; c < m2; ++c) {
+      // two target columns c, c + 1 at a time (rows from c + 1 shared), then a last single one
+      double* scale1 = scale + wd;
+      double* tmp1 = tmp + m1;
+      int c = 0;
+      for (; c + 2 <= m2; c += 2) {
+        for (int j = 0; j < wd; ++j) {
+          const double dj = d_[fd + j];
+          const double* lj = Ld + static_cast<long>(j) * nrd;
+          scale[j] = dj * lj[c];
+          scale1[j] = dj * lj[c + 1];
+        }
+        std::fill(tmp + c, tmp + m1, 0.0);
+        std::fill(tmp1 + c + 1, tmp1 + m1, 0.0);
+        subtractColumns(Ld, nrd, wd, scale, c, c + 1, tmp);
+        subtractColumns2(Ld, nrd, wd, scale, scale1, c + 1, m1, tmp, tmp1);
+        double* pc = P + static_cast<long>(rel[c]) * nr;
+        double* pc1 = P + static_cast<long>(rel[c + 1]) * nr;
+        pc[rel[c]] += tmp[c];
+        for (int r = c + 1; r < m1; ++r) {
+          pc[rel[r]] += tmp[r];
+          pc1[rel[r]] += tmp1[r];
+        }
+      }
+      for (; c < m2; ++c) {
         for (int j = 0; j < wd; ++j) scale[j] = d_[fd + j] * Ld[static_cast<long>(j) * nrd + c];
         std::fill(tmp + c, tmp + m1, 0.0);
         subtractColumns(Ld, nrd, wd, scale, c, m1, tmp);
@@ -345,17 +399,40 @@ SparseLdl::Status SparseLdl::factorize(const double* values) {
         for (int r = c; r < m1; ++r) pc[rel[r]] += tmp[r];
       }
     }
-    // dense LDLᵀ of the panel, column by column, left-looking (no pivoting)
-    for (int k = 0; k < w; ++k) {
+    // dense LDLᵀ of the panel, left-looking (no pivoting), two columns k, k + 1 at a time: both
+    // receive the columns before k together, then k + 1 receives k
+    auto finish = [&](int k) {
       double* ck = P + static_cast<long>(k) * nr;
-      for (int j = 0; j < k; ++j) scale[j] = d_[f + j] * P[static_cast<long>(j) * nr + k];
-      subtractColumns(P, nr, k, scale, k, nr, ck);
       const double dk = ck[k];
-      if (!(std::abs(dk) > pivotTolerance_ * rowMax_[f + k])) return Status::Singular;  // also NaN
+      if (!(std::abs(dk) > pivotTolerance_ * rowMax_[f + k])) return false;  // also NaN
       d_[f + k] = dk;
       if (dk < 0.0) ++negative_;
       const double inv = 1.0 / dk;
       for (int r = k + 1; r < nr; ++r) ck[r] *= inv;
+      return true;
+    };
+    double* scale1 = scale + w;
+    int k = 0;
+    for (; k + 2 <= w; k += 2) {
+      double* ck = P + static_cast<long>(k) * nr;
+      double* ck1 = ck + nr;
+      for (int j = 0; j < k; ++j) {
+        const double* pj = P + static_cast<long>(j) * nr;
+        scale[j] = d_[f + j] * pj[k];
+        scale1[j] = d_[f + j] * pj[k + 1];
+      }
+      subtractColumns(P, nr, k, scale, k, k + 1, ck);
+      subtractColumns2(P, nr, k, scale, scale1, k + 1, nr, ck, ck1);
+      if (!finish(k)) return Status::Singular;
+      const double t = d_[f + k] * ck[k + 1];
+      for (int r = k + 1; r < nr; ++r) ck1[r] -= ck[r] * t;
+      if (!finish(k + 1)) return Status::Singular;
+    }
+    for (; k < w; ++k) {
+      double* ck = P + static_cast<long>(k) * nr;
+      for (int j = 0; j < k; ++j) scale[j] = d_[f + j] * P[static_cast<long>(j) * nr + k];
+      subtractColumns(P, nr, k, scale, k, nr, ck);
+      if (!finish(k)) return Status::Singular;
     }
   }
   factorized_ = true;
