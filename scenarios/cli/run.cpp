@@ -271,18 +271,17 @@ int runScenario(const RunArgs& args) {
   Progress progress(args.quiet, args.verbose);
   const RunScenario sc = loadRunScenario(args.scenario);  // bad input fails before any output
   progress.update(sc.name + ": optimizing…");
-  if (sc.kind == RunScenario::Kind::Humanoid) {
-    const auto sol = humanoid::optimizeHumanoidScenario(args.scenario, args.grid,
-                                                        iterationLine(progress, sc.name));
+  // a gait's solution carries its document and its solve report
+  const auto finishGait = [&](const auto& sol) {
     return replayValidateRender(args, progress, sc, outputDir(args, sc), sol.document,
                                 sol.solution.report);
-  }
-  if (sc.kind == RunScenario::Kind::Legged) {
-    const auto sol =
-        legged::optimizeLeggedScenario(args.scenario, args.grid, iterationLine(progress, sc.name));
-    return replayValidateRender(args, progress, sc, outputDir(args, sc), sol.document,
-                                sol.solution.report);
-  }
+  };
+  if (sc.kind == RunScenario::Kind::Humanoid)
+    return finishGait(humanoid::optimizeHumanoidScenario(args.scenario, args.grid,
+                                                         iterationLine(progress, sc.name)));
+  if (sc.kind == RunScenario::Kind::Legged)
+    return finishGait(
+        legged::optimizeLeggedScenario(args.scenario, args.grid, iterationLine(progress, sc.name)));
   const scenario::Scenario scenarioFile = scenario::loadScenario(args.scenario);
   const scenario::ScenarioSolution sol =
       scenario::optimizeScenario(scenarioFile, args.grid, iterationLine(progress, sc.name));
@@ -425,35 +424,16 @@ int replayValidateRender(const RunArgs& args, Progress& progress, const RunScena
 }  // namespace
 
 RunScenario loadRunScenario(const std::string& path) {
-  RunScenario sc;
-  if (humanoid::isHumanoidScenario(path)) {
-    const humanoid::HumanoidScenario hs = humanoid::loadHumanoidScenario(path);
-    sc = {RunScenario::Kind::Humanoid,
-          hs.name,
-          hs.file,
-          hs.description,
-          hs.replay,
-          hs.validation,
-          hs.render};
-  } else if (legged::isLeggedScenario(path)) {
-    const legged::LeggedScenario ls = legged::loadLeggedScenario(path);
-    sc = {RunScenario::Kind::Legged,
-          ls.name,
-          ls.file,
-          ls.description,
-          ls.replay,
-          ls.validation,
-          ls.render};
-  } else {
-    const scenario::Scenario g = scenario::loadScenario(path);
-    sc = {RunScenario::Kind::Generic,
-          g.name,
-          g.file,
-          g.description,
-          g.replay,
-          g.validation,
-          g.render};
-  }
+  // the parts after the solve of any parsed scenario (scenario::Scenario, legged::GaitScenario)
+  const auto partsOf = [](RunScenario::Kind kind, const auto& s) {
+    return RunScenario{kind, s.name, s.file, s.description, s.replay, s.validation, s.render};
+  };
+  const RunScenario sc =
+      humanoid::isHumanoidScenario(path)
+          ? partsOf(RunScenario::Kind::Humanoid, humanoid::loadHumanoidScenario(path))
+      : legged::isLeggedScenario(path)
+          ? partsOf(RunScenario::Kind::Legged, legged::loadLeggedScenario(path))
+          : partsOf(RunScenario::Kind::Generic, scenario::loadScenario(path));
   renderSettings(sc.render, sc.file);  // a bad render map is bad input before any work
   return sc;
 }
