@@ -12,6 +12,7 @@
 
 #include "colloco/humanoid/walk_scenario.hpp"
 #include "colloco/legged/trot_scenario.hpp"
+#include "support/gait_test_util.hpp"
 #include "support/run_command.hpp"
 
 namespace colloco {
@@ -21,24 +22,13 @@ namespace fs = std::filesystem;
 const std::string kSource = COLLOCO_SOURCE_DIR;
 const std::string kWalk = kSource + "/scenarios/humanoid_walk.yaml";
 
-nlohmann::json readJson(const fs::path& p) {
-  std::ifstream in(p);
-  return nlohmann::json::parse(in);
-}
-
-std::string readText(const fs::path& p) {
-  std::ifstream in(p);
-  return std::string((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
-}
+using test::readJson;
+using test::readText;
 
 /// The scenario file with the URDF path made absolute (for copies in a temporary folder).
 std::string walkTextForCopy() {
-  std::string text = readText(kWalk);
-  const std::string rel = "../models/humanoid/humanoid.urdf";
-  const size_t at = text.find(rel);
-  if (at != std::string::npos)
-    text.replace(at, rel.size(), kSource + "/models/humanoid/humanoid.urdf");
-  return text;
+  return test::scenarioTextForCopy(kWalk, "../models/humanoid/humanoid.urdf",
+                                   kSource + "/models/humanoid/humanoid.urdf");
 }
 
 TEST(WalkScenario, IsRecognisedAsHumanoidAndNotAsTrot) {
@@ -150,12 +140,7 @@ TEST(WalkScenario, RunMeetsTheIssueThresholdsInMujoco) {
   EXPECT_TRUE(report["solve"]["converged"].get<bool>());
   // the verdict of the scenario's own thresholds, each of them present and passed
   ASSERT_TRUE(report.contains("validation"));
-  EXPECT_TRUE(report["validation"]["passed"].get<bool>());
-  std::set<std::string> checked;
-  for (const auto& c : report["validation"]["checks"]) {
-    checked.insert(c["name"].get<std::string>());
-    EXPECT_TRUE(c["passed"].get<bool>()) << c.dump();
-  }
+  const std::set<std::string> checked = test::expectValidationPassed(report);
   EXPECT_EQ(checked, (std::set<std::string>{"cycles", "fell", "joint_rms_rad",
                                             "forward_speed_error_relative", "contact_agreement",
                                             "base_orientation_rms_rad"}));

@@ -18,19 +18,17 @@
 #include "colloco/mujoco/handle.hpp"
 #include "colloco/mujoco/mjcf.hpp"
 #include "colloco/mujoco/replay.hpp"
+#include "support/gait_test_util.hpp"
 
 namespace {
 
 using namespace colloco;
 using namespace colloco::humanoid;
+using test::envOr;
+using test::randomState;
 
 std::string urdfPath() {
   return std::string(COLLOCO_MODELS_DIR) + "/humanoid/humanoid.urdf";
-}
-
-double envOr(const char* name, double fallback) {
-  const char* v = std::getenv(name);
-  return v ? std::atof(v) : fallback;
 }
 
 WalkOptions defaultOptions() {
@@ -65,60 +63,10 @@ Solved& solved() {
     out->sol = solveWalk(out->walk, opt);
     out->seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     if (cache && out->sol.report.converged) out->sol.step.save(cache);
-    const NlpSizes& z = out->sol.report.sizes;
-    std::printf(
-        "[walk] status %s, %d iterations, %.3f s (Ipopt %.3f s), objective %.6g\n"
-        "[walk] NLP: %d variables, %d equalities, %d inequalities, %d Jacobian non-zeros, "
-        "%d grid points\n",
-        out->sol.report.status.c_str(), out->sol.report.iterations, out->seconds,
-        out->sol.report.wallSeconds, out->sol.report.objective, z.variables, z.equalityConstraints,
-        z.inequalityConstraints, z.jacobianNonZeros, z.gridPoints);
+    test::printSolve("walk", out->sol.report, out->seconds);
     return out;
   }();
   return *s;
-}
-
-Eigen::VectorXd randomState(const WalkProblem& walk, std::mt19937& rng, int node) {
-  std::uniform_real_distribution<double> U(-1.0, 1.0);
-  Eigen::VectorXd x = walk.guess.phases[0].states.col(node);
-  const int nv = walk.model->nv;
-  for (int i = 0; i < nv; ++i) x[i] += 0.05 * U(rng);
-  for (int i = nv; i < 2 * nv; ++i) x[i] += 0.5 * U(rng);
-  return x;
-}
-
-// Central differences (step 1e-6: truncation ~1e-12, round-off ~1e-10 for values of order
-// 1–100) against the analytic Jacobian, error relative to 1 + |numeric|.
-double constraintJacobianError(PointConstraint& c, double t, const Eigen::VectorXd& x,
-                               const Eigen::VectorXd& u) {
-  const int m = c.size(), nx = static_cast<int>(x.size()), nu = static_cast<int>(u.size());
-  Eigen::MatrixXd Gx(m, nx), Gu(m, nu), Gp(m, 0);
-  Eigen::VectorXd Gt(m), p(0), gp(m), gm(m);
-  c.jacobian(t, x, u, p, Gx, Gu, Gp, Gt);
-  const double h = 1e-6;
-  double err = 0.0;
-  for (int i = 0; i < nx + nu; ++i) {
-    Eigen::VectorXd xp = x, xm = x, up = u, um = u;
-    if (i < nx)
-      xp[i] += h, xm[i] -= h;
-    else
-      up[i - nx] += h, um[i - nx] -= h;
-    c.eval(t, xp, up, p, gp);
-    c.eval(t, xm, um, p, gm);
-    const Eigen::VectorXd num = (gp - gm) / (2 * h);
-    const Eigen::VectorXd ana =
-        i < nx ? Eigen::VectorXd(Gx.col(i)) : Eigen::VectorXd(Gu.col(i - nx));
-    for (int r = 0; r < m; ++r)
-      err = std::max(err, std::abs(ana[r] - num[r]) / (1.0 + std::abs(num[r])));
-  }
-  if (c.timeDependent()) {
-    c.eval(t + h, x, u, p, gp);
-    c.eval(t - h, x, u, p, gm);
-    const Eigen::VectorXd num = (gp - gm) / (2 * h);
-    for (int r = 0; r < m; ++r)
-      err = std::max(err, std::abs(Gt[r] - num[r]) / (1.0 + std::abs(num[r])));
-  }
-  return err;
 }
 
 TEST(HumanoidModel, MassJointsAndSoles) {
@@ -127,14 +75,7 @@ TEST(HumanoidModel, MassJointsAndSoles) {
   const Model model = loadUrdf(urdfPath(), uo);
   EXPECT_EQ(model.nv, 18);
   EXPECT_NEAR(model.totalMass(), 3.147, 1e-9);
-  int actuated = 0;
-  for (int i = 0; i < model.nv; ++i) {
-    if (!model.actuated[i]) continue;
-    ++actuated;
-    EXPECT_TRUE(std::isfinite(model.effortLimit[i])) << model.jointName[i];
-    EXPECT_TRUE(std::isfinite(model.velocityLimit[i])) << model.jointName[i];
-  }
-  EXPECT_EQ(actuated, 12);
+  test::expectTwelveActuatedJointsWithLimits(model);
   Data data(model);
   forwardKinematics(model, data, VecX::Zero(model.nv));
   for (const char* s : {"l_sole", "r_sole"}) {
@@ -206,61 +147,20 @@ TEST(WalkConstraints, DynamicsJacobianMatchesCentralDifferences) {
   const WalkProblem walk = buildWalkProblem(defaultOptions());
   std::mt19937 rng(5);
   SolePhaseDynamics dyn(walk.model, walk.model->frameIndex("l_sole"));
-  const int nx = dyn.nx(), nu = dyn.nu();
-  for (int trial = 0; trial < 3; ++trial) {
-    const Eigen::VectorXd x = randomState(walk, rng, 3 * trial);
-    const Eigen::VectorXd u = walk.guess.phases[0].controls.col(3 * trial);
-    Eigen::VectorXd p(0), f(nx), fp(nx), fm(nx);
-    Eigen::MatrixXd Jx(nx, nx), Ju(nx, nu), Jp(nx, 0);
-    dyn.jacobian(0, x, u, p, f, Jx, Ju, Jp);
-    const double h = 1e-6;
-    double err = 0;
-    for (int i = 0; i < nx + nu; ++i) {
-      Eigen::VectorXd xp = x, xm = x, up = u, um = u;
-      if (i < nx)
-        xp[i] += h, xm[i] -= h;
-      else
-        up[i - nx] += h, um[i - nx] -= h;
-      dyn.eval(0, xp, up, p, fp);
-      dyn.eval(0, xm, um, p, fm);
-      const Eigen::VectorXd num = (fp - fm) / (2 * h);
-      const Eigen::VectorXd ana =
-          i < nx ? Eigen::VectorXd(Jx.col(i)) : Eigen::VectorXd(Ju.col(i - nx));
-      err = std::max(err, ((ana - num).array().abs() / (1.0 + num.array().abs())).maxCoeff());
-    }
-    EXPECT_LT(err, 1e-5) << "trial " << trial;
-  }
+  test::expectDynamicsJacobianMatches(dyn, walk, rng);
 }
 
 TEST(WalkConstraints, JacobiansMatchCentralDifferences) {
   WalkProblem walk = buildWalkProblem(defaultOptions());
   std::mt19937 rng(7);
-  Phase& ph = walk.problem.phases[0];
-  std::vector<std::shared_ptr<PointConstraint>> all = ph.pathConstraints;
-  all.insert(all.end(), ph.initialConstraints.begin(), ph.initialConstraints.end());
-  for (auto& c : all) {
-    for (int trial = 0; trial < 3; ++trial) {
-      const int node = 4 * trial;
-      const Eigen::VectorXd x = randomState(walk, rng, node);
-      const Eigen::VectorXd u = walk.guess.phases[0].controls.col(node);
-      const double t = walk.guess.phases[0].times[node] + 0.01;
-      EXPECT_LT(constraintJacobianError(*c, t, x, u), 1e-5) << c->name() << " trial " << trial;
-    }
-  }
+  test::expectConstraintJacobiansMatch(walk, rng);
 }
 
 TEST(WalkConstraints, NlpDerivativesMatchCentralDifferences) {
   WalkOptions o = defaultOptions();
   o.gridPoints = 4;
   WalkProblem walk = buildWalkProblem(o);
-  Transcription nlp(walk.problem, CollocationScheme::HermiteSimpson);
-  nlp.setGuess(walk.guess);
-  std::vector<double> x(nlp.numVariables());
-  nlp.initialPoint(x.data());
-  const DerivativeCheck chk = checkDerivatives(nlp, x.data(), 1e-6);
-  EXPECT_LT(chk.maxGradientError, 1e-5);
-  EXPECT_LT(chk.maxJacobianError, 1e-5)
-      << nlp.constraintName(chk.worstRow) << " / " << nlp.variableName(chk.worstCol);
+  test::expectNlpDerivativesMatch(walk);
 }
 
 TEST(WalkSolve, ConvergesFromTheDefaultGuess) {
@@ -276,38 +176,10 @@ TEST(WalkSolve, PlanSatisfiesItsConstraints) {
   const double tol = 1e-6;
   Phase& ph = s.walk.problem.phases[0];
   const TrajectoryPhase& tp = s.sol.step.phases[0];
+  // every constraint and bound, and the two steps end at their start + 2 L
+  const double worst =
+      test::expectPlanMeetsConstraints(s.walk, tp, s.sol.cycle, 2.0 * s.walk.stepLength, tol);
   Eigen::VectorXd p(0);
-  double worst = 0.0;
-  auto check = [&](PointConstraint& c, int j) {
-    Eigen::VectorXd g(c.size());
-    c.eval(tp.times[j] - tp.times[0], tp.states.col(j), tp.controls.col(j), p, g);
-    for (int r = 0; r < c.size(); ++r) {
-      const double v = std::max(c.lower[r] - g[r], g[r] - c.upper[r]);
-      worst = std::max(worst, v);
-      EXPECT_LE(v, tol) << c.name() << " row " << r << " node " << j;
-    }
-  };
-  for (int j = 0; j < tp.gridPoints(); ++j)
-    for (auto& c : ph.pathConstraints) check(*c, j);
-  for (auto& c : ph.initialConstraints) check(*c, 0);
-  for (int j = 0; j < tp.gridPoints(); ++j) {
-    for (int i = 0; i < tp.nx(); ++i) {
-      EXPECT_GE(tp.states(i, j), ph.stateLower[i] - tol) << ph.stateNames[i];
-      EXPECT_LE(tp.states(i, j), ph.stateUpper[i] + tol) << ph.stateNames[i];
-    }
-    for (int c = 0; c < tp.nu(); ++c) {
-      EXPECT_GE(tp.controls(c, j), ph.controlLower[c] - tol) << ph.controlNames[c];
-      EXPECT_LE(tp.controls(c, j), ph.controlUpper[c] + tol) << ph.controlNames[c];
-    }
-  }
-  const Trajectory& cyc = s.sol.cycle;
-  const Eigen::VectorXd x0 = cyc.phases[0].states.col(0);
-  const Eigen::VectorXd xT = cyc.phases[1].states.rightCols(1);
-  const int bx = s.walk.model->jointIndex("base_x");
-  for (int i = 0; i < tp.nx(); ++i) {
-    const double shift = i == bx ? 2.0 * s.walk.stepLength : 0.0;
-    EXPECT_NEAR(xT[i], x0[i] + shift, tol) << ph.stateNames[i];
-  }
   auto wrench = std::dynamic_pointer_cast<SoleWrenchConstraint>(ph.pathConstraints[0]);
   ASSERT_TRUE(wrench);
   double fzMin = 1e9, fzMax = 0, copX = 0, copY = 0, peakTau = 0;
@@ -332,7 +204,6 @@ TEST(WalkReplay, TenStepsInMujoco) {
   Solved& s = solved();
   ASSERT_TRUE(s.sol.report.converged);
   const Model& model = *s.walk.model;
-  const int nv = model.nv;
   const double period = 2.0 * s.walk.options.stepTime;
   const std::vector<std::string> feet = {"l_sole", "r_sole"};
 
@@ -357,21 +228,8 @@ TEST(WalkReplay, TenStepsInMujoco) {
   const mj::ModelPtr m = mj::loadXmlString(xml, "humanoid.xml");
   mj::Replayer replayer(model, m.get());
 
-  const Trajectory& cyc = s.sol.cycle;
-  std::vector<int> actuated;
-  for (int i = 0; i < nv; ++i)
-    if (model.actuated[i]) actuated.push_back(i);
-  const mj::Reference oneCycle = [&](double t, VecX& q, VecX& v, VecX& uff) {
-    const Eigen::VectorXd x = cyc.state(t);
-    const Eigen::VectorXd u = cyc.control(t);
-    q = x.head(nv);
-    v = x.tail(nv);
-    uff = VecX::Zero(nv);
-    for (size_t c = 0; c < actuated.size(); ++c) uff[actuated[c]] = u[c];
-  };
-  VecX shift = VecX::Zero(nv);
-  shift[model.jointIndex("base_x")] = 2.0 * s.walk.stepLength;
-  const mj::Reference gait = mj::periodicReference(oneCycle, 0.0, period, shift);
+  const mj::Reference gait =
+      test::periodicCycleReference(model, s.sol.cycle, period, 2.0 * s.walk.stepLength);
 
   // gains: kp 40–50, kd 0.06–0.08 N·m·s/rad all meet the targets (also at dt 0.25 and 1 ms);
   // kp ≤ 30 or kd ≥ 0.1 fall or chatter (kd/I·dt grows large at the light feet)

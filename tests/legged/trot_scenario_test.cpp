@@ -9,6 +9,7 @@
 #include <set>
 
 #include "colloco/legged/trot_scenario.hpp"
+#include "support/gait_test_util.hpp"
 #include "support/run_command.hpp"
 
 namespace colloco {
@@ -18,10 +19,7 @@ namespace fs = std::filesystem;
 const std::string kSource = COLLOCO_SOURCE_DIR;
 const std::string kTrot = kSource + "/scenarios/trot.yaml";
 
-nlohmann::json readJson(const fs::path& p) {
-  std::ifstream in(p);
-  return nlohmann::json::parse(in);
-}
+using test::readJson;
 
 TEST(TrotScenario, IsRecognisedAsLegged) {
   EXPECT_TRUE(legged::isLeggedScenario(kTrot));
@@ -49,12 +47,10 @@ TEST(TrotScenario, LoadsTheOptionsAndFillsReplayDefaults) {
 
 TEST(TrotScenario, BadKeysNameFileLineAndKey) {
   const std::string dir = test::makeTempDir("colloco-trot-yaml");
-  std::ifstream in(kTrot);
-  std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
-  // relative model path: keep the file next to the original's models
-  const std::string absUrdf = kSource + "/models/quadruped/quadruped.urdf";
-  const std::string from = "../models/quadruped/quadruped.urdf";
-  text.replace(text.find(from), from.size(), absUrdf);
+  // relative model path: the copy names the original's model
+  const std::string text = test::scenarioTextForCopy(kTrot, "../models/quadruped/quadruped.urdf",
+                                                     kSource + "/models/quadruped/quadruped.urdf");
+  ASSERT_NE(text.find(kSource + "/models/quadruped/quadruped.urdf"), std::string::npos);
   const std::string bad = dir + "/bad.yaml";
   std::string t1 = text;
   t1.replace(t1.find("  speed: 0.1"), 12, "  sped: 0.1");
@@ -101,12 +97,7 @@ TEST(TrotScenario, RunMeetsTheIssueThresholdsInMujoco) {
   EXPECT_TRUE(report["solve"]["converged"].get<bool>());
   // the verdict of the scenario's own thresholds, each of them present and passed
   ASSERT_TRUE(report.contains("validation"));
-  EXPECT_TRUE(report["validation"]["passed"].get<bool>());
-  std::set<std::string> checked;
-  for (const auto& c : report["validation"]["checks"]) {
-    checked.insert(c["name"].get<std::string>());
-    EXPECT_TRUE(c["passed"].get<bool>()) << c.dump();
-  }
+  const std::set<std::string> checked = test::expectValidationPassed(report);
   EXPECT_EQ(checked.size(), 6u);
   // and the issue's numbers, independently of the file
   EXPECT_GE(rep["cycles"].get<double>(), 10.0);
@@ -124,10 +115,7 @@ TEST(TrotScenario, RunMeetsTheIssueThresholdsInMujoco) {
   ASSERT_EQ(sol["trajectory"]["phases"].size(), 2u);
   EXPECT_EQ(sol["trajectory"]["phases"][0]["contacts"], (nlohmann::json{"fl_foot", "hr_foot"}));
   EXPECT_EQ(sol["trajectory"]["phases"][1]["contacts"], (nlohmann::json{"fr_foot", "hl_foot"}));
-  const std::string xml = [&] {
-    std::ifstream x(fs::path(out) / "model.xml");
-    return std::string((std::istreambuf_iterator<char>(x)), std::istreambuf_iterator<char>());
-  }();
+  const std::string xml = test::readText(fs::path(out) / "model.xml");
   EXPECT_NE(xml.find("noslip_iterations=\"10\""), std::string::npos);
 }
 

@@ -18,11 +18,13 @@
 #include "colloco/mujoco/handle.hpp"
 #include "colloco/mujoco/mjcf.hpp"
 #include "colloco/mujoco/replay.hpp"
+#include "support/gait_test_util.hpp"
 
 namespace {
 
 using namespace colloco;
 using namespace colloco::legged;
+using test::envOr;
 
 std::string urdfPath() {
   return std::string(COLLOCO_MODELS_DIR) + "/quadruped/quadruped.urdf";
@@ -79,63 +81,10 @@ Solved& solved() {
     out->sol = solveTrot(out->trot, opt);
     if (cache) out->sol.halfCycle.save(cache);
     out->seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-    const NlpSizes& z = out->sol.report.sizes;
-    std::printf(
-        "[trot] status %s, %d iterations, %.3f s (Ipopt %.3f s), objective %.6g\n"
-        "[trot] NLP: %d variables, %d equalities, %d inequalities, %d Jacobian non-zeros, "
-        "%d grid points\n",
-        out->sol.report.status.c_str(), out->sol.report.iterations, out->seconds,
-        out->sol.report.wallSeconds, out->sol.report.objective, z.variables, z.equalityConstraints,
-        z.inequalityConstraints, z.jacobianNonZeros, z.gridPoints);
+    test::printSolve("trot", out->sol.report, out->seconds);
     return out;
   }();
   return *s;
-}
-
-// A state near the initial guess with random perturbations (generic: no symmetry).
-Eigen::VectorXd randomState(const TrotProblem& trot, std::mt19937& rng, int node) {
-  std::uniform_real_distribution<double> U(-1.0, 1.0);
-  Eigen::VectorXd x = trot.guess.phases[0].states.col(node);
-  const int nv = trot.model->nv;
-  for (int i = 0; i < nv; ++i) x[i] += 0.05 * U(rng);
-  for (int i = nv; i < 2 * nv; ++i) x[i] += 0.5 * U(rng);
-  return x;
-}
-
-// Central differences of a PointConstraint with respect to x and u; returns the max error of
-// the analytic Jacobian relative to 1 + |numeric|. Step 1e-6: truncation O(h²) ≈ 1e-12 and
-// round-off O(ε/h) ≈ 1e-10 of the values (order 1–10), so 1e-6 leaves a wide margin.
-double constraintJacobianError(PointConstraint& c, double t, const Eigen::VectorXd& x,
-                               const Eigen::VectorXd& u) {
-  const int m = c.size(), nx = static_cast<int>(x.size()), nu = static_cast<int>(u.size());
-  Eigen::MatrixXd Gx(m, nx), Gu(m, nu), Gp(m, 0);
-  Eigen::VectorXd Gt(m), p(0), gp(m), gm(m);
-  c.jacobian(t, x, u, p, Gx, Gu, Gp, Gt);
-  const double h = 1e-6;
-  double err = 0.0;
-  for (int i = 0; i < nx + nu; ++i) {
-    Eigen::VectorXd xp = x, xm = x, up = u, um = u;
-    if (i < nx) {
-      xp[i] += h, xm[i] -= h;
-    } else {
-      up[i - nx] += h, um[i - nx] -= h;
-    }
-    c.eval(t, xp, up, p, gp);
-    c.eval(t, xm, um, p, gm);
-    const Eigen::VectorXd num = (gp - gm) / (2 * h);
-    const Eigen::VectorXd ana =
-        i < nx ? Eigen::VectorXd(Gx.col(i)) : Eigen::VectorXd(Gu.col(i - nx));
-    for (int r = 0; r < m; ++r)
-      err = std::max(err, std::abs(ana[r] - num[r]) / (1.0 + std::abs(num[r])));
-  }
-  if (c.timeDependent()) {
-    c.eval(t + h, x, u, p, gp);
-    c.eval(t - h, x, u, p, gm);
-    const Eigen::VectorXd num = (gp - gm) / (2 * h);
-    for (int r = 0; r < m; ++r)
-      err = std::max(err, std::abs(Gt[r] - num[r]) / (1.0 + std::abs(num[r])));
-  }
-  return err;
 }
 
 TEST(QuadrupedModel, MassJointsAndFeet) {
@@ -144,14 +93,7 @@ TEST(QuadrupedModel, MassJointsAndFeet) {
   const Model model = loadUrdf(urdfPath(), uo);
   EXPECT_EQ(model.nv, 18);
   EXPECT_NEAR(model.totalMass(), 1.5, 1e-9);
-  int actuated = 0;
-  for (int i = 0; i < model.nv; ++i) {
-    if (!model.actuated[i]) continue;
-    ++actuated;
-    EXPECT_TRUE(std::isfinite(model.effortLimit[i])) << model.jointName[i];
-    EXPECT_TRUE(std::isfinite(model.velocityLimit[i])) << model.jointName[i];
-  }
-  EXPECT_EQ(actuated, 12);
+  test::expectTwelveActuatedJointsWithLimits(model);
   for (const char* f : {"fl_foot", "fr_foot", "hl_foot", "hr_foot"})
     EXPECT_GE(model.frameIndex(f), 0) << f;
 }
@@ -203,47 +145,13 @@ TEST(TrotConstraints, DynamicsJacobianMatchesCentralDifferences) {
   const TrotProblem trot = buildTrotProblem(defaultOptions());
   std::mt19937 rng(5);
   ContactPhaseDynamics dyn(trot.model, frameIndices(*trot.model, trot.stanceFeet[0]));
-  const int nx = dyn.nx(), nu = dyn.nu();
-  for (int trial = 0; trial < 3; ++trial) {
-    const Eigen::VectorXd x = randomState(trot, rng, 3 * trial);
-    const Eigen::VectorXd u = trot.guess.phases[0].controls.col(3 * trial);
-    Eigen::VectorXd p(0), f(nx), fp(nx), fm(nx);
-    Eigen::MatrixXd Jx(nx, nx), Ju(nx, nu), Jp(nx, 0);
-    dyn.jacobian(0, x, u, p, f, Jx, Ju, Jp);
-    const double h = 1e-6;
-    double err = 0;
-    for (int i = 0; i < nx + nu; ++i) {
-      Eigen::VectorXd xp = x, xm = x, up = u, um = u;
-      if (i < nx)
-        xp[i] += h, xm[i] -= h;
-      else
-        up[i - nx] += h, um[i - nx] -= h;
-      dyn.eval(0, xp, up, p, fp);
-      dyn.eval(0, xm, um, p, fm);
-      const Eigen::VectorXd num = (fp - fm) / (2 * h);
-      const Eigen::VectorXd ana =
-          i < nx ? Eigen::VectorXd(Jx.col(i)) : Eigen::VectorXd(Ju.col(i - nx));
-      err = std::max(err, ((ana - num).array().abs() / (1.0 + num.array().abs())).maxCoeff());
-    }
-    EXPECT_LT(err, 1e-5) << "trial " << trial;
-  }
+  test::expectDynamicsJacobianMatches(dyn, trot, rng);
 }
 
 TEST(TrotConstraints, JacobiansMatchCentralDifferences) {
   TrotProblem trot = buildTrotProblem(defaultOptions());
   std::mt19937 rng(7);
-  Phase& ph = trot.problem.phases[0];
-  std::vector<std::shared_ptr<PointConstraint>> all = ph.pathConstraints;
-  all.insert(all.end(), ph.initialConstraints.begin(), ph.initialConstraints.end());
-  for (auto& c : all) {
-    for (int trial = 0; trial < 3; ++trial) {
-      const int node = 4 * trial;
-      const Eigen::VectorXd x = randomState(trot, rng, node);
-      const Eigen::VectorXd u = trot.guess.phases[0].controls.col(node);
-      const double t = trot.guess.phases[0].times[node] + 0.01;
-      EXPECT_LT(constraintJacobianError(*c, t, x, u), 1e-5) << c->name() << " trial " << trial;
-    }
-  }
+  test::expectConstraintJacobiansMatch(trot, rng);
 }
 
 // The whole NLP (defects, path, boundary constraints, mirror linkage, objective) at the guess.
@@ -251,24 +159,12 @@ TEST(TrotConstraints, NlpDerivativesMatchCentralDifferences) {
   TrotOptions o = defaultOptions();
   o.gridPoints = 4;
   TrotProblem trot = buildTrotProblem(o);
-  Transcription nlp(trot.problem, CollocationScheme::HermiteSimpson);
-  nlp.setGuess(trot.guess);
-  std::vector<double> x(nlp.numVariables());
-  nlp.initialPoint(x.data());
-  const DerivativeCheck chk = checkDerivatives(nlp, x.data(), 1e-6);
-  EXPECT_LT(chk.maxGradientError, 1e-5);
-  EXPECT_LT(chk.maxJacobianError, 1e-5)
-      << nlp.constraintName(chk.worstRow) << " / " << nlp.variableName(chk.worstCol);
+  test::expectNlpDerivativesMatch(trot);
 }
 
 TEST(TrotSolve, ConvergesFromTheDefaultGuess) {
   Solved& s = solved();
   EXPECT_TRUE(s.sol.report.converged) << s.sol.report.status;
-}
-
-double envOr(const char* name, double fallback) {
-  const char* v = std::getenv(name);
-  return v ? std::atof(v) : fallback;
 }
 
 // The solved plan meets its constraints at every grid point to Ipopt's tolerance
@@ -280,39 +176,10 @@ TEST(TrotSolve, PlanSatisfiesItsConstraints) {
   const double tol = 1e-6;
   Phase& ph = s.trot.problem.phases[0];
   const TrajectoryPhase& tp = s.sol.halfCycle.phases[0];
+  // every constraint and bound, and the full cycle ends at its start + stride
+  const double worst =
+      test::expectPlanMeetsConstraints(s.trot, tp, s.sol.cycle, s.trot.strideLength, tol);
   Eigen::VectorXd p(0);
-  double worst = 0.0;
-  auto check = [&](PointConstraint& c, int j) {
-    Eigen::VectorXd g(c.size());
-    c.eval(tp.times[j] - tp.times[0], tp.states.col(j), tp.controls.col(j), p, g);
-    for (int r = 0; r < c.size(); ++r) {
-      const double v = std::max(c.lower[r] - g[r], g[r] - c.upper[r]);
-      worst = std::max(worst, v);
-      EXPECT_LE(v, tol) << c.name() << " row " << r << " node " << j;
-    }
-  };
-  for (int j = 0; j < tp.gridPoints(); ++j)
-    for (auto& c : ph.pathConstraints) check(*c, j);
-  for (auto& c : ph.initialConstraints) check(*c, 0);
-  for (int j = 0; j < tp.gridPoints(); ++j) {
-    for (int i = 0; i < tp.nx(); ++i) {
-      EXPECT_GE(tp.states(i, j), ph.stateLower[i] - tol) << ph.stateNames[i];
-      EXPECT_LE(tp.states(i, j), ph.stateUpper[i] + tol) << ph.stateNames[i];
-    }
-    for (int c = 0; c < tp.nu(); ++c) {
-      EXPECT_GE(tp.controls(c, j), ph.controlLower[c] - tol) << ph.controlNames[c];
-      EXPECT_LE(tp.controls(c, j), ph.controlUpper[c] + tol) << ph.controlNames[c];
-    }
-  }
-  // mirror periodicity and the forward advance: the full cycle ends at its start + stride
-  const Trajectory& cyc = s.sol.cycle;
-  const Eigen::VectorXd x0 = cyc.phases[0].states.col(0);
-  const Eigen::VectorXd xT = cyc.phases[1].states.rightCols(1);
-  const int bx = s.trot.model->jointIndex("base_x");
-  for (int i = 0; i < tp.nx(); ++i) {
-    const double shift = i == bx ? s.trot.strideLength : 0.0;
-    EXPECT_NEAR(xT[i], x0[i] + shift, tol) << ph.stateNames[i];
-  }
   double fzMin = 1e9, fzMax = 0, peakTau = 0, ratio = 0;
   auto forces = std::dynamic_pointer_cast<ContactForceConstraint>(ph.pathConstraints[0]);
   for (int j = 0; j < tp.gridPoints(); ++j) {
@@ -338,7 +205,6 @@ TEST(TrotReplay, TenCyclesInMujoco) {
   Solved& s = solved();
   ASSERT_TRUE(s.sol.report.converged);
   const Model& model = *s.trot.model;
-  const int nv = model.nv;
   const double period = s.trot.options.period;
   const std::vector<std::string> feet = {"fl_foot", "fr_foot", "hl_foot", "hr_foot"};
 
@@ -355,21 +221,8 @@ TEST(TrotReplay, TenCyclesInMujoco) {
   const mj::ModelPtr m = mj::loadXmlString(xml, "quadruped.xml");
   mj::Replayer replayer(model, m.get());
 
-  const Trajectory& cyc = s.sol.cycle;
-  std::vector<int> actuated;
-  for (int i = 0; i < nv; ++i)
-    if (model.actuated[i]) actuated.push_back(i);
-  const mj::Reference oneCycle = [&](double t, VecX& q, VecX& v, VecX& uff) {
-    const Eigen::VectorXd x = cyc.state(t);
-    const Eigen::VectorXd u = cyc.control(t);
-    q = x.head(nv);
-    v = x.tail(nv);
-    uff = VecX::Zero(nv);
-    for (size_t c = 0; c < actuated.size(); ++c) uff[actuated[c]] = u[c];
-  };
-  VecX shift = VecX::Zero(nv);
-  shift[model.jointIndex("base_x")] = s.trot.strideLength;
-  const mj::Reference gait = mj::periodicReference(oneCycle, 0.0, period, shift);
+  const mj::Reference gait =
+      test::periodicCycleReference(model, s.sol.cycle, period, s.trot.strideLength);
 
   mj::ReplayOptions ro;
   const double cycles = 11;
