@@ -42,6 +42,10 @@ struct PhaseWork {
   bool timeDependent = false;
   const std::vector<double>* tau = nullptr;
   int defectRow = 0;
+  // whether F (nodeValues) and F, Jx, Ju, Jp, Ft (nodeJacobians) hold the current point's grid
+  // nodes: kept when only the duration of a time-invariant phase changed (its nodes' states,
+  // controls and the parameters are the same), as in the Hessian's duration column
+  bool nodeValues = false, nodeJacobians = false;
   // dynamics at nodes and midpoints
   Eigen::MatrixXd F, Fm, Xm, Um, Ft, Ftm;
   std::vector<Eigen::MatrixXd> Jx, Ju, Jp, Jxm, Jum, Jpm;
@@ -102,6 +106,7 @@ struct Transcription::Impl {
   std::vector<PhaseWork> phases;
   std::vector<LinkWork> links;
   bool valuesReady = false, jacobiansReady = false, havePoint = false;
+  bool pointPerturbed = false;  // z and the caches hold a perturbed point, not the caller's
   // Hessian (JacobianDifferences only)
   HessianOption hessian = HessianOption::LimitedMemory;
   bool centralDifferences = false;
@@ -432,7 +437,24 @@ void Transcription::Impl::buildHessian() {
 }
 
 void Transcription::Impl::setPoint(const double* x, bool newX) {
-  if (!newX && havePoint) return;
+  if (!newX && havePoint && !pointPerturbed) return;
+  pointPerturbed = false;
+  // which phases' grid-node evaluations stay valid: all of the phase's node variables and the
+  // parameters unchanged, and the phase time-invariant or its duration unchanged
+  bool paramsSame = havePoint;
+  for (int i = 0; i < n && paramsSame; ++i) {
+    const int f = reducedToFull[i];
+    if (f >= pOffset) paramsSame = z[f] == x[i];
+  }
+  for (PhaseWork& w : phases) {
+    bool same = paramsSame;
+    for (int i = 0; i < n && same; ++i) {
+      const int f = reducedToFull[i];
+      if (f >= w.offset && f < w.tIndex) same = z[f] == x[i];
+      if (f == w.tIndex && w.timeDependent) same = z[f] == x[i];
+    }
+    if (!same) w.nodeValues = w.nodeJacobians = false;
+  }
   for (int i = 0; i < n; ++i) z[reducedToFull[i]] = x[i];
   havePoint = true;
   valuesReady = jacobiansReady = false;
@@ -445,7 +467,10 @@ void Transcription::Impl::computeValues() {
     Dynamics& dyn = *prob.phases[k].dynamics;
     const double Tk = T(w);
     const auto& tau = *w.tau;
-    for (int j = 0; j < w.N; ++j) dyn.eval(Tk * tau[j], xSeg(w, j), uSeg(w, j), pSeg(), w.F.col(j));
+    if (!w.nodeValues && !w.nodeJacobians)
+      for (int j = 0; j < w.N; ++j)
+        dyn.eval(Tk * tau[j], xSeg(w, j), uSeg(w, j), pSeg(), w.F.col(j));
+    w.nodeValues = true;
     if (scheme != CollocationScheme::HermiteSimpson) continue;
     for (int j = 0; j + 1 < w.N; ++j) {
       const double h = Tk * (tau[j + 1] - tau[j]);
@@ -464,12 +489,13 @@ void Transcription::Impl::computeJacobians() {
     Dynamics& dyn = *prob.phases[k].dynamics;
     const double Tk = T(w);
     const auto& tau = *w.tau;
-    for (int j = 0; j < w.N; ++j) {
+    for (int j = 0; j < w.N && !w.nodeJacobians; ++j) {
       dyn.jacobian(Tk * tau[j], xSeg(w, j), uSeg(w, j), pSeg(), w.F.col(j), w.Jx[j], w.Ju[j],
                    w.Jp[j]);
       if (w.timeDependent)
         dyn.timeDerivative(Tk * tau[j], xSeg(w, j), uSeg(w, j), pSeg(), w.Ft.col(j));
     }
+    w.nodeValues = w.nodeJacobians = true;
     if (scheme != CollocationScheme::HermiteSimpson) continue;
     for (int j = 0; j + 1 < w.N; ++j) {
       const double h = Tk * (tau[j + 1] - tau[j]);
@@ -1141,7 +1167,7 @@ bool Transcription::hessianValues(const double* x, bool newX, double sigma, cons
       const double div = central ? 2 * e : e;
       for (const auto& [r, slot] : col.entries) values[slot] += (d.lagA[r] - d.lagB[r]) / div;
     }
-    d.havePoint = false;  // the caches hold a perturbed point
+    d.pointPerturbed = true;  // the caches hold a perturbed point
   }
   return ok;
 }
