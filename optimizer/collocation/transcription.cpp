@@ -514,15 +514,18 @@ namespace {
 
 // out = A B for small dense blocks whose B has many exact zeros (the Jacobians of dynamics:
 // identity blocks q̇ = v, diagonal activation dynamics): column by column, skipping B's zeros.
-template <class MA, class MB, class MO>
-void productSkippingZeros(const MA& A, const MB& B, MO&& out) {
+template <class MO>
+void productSkippingZeros(const Eigen::MatrixXd& A, const Eigen::MatrixXd& B, MO&& out) {
   const Eigen::Index rows = A.rows(), inner = A.cols();
   for (Eigen::Index c = 0; c < B.cols(); ++c) {
-    out.col(c).setZero();
+    double* o = out.col(c).data();
+    const double* b = B.col(c).data();
+    std::fill(o, o + rows, 0.0);
     for (Eigen::Index i = 0; i < inner; ++i) {
-      const double b = B(i, c);
-      if (b == 0.0) continue;
-      for (Eigen::Index r = 0; r < rows; ++r) out(r, c) += A(r, i) * b;
+      const double bi = b[i];
+      if (bi == 0.0) continue;
+      const double* a = A.col(i).data();
+      for (Eigen::Index r = 0; r < rows; ++r) o[r] += a[r] * bi;
     }
   }
 }
