@@ -82,16 +82,11 @@ TEST(TrotScenario, RunMeetsTheIssueThresholdsInMujoco) {
   const auto report = readJson(fs::path(out) / "report.json");
   ASSERT_TRUE(report.contains("replay"));
   const auto& rep = report["replay"];
+  test::printRunSolve("trot", report);
   std::printf(
-      "[trot run] %s after %d iterations, %.3f s (CPU %.3f s); NLP %d variables, %d equalities, "
-      "%d inequalities\n[trot run] cycles %g, fell %d, joint_rms_rad %.4f, forward speed error "
-      "%.2f %%, contact_agreement %.3f, base_height_rms_m %.4f\n",
-      report["solve"]["status"].get<std::string>().c_str(),
-      report["solve"]["iterations"].get<int>(), report["solve"]["wall_s"].get<double>(),
-      report["solve"]["cpu_s"].get<double>(), report["nlp"]["variables"].get<int>(),
-      report["nlp"]["equality_constraints"].get<int>(),
-      report["nlp"]["inequality_constraints"].get<int>(), rep.value("cycles", -1.0),
-      rep.value("fell", true), rep.value("joint_rms_rad", -1.0),
+      "[trot run] cycles %g, fell %d, joint_rms_rad %.4f, forward speed error %.2f %%, "
+      "contact_agreement %.3f, base_height_rms_m %.4f\n",
+      rep.value("cycles", -1.0), rep.value("fell", true), rep.value("joint_rms_rad", -1.0),
       100 * rep.value("forward_speed_error_relative", -1.0), rep.value("contact_agreement", -1.0),
       rep.value("base_height_rms_m", -1.0));
   EXPECT_TRUE(report["solve"]["converged"].get<bool>());

@@ -255,6 +255,19 @@ inline void expectTwelveActuatedJointsWithLimits(const Model& model) {
   EXPECT_EQ(actuated, 12);
 }
 
+/// Prints "[tag run] status after N iterations, times; NLP sizes" from a run's report.json.
+inline void printRunSolve(const char* tag, const nlohmann::json& report) {
+  std::printf(
+      "[%s run] %s after %d iterations, %.3f s (CPU %.3f s); NLP %d variables, %d equalities, "
+      "%d inequalities, %d Jacobian non-zeros\n",
+      tag, report["solve"]["status"].get<std::string>().c_str(),
+      report["solve"]["iterations"].get<int>(), report["solve"]["wall_s"].get<double>(),
+      report["solve"]["cpu_s"].get<double>(), report["nlp"]["variables"].get<int>(),
+      report["nlp"]["equality_constraints"].get<int>(),
+      report["nlp"]["inequality_constraints"].get<int>(),
+      report["nlp"]["jacobian_nonzeros"].get<int>());
+}
+
 /// Expects the validation of a run's report (report.json of `colloco run`, which must have a
 /// "validation" entry) to have passed with every check passed. Returns the names of the checks.
 inline std::set<std::string> expectValidationPassed(const nlohmann::json& report) {

@@ -44,24 +44,21 @@ void legInverseKinematics(const Model& model, Data& data, const std::string& sid
   int joints[6];
   for (int k = 0; k < 6; ++k) joints[k] = requireJoint(model, side + "_" + kLegJoints[k]);
   MatX J6(6, model.nv);
-  for (int it = 0; it < 100; ++it) {
-    forwardKinematics(model, data, q);
-    const SE3 s = framePlacement(model, data, sole);
-    Vec6 e;
-    e.head<3>() = rotationError(s.R, target.R);
-    e.tail<3>() = target.p - s.p;
-    if (e.norm() < 1e-12) break;
-    frameJacobian(model, data, sole, J6);
-    Eigen::Matrix<double, 6, 6> J;
-    for (int k = 0; k < 6; ++k) J.col(k) = J6.col(joints[k]);
-    const Eigen::Matrix<double, 6, 6> H =
-        J.transpose() * J + 1e-8 * Eigen::Matrix<double, 6, 6>::Identity();
-    const Vec6 dq = H.ldlt().solve(J.transpose() * e);
-    for (int k = 0; k < 6; ++k) {
-      const int j = joints[k];
-      q[j] = std::min(std::max(q[j] + dq[k], model.lowerLimit[j]), model.upperLimit[j]);
-    }
-  }
+  legged::dampedLegInverseKinematics(
+      model, joints,
+      [&](const VecX& qk) -> Vec6 {
+        forwardKinematics(model, data, qk);
+        const SE3 s = framePlacement(model, data, sole);
+        Vec6 e;
+        e.head<3>() = rotationError(s.R, target.R);
+        e.tail<3>() = target.p - s.p;
+        return e;
+      },
+      [&]() -> const MatX& {
+        frameJacobian(model, data, sole, J6);
+        return J6;
+      },
+      q);
 }
 
 }  // namespace
@@ -176,20 +173,10 @@ Trajectory walkInitialGuess(const WalkProblem& walk) {
   const int nu = static_cast<int>(actuated.size());
   const int stance = model.frameIndex(walk.stanceSole[0]);
   MatX J6(6, nv);
-  VecX q = seed, qa = seed, qb = seed;
-  const double dt = 1e-4;
+  legged::sampleGuessStates(ph, configuration, seed, T, 1e-4, true);
   for (int j = 0; j < N; ++j) {
-    const double t = T * j / (N - 1);
-    ph.times.push_back(t);
-    configuration(t, q);
-    qa = q;
-    qb = q;
-    configuration(t + dt, qa);
-    configuration(t - dt, qb);
-    const VecX v = (qa - qb) / (2 * dt);
-    const VecX a = (qa - 2 * q + qb) / (dt * dt);
-    ph.states.col(j) << q, v;
-    ph.stateDerivatives.col(j) << v, a;
+    const VecX q = ph.states.col(j).head(nv), v = ph.states.col(j).tail(nv),
+               a = ph.stateDerivatives.col(j).tail(nv);
     // inverse dynamics; the stance wrench balances the base rows: τ_b = J_bᵀ w
     const VecX tauFull = rnea(model, data, q, v, a);
     forwardKinematics(model, data, q);

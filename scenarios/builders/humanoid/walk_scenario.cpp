@@ -80,11 +80,14 @@ HumanoidScenario loadHumanoidScenario(const std::string& path, int gridOverride)
     legged::checkTouchdown(c);
     o.velocityLimitScale = positiveNumber(c, "velocity_limit_scale", o.velocityLimitScale);
   }
-  if (const auto ob = legged::readEffortObjective(
-          root, {"type", "weight", "velocity_regularization"}, o.effortWeight))
+  if (const auto ob = legged::readTypedSection(
+          root, "objective", {"type", "weight", "velocity_regularization"}, "effort")) {
+    o.effortWeight = positiveNumber(*ob, "weight", o.effortWeight);
     o.velocityWeight = nonNegativeNumber(*ob, "velocity_regularization", o.velocityWeight);
-  if (const auto g =
-          legged::readDefaultGuess(root, {"type", "body_height", "foot_y", "sway"}, o.bodyHeight)) {
+  }
+  if (const auto g = legged::readTypedSection(
+          root, "guess", {"type", "body_height", "foot_y", "sway"}, "default")) {
+    o.bodyHeight = positiveNumber(*g, "body_height", o.bodyHeight);
     o.footY = positiveNumber(*g, "foot_y", o.footY);
     o.swayGuess = nonNegativeNumber(*g, "sway", o.swayGuess);
   }

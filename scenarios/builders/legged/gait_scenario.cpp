@@ -125,28 +125,15 @@ void checkTouchdown(const YamlNode& constraints) {
     constraints.at("touchdown").fail("unknown touchdown '" + td + "' (expected zero_velocity)");
 }
 
-std::optional<YamlNode> readEffortObjective(const YamlNode& root,
-                                            std::initializer_list<const char*> keys,
-                                            double& weight) {
-  if (!root.has("objective")) return std::nullopt;
-  const YamlNode ob = root.at("objective");
-  ob.expectKeys(keys);
-  const std::string t = ob.string("type", "effort");
-  if (t != "effort") ob.at("type").fail("unknown objective '" + t + "' (expected effort)");
-  weight = positiveNumber(ob, "weight", weight);
-  return ob;
-}
-
-std::optional<YamlNode> readDefaultGuess(const YamlNode& root,
+std::optional<YamlNode> readTypedSection(const YamlNode& root, const std::string& section,
                                          std::initializer_list<const char*> keys,
-                                         double& bodyHeight) {
-  if (!root.has("guess")) return std::nullopt;
-  const YamlNode g = root.at("guess");
-  g.expectKeys(keys);
-  const std::string t = g.string("type", "default");
-  if (t != "default") g.at("type").fail("unknown guess '" + t + "' (expected default)");
-  bodyHeight = positiveNumber(g, "body_height", bodyHeight);
-  return g;
+                                         const std::string& type) {
+  if (!root.has(section)) return std::nullopt;
+  const YamlNode n = root.at(section);
+  n.expectKeys(keys);
+  const std::string t = n.string("type", type);
+  if (t != type) n.at("type").fail("unknown " + section + " '" + t + "' (expected " + type + ")");
+  return n;
 }
 
 void readGaitSolver(const YamlNode& root, GaitScenario& sc, const std::string& hessianMessage) {

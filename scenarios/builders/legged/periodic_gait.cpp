@@ -115,6 +115,25 @@ TrajectoryPhase guessPhase(const PeriodicGaitProblem& gait, const std::string& n
   return ph;
 }
 
+void sampleGuessStates(TrajectoryPhase& ph, const std::function<void(double, VecX&)>& configuration,
+                       const VecX& seed, double duration, double dt, bool accelerations) {
+  const int N = static_cast<int>(ph.states.cols()), nv = static_cast<int>(seed.size());
+  VecX q = seed, qa = seed, qb = seed;
+  for (int j = 0; j < N; ++j) {
+    const double t = duration * j / (N - 1);
+    ph.times.push_back(t);
+    configuration(t, q);
+    qa = q;
+    qb = q;
+    configuration(t + dt, qa);
+    configuration(t - dt, qb);
+    const VecX v = (qa - qb) / (2 * dt);
+    ph.states.col(j) << q, v;
+    ph.stateDerivatives.col(j).head(nv) = v;
+    if (accelerations) ph.stateDerivatives.col(j).tail(nv) = (qa - 2 * q + qb) / (dt * dt);
+  }
+}
+
 TrajectoryPhase mirroredPhase(const PeriodicGaitProblem& gait, const TrajectoryPhase& a,
                               double advance) {
   TrajectoryPhase b = a;

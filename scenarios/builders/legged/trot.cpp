@@ -37,20 +37,17 @@ void legInverseKinematics(const Model& model, Data& data, const std::string& leg
   int joints[3];
   for (int k = 0; k < 3; ++k) joints[k] = requireJoint(model, leg + "_" + kLegJoints[k]);
   MatX Jp(3, model.nv);
-  for (int it = 0; it < 100; ++it) {
-    forwardKinematics(model, data, q);
-    const Vec3 e = target - framePlacement(model, data, foot).p;
-    if (e.norm() < 1e-12) break;
-    framePointJacobian(model, data, foot, Jp);
-    Eigen::Matrix3d J;
-    for (int k = 0; k < 3; ++k) J.col(k) = Jp.col(joints[k]);
-    const Eigen::Matrix3d H = J.transpose() * J + 1e-8 * Eigen::Matrix3d::Identity();
-    const Vec3 dq = H.ldlt().solve(J.transpose() * e);
-    for (int k = 0; k < 3; ++k) {
-      const int j = joints[k];
-      q[j] = std::min(std::max(q[j] + dq[k], model.lowerLimit[j]), model.upperLimit[j]);
-    }
-  }
+  dampedLegInverseKinematics(
+      model, joints,
+      [&](const VecX& qk) -> Vec3 {
+        forwardKinematics(model, data, qk);
+        return target - framePlacement(model, data, foot).p;
+      },
+      [&]() -> const MatX& {
+        framePointJacobian(model, data, foot, Jp);
+        return Jp;
+      },
+      q);
 }
 
 }  // namespace
@@ -157,20 +154,9 @@ Trajectory trotInitialGuess(const TrotProblem& trot) {
   const std::vector<int> stance = frameIndices(model, trot.stanceFeet[0]);
   const int k = static_cast<int>(stance.size());
   MatX Jc(3 * k, nv), Jp(3, nv);
-  VecX q = seed, qa = seed, qb = seed;
-  const double dt = 1e-6;
+  sampleGuessStates(ph, configuration, seed, half, 1e-6, false);
   for (int j = 0; j < N; ++j) {
-    const double t = half * j / (N - 1);
-    ph.times.push_back(t);
-    configuration(t, q);
-    qa = q;
-    qb = q;
-    configuration(t + dt, qa);
-    configuration(t - dt, qb);
-    const VecX v = (qa - qb) / (2 * dt);
-    ph.states.col(j) << q, v;
-    ph.stateDerivatives.col(j).head(nv) = v;
-
+    const VecX q = ph.states.col(j).head(nv);
     // quasi-static torques: base rows g_b = J_c,bᵀ f (least squares), then τ = g_a − J_c,aᵀ f
     const VecX g = gravityForces(model, data, q);
     forwardKinematics(model, data, q);

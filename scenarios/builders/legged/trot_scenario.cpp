@@ -83,8 +83,10 @@ LeggedScenario loadLeggedScenario(const std::string& path, int gridOverride) {
     checkTouchdown(c);
     o.velocityLimitScale = positiveNumber(c, "velocity_limit_scale", o.velocityLimitScale);
   }
-  readEffortObjective(root, {"type", "weight"}, o.effortWeight);
-  readDefaultGuess(root, {"type", "body_height"}, o.bodyHeight);
+  if (const auto ob = readTypedSection(root, "objective", {"type", "weight"}, "effort"))
+    o.effortWeight = positiveNumber(*ob, "weight", o.effortWeight);
+  if (const auto g = readTypedSection(root, "guess", {"type", "body_height"}, "default"))
+    o.bodyHeight = positiveNumber(*g, "body_height", o.bodyHeight);
   readGaitSolver(root, sc, "the legged builders supply first derivatives only: limited_memory");
 
   // later stages; the replay's periodicity, feet and foot radius follow from the gait by default

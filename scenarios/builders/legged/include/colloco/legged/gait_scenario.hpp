@@ -97,17 +97,12 @@ void readClearance(const YamlNode& constraints, double& height, double& margin);
 /// Checks constraints.touchdown: zero_velocity, the only touchdown model.
 void checkTouchdown(const YamlNode& constraints);
 
-/// Reads root.objective when present (allowed keys `keys`): type effort, weight > 0. Returns the
-/// map for the gait's own keys, or nothing when the file has no objective.
-std::optional<YamlNode> readEffortObjective(const YamlNode& root,
-                                            std::initializer_list<const char*> keys,
-                                            double& weight);
-
-/// Reads root.guess when present (allowed keys `keys`): type default, body_height > 0 [m].
-/// Returns the map for the gait's own keys, or nothing when the file has no guess.
-std::optional<YamlNode> readDefaultGuess(const YamlNode& root,
+/// root[section] (e.g. objective, guess) when present, with allowed keys `keys` and its `type`
+/// checked: `type` is the default and the only value (else "unknown <section> '<t>' (expected
+/// <type>)"). Nothing when the file has no such section.
+std::optional<YamlNode> readTypedSection(const YamlNode& root, const std::string& section,
                                          std::initializer_list<const char*> keys,
-                                         double& bodyHeight);
+                                         const std::string& type);
 
 /// Reads root.solver when present into sc.collocation.solver: hessian limited_memory (else
 /// `hessianMessage`), verbose, and every ipopt option by name.

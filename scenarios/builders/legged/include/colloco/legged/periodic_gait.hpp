@@ -8,6 +8,8 @@
 // actuated joints (dim nu) mirror with the same permutation.
 #pragma once
 
+#include <Eigen/Dense>
+#include <algorithm>
 #include <functional>
 #include <memory>
 #include <string>
@@ -75,6 +77,39 @@ void setGaitGuess(PeriodicGaitProblem& gait, Trajectory guess, double duration);
 /// those of gait.problem's phase 0 when it has one, `contacts` the stance frames.
 TrajectoryPhase guessPhase(const PeriodicGaitProblem& gait, const std::string& name, int gridPoints,
                            const std::vector<std::string>& contacts);
+
+/// Samples the states of a guess phase on its grid (N = ph.states.cols() points): node j at
+/// t_j = duration · j / (N − 1); configuration(t, q) moves q (dim nv, warm-started from the
+/// previous node's, the first from `seed`) to the guess configuration at t [s]; v = (q(t + dt) −
+/// q(t − dt)) / 2 dt and, with `accelerations`, a = (q(t + dt) − 2 q(t) + q(t − dt)) / dt².
+/// Appends t_j to ph.times and writes ph.states(:, j) = [q; v] and the head of
+/// ph.stateDerivatives(:, j) = v, its tail = a only with `accelerations`.
+void sampleGuessStates(TrajectoryPhase& ph, const std::function<void(double, VecX&)>& configuration,
+                       const VecX& seed, double duration, double dt, bool accelerations);
+
+/// Damped Gauss–Newton inverse kinematics on the N joints `joints` of one leg, at most 100
+/// steps: e = error(q) (dim N, the task error after forward kinematics of q; stop when
+/// |e| < 1e-12), J = jacobian() (N × nv at the same q), Δq = (J_sᵀ J_s + 1e-8 I)⁻¹ J_sᵀ e on the
+/// columns J_s of `joints`, each joint then clamped to its URDF limits. q: dim nv.
+template <int N, class Error, class Jacobian>
+void dampedLegInverseKinematics(const Model& model, const int (&joints)[N], Error error,
+                                Jacobian jacobian, VecX& q) {
+  using MatN = Eigen::Matrix<double, N, N>;
+  using VecN = Eigen::Matrix<double, N, 1>;
+  for (int it = 0; it < 100; ++it) {
+    const VecN e = error(q);
+    if (e.norm() < 1e-12) break;
+    const MatX& Jq = jacobian();
+    MatN J;
+    for (int k = 0; k < N; ++k) J.col(k) = Jq.col(joints[k]);
+    const MatN H = J.transpose() * J + 1e-8 * MatN::Identity();
+    const VecN dq = H.ldlt().solve(J.transpose() * e);
+    for (int k = 0; k < N; ++k) {
+      const int j = joints[k];
+      q[j] = std::min(std::max(q[j] + dq[k], model.lowerLimit[j]), model.upperLimit[j]);
+    }
+  }
+}
 
 /// The successor of a solved phase a (name and contacts copied; the caller sets them): its mirror
 /// image one phase later, x_b(t) = P x_a(t − T) + advance e_x, ẋ_b likewise without the advance,
