@@ -137,6 +137,22 @@ nlohmann::json benchKick(const std::string& scenarioFile, int repeats, bool shoo
   const scenario::Scenario sc = scenario::loadScenario(scenarioFile);
   nlohmann::json out;
   out["scenario"] = scenarioFile;
+  // A reference measured in the same run, before and after the solves: one call of the kick
+  // dynamics' exact Jacobian at the guess's midpoint. This VM's speed drifts (the same binary
+  // runs up to ~1.8x slower in some spells); the solve times in reference units do not.
+  scenario::BuiltProblem ref = scenario::buildProblem(sc, 10);
+  Phase& refPhase = ref.problem.phases.front();
+  Dynamics& refDyn = *refPhase.dynamics;
+  const Eigen::VectorXd refX = 0.5 * (refPhase.guessInitial + refPhase.guessFinal);
+  const Eigen::VectorXd refU = refPhase.guessControl, refP = ref.problem.parameterGuess;
+  Eigen::VectorXd refF(refDyn.nx());
+  Eigen::MatrixXd refJx(refDyn.nx(), refDyn.nx()), refJu(refDyn.nx(), refDyn.nu()),
+      refJp(refDyn.nx(), refDyn.np());
+  auto referenceUs = [&] {
+    return microsecondsPerCall(
+        [&] { refDyn.jacobian(0.0, refX, refU, refP, refF, refJx, refJu, refJp); });
+  };
+  const double referenceBefore = referenceUs();
   // collocation with exact derivatives at 10 and 60 grid points
   for (int grid : {10, 60}) {
     scenario::BuiltProblem built = scenario::buildProblem(sc, grid);
@@ -169,7 +185,19 @@ nlohmann::json benchKick(const std::string& scenarioFile, int repeats, bool shoo
         out["collocation_60"]["wall_s"].get<double>();
   }
   out["paper_s"] = {{"collocation_10", 1.2}, {"collocation_60", 6.3}};
-  if (!shooting) return out;
+  auto addReference = [&] {
+    const double after = referenceUs();
+    out["reference"] = {{"what", "kick dynamics jacobian, microseconds per call"},
+                        {"before_us", referenceBefore},
+                        {"after_us", after}};
+    const double unit = 1e-6 * 0.5 * (referenceBefore + after);
+    for (const char* k : {"collocation_10", "collocation_60"})
+      out[k]["wall_in_reference_calls"] = out[k]["wall_s"].get<double>() / unit;
+  };
+  if (!shooting) {
+    addReference();
+    return out;
+  }
   // the direct-shooting baseline: 11 control grid points, RK45, forward differences
   scenario::BuiltProblem shoot = scenario::buildProblem(sc, 11);
   ShootingOptions so;
@@ -188,6 +216,7 @@ nlohmann::json benchKick(const std::string& scenarioFile, int repeats, bool shoo
   const double shootWall = sr.report.wallSeconds;
   out["shooting_over_collocation_10"] = shootWall / out["collocation_10"]["wall_s"].get<double>();
   out["shooting_over_collocation_60"] = shootWall / out["collocation_60"]["wall_s"].get<double>();
+  addReference();
   return out;
 }
 
@@ -276,6 +305,8 @@ void addBenchCommand(CLI::App& app, int& exitCode) {
                   << " iterations, " << r["wall_s"].get<double>() * 1e3 << " ms, t_f " << r["t_f"]
                   << " s\n";
       }
+      std::cout << "reference (kick dynamics jacobian): " << out["reference"]["before_us"]
+                << " us before, " << out["reference"]["after_us"] << " us after\n";
       if (out.contains("shooting_11"))
         std::cout << "shooting / collocation(10) = " << out["shooting_over_collocation_10"]
                   << ", shooting / collocation(60) = " << out["shooting_over_collocation_60"]
