@@ -143,8 +143,15 @@ nlohmann::json benchKick(const std::string& scenarioFile, int repeats, bool shoo
   scenario::BuiltProblem ref = scenario::buildProblem(sc, 10);
   Phase& refPhase = ref.problem.phases.front();
   Dynamics& refDyn = *refPhase.dynamics;
-  const Eigen::VectorXd refX = 0.5 * (refPhase.guessInitial + refPhase.guessFinal);
-  const Eigen::VectorXd refU = refPhase.guessControl, refP = ref.problem.parameterGuess;
+  const int rnx = refDyn.nx(), rnu = refDyn.nu();
+  const bool guessed = refPhase.guessInitial.size() == rnx && refPhase.guessFinal.size() == rnx;
+  const Eigen::VectorXd refX =
+      guessed ? Eigen::VectorXd(0.5 * (refPhase.guessInitial + refPhase.guessFinal))
+              : Eigen::VectorXd::Zero(rnx);
+  const Eigen::VectorXd refU = refPhase.guessControl.size() == rnu
+                                   ? refPhase.guessControl
+                                   : Eigen::VectorXd(Eigen::VectorXd::Zero(rnu));
+  const Eigen::VectorXd refP = ref.problem.parameterGuess;
   Eigen::VectorXd refF(refDyn.nx());
   Eigen::MatrixXd refJx(refDyn.nx(), refDyn.nx()), refJu(refDyn.nx(), refDyn.nu()),
       refJp(refDyn.nx(), refDyn.np());
