@@ -161,6 +161,8 @@ nlohmann::json benchKick(const std::string& scenarioFile, int repeats, bool shoo
   };
   const double referenceBefore = referenceUs();
   // collocation with exact derivatives at 10 and 60 grid points
+  // the exact-derivative solves first, then the (much longer) finite-difference ones: a long
+  // stretch of load slows this VM down for a while, so the headline cases run before it
   for (int grid : {10, 60}) {
     scenario::BuiltProblem built = scenario::buildProblem(sc, grid);
     const CollocationResult r =
@@ -170,7 +172,9 @@ nlohmann::json benchKick(const std::string& scenarioFile, int repeats, bool shoo
     out["collocation_" + std::to_string(grid)]["hessian"] =
         built.collocation.hessian == HessianOption::JacobianDifferences ? "jacobian_differences"
                                                                         : "limited_memory";
-    if (!finiteDifferences) continue;
+  }
+  for (int grid : {10, 60}) {
+    if (!finiteDifferences) break;
     // the same with finite-difference Jacobians of the dynamics (the paper's Section IV-D)
     scenario::BuiltProblem fd = scenario::buildProblem(sc, grid);
     for (auto& phase : fd.problem.phases) {
