@@ -94,6 +94,41 @@ TEST(Derivatives, Brachistochrone) {
 }
 
 // The checker itself must be able to fail: a deliberately wrong Jacobian is caught.
+// The transcription keeps its grid-node dynamics when only a time-invariant phase's duration
+// changes (as in the Hessian's duration column). Its constraints and Jacobian after such a
+// change must equal a fresh transcription's at that point exactly, for time-invariant dynamics
+// (the cache is kept) and time-dependent ones (it is dropped), and again after the way back.
+TEST(Derivatives, CachesFollowADurationOnlyChange) {
+  auto brach = test::brachistochrone(2.0, 1.0, 9);
+  auto every = test::everyTermProblem(6);
+  for (auto* prob : {&brach, &every}) {
+    for (auto scheme : {CollocationScheme::HermiteSimpson, CollocationScheme::Trapezoidal}) {
+      Transcription warm(*prob, scheme);
+      const int n = warm.numVariables(), m = warm.numConstraints();
+      int duration = -1;
+      for (int i = 0; i < n; ++i)
+        if (warm.variableName(i) == "phase0.duration") duration = i;
+      ASSERT_GE(duration, 0);
+      const std::vector<double> x = randomPoint(warm, 11);
+      std::vector<double> moved = x;
+      moved[duration] *= 1.03;
+      auto evaluate = [&](Transcription& t, const std::vector<double>& at) {
+        std::vector<double> g(m), jac(t.jacobianNonZeros());
+        EXPECT_TRUE(t.constraints(at.data(), true, g.data()));
+        EXPECT_TRUE(t.jacobianValues(at.data(), false, jac.data()));
+        g.insert(g.end(), jac.begin(), jac.end());
+        return g;
+      };
+      const auto atX = evaluate(warm, x);
+      const auto atMoved = evaluate(warm, moved);
+      Transcription fresh(*prob, scheme);
+      EXPECT_EQ(atMoved, evaluate(fresh, moved)) << warm.variableName(duration);
+      EXPECT_EQ(atX, evaluate(warm, x));
+      EXPECT_NE(atX, atMoved);  // the duration does enter
+    }
+  }
+}
+
 TEST(Derivatives, CheckerDetectsWrongJacobian) {
   auto p = test::minimumTimeDoubleIntegrator(1.0, 1.0, 6);
   p.phases[0].dynamics = std::make_shared<FunctionDynamics>(
