@@ -196,22 +196,35 @@ void SparseLdl::order(const double* values) {
   ordered_ = true;
 }
 
+void SparseLdl::bucketTriplets(bool byLarger, std::vector<int>& ptr,
+                               std::vector<int>& triplets) const {
+  auto column = [&](int t) {
+    const int a = tripletRowP_[t], b = tripletColP_[t];
+    return byLarger ? std::max(a, b) : std::min(a, b);
+  };
+  ptr.assign(n_ + 1, 0);
+  for (int t = 0; t < nnz_; ++t) ++ptr[column(t) + 1];
+  for (int k = 0; k < n_; ++k) ptr[k + 1] += ptr[k];
+  std::vector<int> next(ptr.begin(), ptr.end() - 1);
+  triplets.resize(nnz_);
+  for (int t = 0; t < nnz_; ++t) triplets[next[column(t)]++] = t;
+}
+
 void SparseLdl::symbolic() {
   const int n = n_;
-  // upper triangle of P A Pᵀ by column, pointing back to the triplets
-  colPtr_.assign(n + 1, 0);
-  for (int t = 0; t < nnz_; ++t)
-    ++colPtr_[std::max(iperm_[tripletRow_[t]], iperm_[tripletCol_[t]]) + 1];
-  for (int k = 0; k < n; ++k) colPtr_[k + 1] += colPtr_[k];
-  colRow_.resize(nnz_);
-  colTriplet_.resize(nnz_);
-  std::vector<int> next(colPtr_.begin(), colPtr_.end() - 1);
+  // the permuted row and column of every triplet
+  tripletRowP_.resize(nnz_);
+  tripletColP_.resize(nnz_);
   for (int t = 0; t < nnz_; ++t) {
-    const int a = iperm_[tripletRow_[t]], b = iperm_[tripletCol_[t]];
-    const int e = next[std::max(a, b)]++;
-    colRow_[e] = std::min(a, b);
-    colTriplet_[e] = t;
+    tripletRowP_[t] = iperm_[tripletRow_[t]];
+    tripletColP_[t] = iperm_[tripletCol_[t]];
   }
+  // upper triangle of P A Pᵀ by column (the column is the larger index): the rows
+  std::vector<int> byColumn;
+  bucketTriplets(true, colPtr_, byColumn);
+  colRow_.resize(nnz_);
+  for (int e = 0; e < nnz_; ++e)
+    colRow_[e] = std::min(tripletRowP_[byColumn[e]], tripletColP_[byColumn[e]]);
   // elimination tree and column counts of L
   parent_.assign(n, -1);
   lnz_.assign(n, 0);
@@ -230,7 +243,7 @@ void SparseLdl::symbolic() {
   for (int k = 0; k < n; ++k) lp_[k + 1] = lp_[k] + lnz_[k];
   // Rows of every column of L (ascending), from the elimination-tree reach of each row.
   li_.resize(lp_[n]);
-  next.assign(lp_.begin(), lp_.end() - 1);
+  std::vector<int> next(lp_.begin(), lp_.end() - 1);
   std::fill(flag_.begin(), flag_.end(), -1);
   for (int k = 0; k < n; ++k) {
     flag_[k] = k;
@@ -284,26 +297,19 @@ void SparseLdl::symbolic() {
     updPtr_[sn + 1] = static_cast<int>(upd_.size());
   }
   rowMax_.assign(n, 0.0);
-  // the permuted row and column of every triplet (the reference of the tiny-pivot test)
-  tripletRowP_.resize(nnz_);
-  tripletColP_.resize(nnz_);
-  for (int t = 0; t < nnz_; ++t) {
-    tripletRowP_[t] = iperm_[tripletRow_[t]];
-    tripletColP_[t] = iperm_[tripletCol_[t]];
-  }
-  // lower triangle of P A Pᵀ by column, as (place in panel_, triplet) pairs
-  lowPtr_.assign(n + 1, 0);
-  for (int t = 0; t < nnz_; ++t) ++lowPtr_[std::min(tripletRowP_[t], tripletColP_[t]) + 1];
-  for (int k = 0; k < n; ++k) lowPtr_[k + 1] += lowPtr_[k];
+  // lower triangle of P A Pᵀ by column (the column is the smaller index), as (place in panel_,
+  // triplet) pairs; and the place in the target's panel of each row an update brings
+  bucketTriplets(false, lowPtr_, lowTriplet_);
   lowDest_.resize(nnz_);
-  lowTriplet_.resize(nnz_);
-  next.assign(lowPtr_.begin(), lowPtr_.end() - 1);
-  for (int t = 0; t < nnz_; ++t)
-    lowTriplet_[next[std::min(tripletRowP_[t], tripletColP_[t])]++] = t;
+  updRelPtr_.assign(upd_.size() + 1, 0);
+  updRel_.clear();
   std::vector<int> rowPos(n, 0);
+  int maxRows = 1, maxWidth = 1;
   for (int sn = 0; sn < ns; ++sn) {
     const int f = snStart_[sn], w = snStart_[sn + 1] - f;
     const int nr = snRowPtr_[sn + 1] - snRowPtr_[sn];
+    maxRows = std::max(maxRows, nr);
+    maxWidth = std::max(maxWidth, w);
     for (int i = 0; i < nr; ++i) rowPos[snRows_[snRowPtr_[sn] + i]] = i;
     for (int e = lowPtr_[f]; e < lowPtr_[f + w]; ++e) {
       const int t = lowTriplet_[e];
@@ -311,16 +317,6 @@ void SparseLdl::symbolic() {
       lowDest_[e] =
           snPanelPtr_[sn] + static_cast<long>(std::min(a, b) - f) * nr + rowPos[std::max(a, b)];
     }
-  }
-  // place in the target's panel of each row an update brings, relative to the target column
-  updRelPtr_.assign(upd_.size() + 1, 0);
-  updRel_.clear();
-  int maxRows = 1, maxWidth = 1;
-  for (int sn = 0; sn < ns; ++sn) {
-    const int nr = snRowPtr_[sn + 1] - snRowPtr_[sn];
-    maxRows = std::max(maxRows, nr);
-    maxWidth = std::max(maxWidth, snStart_[sn + 1] - snStart_[sn]);
-    for (int i = 0; i < nr; ++i) rowPos[snRows_[snRowPtr_[sn] + i]] = i;
     for (int u = updPtr_[sn]; u < updPtr_[sn + 1]; ++u) {
       const int d = upd_[u][0], first = upd_[u][1];
       for (int p = snRowPtr_[d] + first; p < snRowPtr_[d + 1]; ++p)

@@ -62,6 +62,9 @@ class SparseLdl {
  private:
   void order(const double* values);
   void symbolic();
+  // Counting sort of the triplets by column of P A Pᵀ, the larger (upper triangle) or smaller
+  // (lower triangle) of each entry's permuted indices: ptr (n + 1) and the triplets in order.
+  void bucketTriplets(bool byLarger, std::vector<int>& ptr, std::vector<int>& triplets) const;
 
   int n_ = 0, nnz_ = 0;
   std::vector<int> tripletRow_, tripletCol_;  // 0-based
@@ -69,9 +72,9 @@ class SparseLdl {
   std::vector<int> adjPtr_, adjIdx_;
   bool ordered_ = false;
   std::vector<int> perm_, iperm_;  // new index k holds old index perm_[k]
-  // upper triangle of P A Pᵀ by column: for column k, entries colPtr_[k]..colPtr_[k+1]-1 with
-  // row colRow_[e] <= k taking the value of triplet colTriplet_[e]
-  std::vector<int> colPtr_, colRow_, colTriplet_;
+  // upper triangle of P A Pᵀ by column: for column k, rows colRow_[e] <= k of its entries
+  // colPtr_[k]..colPtr_[k+1]-1 (the pattern of the elimination tree)
+  std::vector<int> colPtr_, colRow_;
   std::vector<int> parent_, lp_, li_;  // elimination tree; rows of L by column
   std::vector<int> lnz_, flag_;
   // supernodes: columns snStart_[s] .. snStart_[s+1]-1, rows snRows_[snRowPtr_[s] ..) (own
