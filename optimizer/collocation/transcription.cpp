@@ -514,8 +514,9 @@ namespace {
 
 // out = A B for small dense blocks whose B has many exact zeros (the Jacobians of dynamics:
 // identity blocks q̇ = v, diagonal activation dynamics): column by column, skipping B's zeros.
-template <class MO>
-void productSkippingZeros(const Eigen::MatrixXd& A, const Eigen::MatrixXd& B, MO&& out) {
+// A, B, out: column-major matrices or blocks of them (contiguous columns).
+template <class MA, class MB, class MO>
+void productSkippingZeros(const MA& A, const MB& B, MO&& out) {
   const Eigen::Index rows = A.rows(), inner = A.cols();
   for (Eigen::Index c = 0; c < B.cols(); ++c) {
     double* o = out.col(c).data();
@@ -909,17 +910,7 @@ void scatterLower(const int* slots, const Eigen::MatrixXd& M, double* values) {
 bool addLowerCongruence(const Eigen::MatrixXd& H, const Eigen::MatrixXd& D, int k,
                         Eigen::MatrixXd& HD, const int* slots, double* values) {
   const int c = static_cast<int>(D.cols());
-  for (int b = 0; b < c; ++b) {
-    double* hd = HD.col(b).data();
-    std::fill(hd, hd + k, 0.0);
-    const double* db = D.col(b).data();
-    for (int i = 0; i < k; ++i) {
-      const double dib = db[i];
-      if (dib == 0.0) continue;
-      const double* hi = H.col(i).data();
-      for (int r = 0; r < k; ++r) hd[r] += hi[r] * dib;
-    }
-  }
+  productSkippingZeros(H.topLeftCorner(k, k), D.topRows(k), HD.topRows(k));
   bool finite = true;
   for (int b = 0; b < c; ++b) {
     const double* hd = HD.col(b).data();
