@@ -139,7 +139,7 @@ nlohmann::json benchKick(const std::string& scenarioFile, int repeats, bool shoo
   out["scenario"] = scenarioFile;
   // A reference measured in the same run, before and after the solves: one call of the kick
   // dynamics' exact Jacobian at the guess's midpoint. This VM's speed drifts (the same binary
-  // runs up to ~1.8x slower in some spells); the solve times in reference units do not.
+  // runs up to ~1.8x slower in some spells); the reference shows in which spell a run was.
   scenario::BuiltProblem ref = scenario::buildProblem(sc, 10);
   Phase& refPhase = ref.problem.phases.front();
   Dynamics& refDyn = *refPhase.dynamics;
@@ -161,8 +161,8 @@ nlohmann::json benchKick(const std::string& scenarioFile, int repeats, bool shoo
   };
   const double referenceBefore = referenceUs();
   // collocation with exact derivatives at 10 and 60 grid points
-  // the exact-derivative solves first, then the (much longer) finite-difference ones: a long
-  // stretch of load slows this VM down for a while, so the headline cases run before it
+  // the exact-derivative solves first, close to the first reference, then the (much longer)
+  // finite-difference ones
   for (int grid : {10, 60}) {
     scenario::BuiltProblem built = scenario::buildProblem(sc, grid);
     const CollocationResult r =
