@@ -9,6 +9,7 @@ name: humanoid_walk
 description: "Humanoid walk at 0.125 m/s, 0.4 s steps, single support, mirror-periodic"
 model:
   urdf: ../models/humanoid/humanoid.urdf
+  actuators: ../models/humanoid/actuators.yaml    # XM430-W350 servos: armature, torque-speed line
   floating_base: true
   contacts:                          # sole centres, on the sole surface
     l_sole: {type: flat, size: [0.11, 0.06]}
@@ -51,7 +52,7 @@ replay:
   timestep: 0.0005
   integrator: euler
   control_rate: 1000
-  gains: {kp: 45.0, kd: 0.08}   # kp 40-50, kd 0.06-0.08 pass; kp <= 30 falls, kd >= 0.1 chatters
+  gains: {kp: 45.0, kd: 0.08}   # x0.5 to x4 at 100 Hz to 1 kHz pass (tests/gaits/servo_sweep_test.cpp)
   fall_height: 0.15
   contact:
     friction: [1.0, 0.005, 0.0001]

@@ -9,6 +9,7 @@ name: trot
 description: "Whole-body quadruped trot at 0.1 m/s, 0.5 s cycle, mirror-periodic"
 model:
   urdf: ../models/quadruped/quadruped.urdf
+  actuators: ../models/quadruped/actuators.yaml   # geared DC drives: armature, torque-speed line
   floating_base: true
   contacts:                          # foot-sphere centres
     fl_foot: {type: point, radius: 0.01396}
@@ -51,7 +52,8 @@ replay:
   timestep: 0.0005
   integrator: euler
   control_rate: 1000
-  gains: {kp: 3.0, kd: 0.03}   # leg inertias ~5e-5 kg m^2: a 1 kHz ZOH PD is unstable above kd ~0.1
+  gains: {kp: 3.0, kd: 0.03}   # stiffer gains track the joints but slow the base: the plan pins
+                               # the foot-sphere centre where MuJoCo rolls the sphere
   fall_height: 0.05
   contact:
     friction: [1.0, 0.005, 0.0001]

@@ -283,6 +283,8 @@ class Writer {
     if (model_.damping[i] != 0.0) out_ << " damping=\"" << num(model_.damping[i]) << "\"";
     if (model_.coulombFriction[i] != 0.0)
       out_ << " frictionloss=\"" << num(model_.coulombFriction[i]) << "\"";
+    // the drive's reflected rotor inertia J_r G², added to M_ii by both engines
+    if (model_.armature[i] != 0.0) out_ << " armature=\"" << num(model_.armature[i]) << "\"";
     out_ << "/>\n";
   }
 
@@ -404,9 +406,14 @@ class Writer {
       if (!model_.actuated[i]) continue;
       body << "    <motor name=\"" << escape(model_.jointName[i]) << "\" joint=\""
            << escape(model_.jointName[i]) << "\" gear=\"1\"";
-      const double e = model_.effortLimit[i];
-      if (std::isfinite(e)) {
-        body << " ctrllimited=\"true\" ctrlrange=\"" << num(-e) << " " << num(e) << "\"";
+      const bool given = !opt_.ctrlLower.empty();
+      const double lo = given ? opt_.ctrlLower[i] : -model_.effortLimit[i];
+      const double hi = given ? opt_.ctrlUpper[i] : model_.effortLimit[i];
+      if (std::isfinite(lo) || std::isfinite(hi)) {
+        // MuJoCo needs both sides: an open side gets a bound no controller reaches
+        constexpr double kOpen = 1e10;
+        body << " ctrllimited=\"true\" ctrlrange=\"" << num(std::isfinite(lo) ? lo : -kOpen) << " "
+             << num(std::isfinite(hi) ? hi : kOpen) << "\"";
       } else {
         body << " ctrllimited=\"false\"";
       }
@@ -427,6 +434,10 @@ class Writer {
 }  // namespace
 
 std::string exportMjcf(const Model& model, const MjcfOptions& options) {
+  const auto nv = static_cast<size_t>(model.nv);
+  if ((!options.ctrlLower.empty() || !options.ctrlUpper.empty()) &&
+      (options.ctrlLower.size() != nv || options.ctrlUpper.size() != nv))
+    throw std::invalid_argument("MJCF export: ctrlLower and ctrlUpper must have dim nv");
   return Writer(model, options).run();
 }
 

@@ -2,7 +2,10 @@
 
 #include <algorithm>
 #include <cmath>
+#include <random>
 #include <stdexcept>
+
+#include "colloco/model/actuators.hpp"
 
 namespace colloco::mj {
 
@@ -104,11 +107,31 @@ ReplayResult Replayer::run(const Reference& reference, const ReplayOptions& opt)
     feet.push_back(g);
   }
 
+  const long delaySteps = std::lround(opt.latency / dt);
+  if (!(opt.latency >= 0.0) || std::abs(delaySteps * dt - opt.latency) > 1e-9 * (dt + opt.latency))
+    throw std::invalid_argument("replay: the latency " + std::to_string(opt.latency) +
+                                " s is not a whole number >= 0 of MuJoCo steps of " +
+                                std::to_string(dt) + " s");
+  if (!(opt.positionNoise >= 0.0) || !(opt.velocityNoise >= 0.0))
+    throw std::invalid_argument("replay: sensor noise must be >= 0");
+  const auto bound = [&](const VecX& b, int i, double fallback) {
+    if (b.size() == 0) return fallback;
+    if (b.size() != nv) throw std::invalid_argument("replay: torque bounds must have dim nv");
+    return b[i];
+  };
+  VecX kpv(nv), kdv(nv), tauLo(nv), tauHi(nv);
+  for (int i = 0; i < nv; ++i) {
+    kpv[i] = gain(opt.kp, opt.kpDefault, i);
+    kdv[i] = gain(opt.kd, opt.kdDefault, i);
+    tauLo[i] = bound(opt.torqueLower, i, -model_.effortLimit[i]);
+    tauHi[i] = bound(opt.torqueUpper, i, model_.effortLimit[i]);
+  }
+
   DataPtr data = makeData(m_);
   mjData* d = data.get();
   mj_resetData(m_, d);
   VecX qPlan(nv), vPlan(nv), uff(nv), q(nv), v(nv), tau(nv), ff(nv);
-  VecX qs(nv), vs(nv), tauAct = VecX::Zero(nv);
+  VecX qs(nv), vs(nv), qm(nv), vm(nv), tauAct = VecX::Zero(nv);
   reference(opt.startTime, qPlan, vPlan, uff);
   if (qPlan.size() != nv || vPlan.size() != nv)
     throw std::invalid_argument("replay: the reference returned vectors of wrong dimension");
@@ -116,6 +139,50 @@ ReplayResult Replayer::run(const Reference& reference, const ReplayOptions& opt)
   d->time = opt.startTime;
   mj_forward(m_, d);
   if (opt.actuatorModel) opt.actuatorModel->reset(opt.startTime, qPlan, vPlan);
+
+  // the sensor: the last delaySteps + 1 states (a ring), with seeded noise on what is read
+  std::vector<VecX> pastQ(static_cast<size_t>(delaySteps + 1), qPlan);
+  std::vector<VecX> pastV(static_cast<size_t>(delaySteps + 1), vPlan);
+  long stepCount = 0;
+  std::mt19937 rng(opt.seed);
+  std::normal_distribution<double> normal(0.0, 1.0);
+  const auto record = [&](const VecX& qNow, const VecX& vNow) {
+    const size_t slot = static_cast<size_t>(stepCount % (delaySteps + 1));
+    pastQ[slot] = qNow;
+    pastV[slot] = vNow;
+  };
+  const auto measure = [&]() {
+    // the state delaySteps steps ago (the start state until then)
+    const long age = std::min(stepCount, delaySteps);
+    const size_t slot = static_cast<size_t>((stepCount - age) % (delaySteps + 1));
+    qm = pastQ[slot];
+    vm = pastV[slot];
+    if (opt.positionNoise > 0.0)
+      for (int i = 0; i < nv; ++i) qm[i] += opt.positionNoise * normal(rng);
+    if (opt.velocityNoise > 0.0)
+      for (int i = 0; i < nv; ++i) vm[i] += opt.velocityNoise * normal(rng);
+  };
+  long saturated = 0, evaluations = 0;
+  // τ on the actuated joints from the held reference and the measured state; vTrue: the joint
+  // speeds that set the drive's torque-speed interval
+  const auto control = [&](const VecX& vTrue) {
+    for (int i = 0; i < nv; ++i) {
+      if (actuatorOf_[i] < 0) continue;
+      double u = uff[i] + kpv[i] * (qPlan[i] - qm[i]) + kdv[i] * (vPlan[i] - vm[i]);
+      if (opt.saturate) {
+        double lo, hi;
+        torqueSpeedBounds(model_, i, vTrue[i], lo, hi);
+        lo = std::max(lo, tauLo[i]);
+        hi = std::min(hi, tauHi[i]);
+        if (u > hi || u < lo) {
+          u = std::clamp(u, lo, std::max(lo, hi));
+          ++saturated;
+        }
+      }
+      tau[i] = u;
+      ++evaluations;
+    }
+  };
 
   ReplayResult result;
   ReplayMetrics& met = result.metrics;
@@ -136,7 +203,7 @@ ReplayResult Replayer::run(const Reference& reference, const ReplayOptions& opt)
   std::vector<Vec3> prevPos(nFeet, Vec3::Zero());
   VecX sumSq = VecX::Zero(nv), maxErr = VecX::Zero(nv);
   double basePosSq = 0, baseRotSq = 0, fbSq = 0, ffSq = 0, ctrlSq = 0, actSq = 0;
-  long saturated = 0, actuatedSamples = 0;
+  long actuatedSamples = 0;
   double planX0 = 0, simX0 = 0, planX1 = 0, simX1 = 0;
   for (long k = 0; k <= controls; ++k) {
     const double t = opt.startTime + k * controlPeriod;
@@ -145,20 +212,16 @@ ReplayResult Replayer::run(const Reference& reference, const ReplayOptions& opt)
     if (qPlan.size() != nv || vPlan.size() != nv || uff.size() != nv)
       throw std::invalid_argument("replay: the reference returned vectors of wrong dimension");
 
-    // controller: PD + feedforward on the actuated joints, saturated at the effort limits
-    tau.setZero();
+    // the controller at the control instant (the held command without a servo)
+    if (k == 0) record(q, v);
+    measure();
     ff.setZero();
+    tau.setZero();
+    for (int i = 0; i < nv; ++i)
+      if (actuatorOf_[i] >= 0) ff[i] = uff[i];
+    control(v);
     for (int i = 0; i < nv; ++i) {
       if (actuatorOf_[i] < 0) continue;
-      ff[i] = uff[i];
-      double u = uff[i] + gain(opt.kp, opt.kpDefault, i) * (qPlan[i] - q[i]) +
-                 gain(opt.kd, opt.kdDefault, i) * (vPlan[i] - v[i]);
-      const double limit = model_.effortLimit[i];
-      if (opt.saturate && std::isfinite(limit) && std::abs(u) > limit) {
-        u = std::copysign(limit, u);
-        ++saturated;
-      }
-      tau[i] = u;
       ++actuatedSamples;
       const double e = qPlan[i] - q[i];
       sumSq[i] += e * e;
@@ -237,18 +300,26 @@ ReplayResult Replayer::run(const Reference& reference, const ReplayOptions& opt)
     ++met.samples;
     if (k == controls) break;
 
-    // MuJoCo integrates with the control held over the period; the actuator model runs at every
-    // MuJoCo step on MuJoCo's own state
-    for (int i = 0; i < nv; ++i) {
-      if (actuatorOf_[i] >= 0) d->ctrl[actuatorOf_[i]] = tau[i];
-    }
+    // MuJoCo integrates over the period with the reference held; the servo closes the loop and
+    // the actuator model runs at every MuJoCo step on MuJoCo's own state
     for (long s = 0; s < stepsPerControl; ++s) {
-      if (opt.actuatorModel && s > 0) {
-        readState(d, qs, vs);
-        opt.actuatorModel->step(d->time, dt, qs, vs, tauAct);
-        for (int i = 0; i < nv; ++i) d->qfrc_applied[dofAdr_[i]] = tauAct[i];
+      if (s > 0) {  // qs, vs: the state after the previous step
+        if (opt.servo) {
+          measure();
+          control(vs);
+        }
+        if (opt.actuatorModel) {
+          opt.actuatorModel->step(d->time, dt, qs, vs, tauAct);
+          for (int i = 0; i < nv; ++i) d->qfrc_applied[dofAdr_[i]] = tauAct[i];
+        }
+      }
+      for (int i = 0; i < nv; ++i) {
+        if (actuatorOf_[i] >= 0) d->ctrl[actuatorOf_[i]] = tau[i];
       }
       mj_step(m_, d);
+      ++stepCount;
+      readState(d, qs, vs);
+      record(qs, vs);
     }
   }
 
@@ -296,7 +367,7 @@ ReplayResult Replayer::run(const Reference& reference, const ReplayOptions& opt)
     met.feet.push_back(ft);
   }
   met.contactAgreement = nFeet > 0 ? agreementSum / nFeet : 0.0;
-  met.saturatedFraction = actuatedSamples > 0 ? double(saturated) / actuatedSamples : 0.0;
+  met.saturatedFraction = evaluations > 0 ? double(saturated) / evaluations : 0.0;
   return result;
 }
 

@@ -285,6 +285,34 @@ SolutionDocument loadSolutionFile(const std::string& path) {
         s.lockedJoints = m["locked_joints"].get<std::map<std::string, double>>();
       if (m.contains("balance_inertia")) s.balanceInertia = m["balance_inertia"].get<bool>();
       if (m.contains("joints")) s.joints = m["joints"].get<std::vector<std::string>>();
+      if (m.contains("actuators")) {
+        std::map<std::string, std::map<std::string, double>> values;
+        std::map<std::string, std::string> types;
+        for (const auto& [joint, drive] : m.at("actuators").items()) {
+          for (const auto& [key, x] : drive.items()) {
+            if (key == "type")
+              types[joint] = x.get<std::string>();
+            else
+              values[joint][key] = x.get<double>();
+          }
+        }
+        try {
+          s.actuators = actuatorsFromValues(values, types);
+        } catch (const std::invalid_argument& e) {
+          throw SolutionError(path + ": model.actuators: " + e.what());
+        }
+      }
+      if (m.contains("control_limits")) {
+        for (const auto& [joint, pair] : m.at("control_limits").items()) {
+          if (!pair.is_array() || pair.size() != 2)
+            throw SolutionError(path + ": model.control_limits." + joint +
+                                ": expected [lower, upper]");
+          const auto side = [](const json& x, double open) {
+            return x.is_null() ? open : x.get<double>();
+          };
+          s.controlLimits[joint] = {side(pair[0], -HUGE_VAL), side(pair[1], HUGE_VAL)};
+        }
+      }
     }
   } catch (const json::exception& e) {
     throw SolutionError(path + ": model or scenario information: " + e.what());
@@ -309,8 +337,13 @@ SolutionReplayInput inputFromSolution(const SolutionDocument& sol) {
     uo.floatingBase = sol.floatingBase;
     uo.lockedJoints = sol.lockedJoints;
     uo.balanceInertia = sol.balanceInertia;
-    auto model = std::make_shared<const Model>(loadUrdf(sol.urdf, uo));
+    Model loaded = loadUrdf(sol.urdf, uo);
+    applyActuators(loaded, sol.actuators);
+    auto model = std::make_shared<const Model>(std::move(loaded));
     in.model = model;
+    in.urdfOptions = uo;
+    in.actuators = sol.actuators;
+    in.controlLimits = sol.controlLimits;
     if (!sol.musclesFile.empty())
       in.muscles = std::make_shared<const MuscleModel>(loadMuscles(sol.musclesFile, *model));
   } catch (const std::exception& e) {
@@ -344,7 +377,36 @@ ReplaySetup replaySetup(const SolutionReplayInput& input, const SolutionReplayOp
     const YamlNode r(input.replay, input.configFile, "replay");
     r.expectKeys({"timestep", "integrator", "control_rate", "gains", "saturate", "muscles",
                   "cycles", "periodic", "feet", "foot_radius", "foot_boxes", "fall_height",
-                  "contact", "compare_open_loop"});
+                  "contact", "compare_open_loop", "servo", "latency", "sensor_noise", "model",
+                  "muscle_strength"});
+    s.replay.servo = r.boolean("servo", true);
+    s.replay.latency = r.number("latency", 0.0);
+    if (!(s.replay.latency >= 0.0) || !std::isfinite(s.replay.latency))
+      r.at("latency").fail("expected a finite number >= 0 [s]");
+    if (r.has("sensor_noise")) {
+      const YamlNode n = r.at("sensor_noise");
+      n.expectKeys({"position", "velocity", "seed"});
+      s.replay.positionNoise = n.number("position", 0.0);
+      s.replay.velocityNoise = n.number("velocity", 0.0);
+      if (!(s.replay.positionNoise >= 0.0) || !(s.replay.velocityNoise >= 0.0) ||
+          !std::isfinite(s.replay.positionNoise + s.replay.velocityNoise))
+        n.fail("position and velocity noise must be finite and >= 0");
+      const int seed = n.integer("seed", 1);
+      if (seed < 0) n.at("seed").fail("expected an integer >= 0");
+      s.replay.seed = static_cast<unsigned>(seed);
+    }
+    if (r.has("model")) {
+      fs::path file(r.string("model"));
+      if (file.is_relative()) file = fs::path(input.configFile).parent_path() / file;
+      if (!fs::is_regular_file(file))
+        r.at("model").fail("model file '" + file.string() + "' not found");
+      s.plantUrdf = file.string();
+    }
+    s.muscleStrength = r.number("muscle_strength", 1.0);
+    if (!(s.muscleStrength > 0.0) || !std::isfinite(s.muscleStrength))
+      r.at("muscle_strength").fail("expected a finite number > 0");
+    if (r.has("muscle_strength") && !input.muscles)
+      r.at("muscle_strength").fail("the model has no muscles");
     s.mjcf.timestep = r.number("timestep", s.mjcf.timestep);
     if (!(s.mjcf.timestep > 0)) r.at("timestep").fail("must be > 0");
     if (r.has("integrator")) {
@@ -593,17 +655,56 @@ SolutionReplay replaySolution(const SolutionReplayInput& input,
   const bool muscles = static_cast<bool>(input.muscles);
   const bool inLoop = muscles && setup.musclesInLoop;
 
+  // the simulated robot: the plan's, or replay.model loaded the same way with the same drives
+  std::shared_ptr<const Model> plant = input.model;
+  if (!setup.plantUrdf.empty()) {
+    Model other;
+    try {
+      other = loadUrdf(setup.plantUrdf, input.urdfOptions);
+      applyActuators(other, input.actuators);
+    } catch (const std::exception& e) {
+      throw InputFileError(input.configFile + ": replay.model: " + e.what());
+    }
+    if (other.jointName != model.jointName)
+      throw InputFileError(input.configFile + ": replay.model: " + setup.plantUrdf +
+                           " has joints [" + joined(other.jointName) + "], the plan's model [" +
+                           joined(model.jointName) + "]");
+    plant = std::make_shared<const Model>(std::move(other));
+  }
+  std::shared_ptr<const MuscleModel> plantMuscles = input.muscles;
+  if (muscles && setup.muscleStrength != 1.0) {
+    auto weaker = std::make_shared<MuscleModel>(*input.muscles);
+    for (auto& mu : weaker->muscles) mu.maxIsometricForce *= setup.muscleStrength;
+    plantMuscles = weaker;
+  }
+  // torque bounds: the plan's, within the simulated drives' effort limits
+  ReplayOptions& ro = setup.replay;
+  ro.torqueLower = VecX::Constant(model.nv, -HUGE_VAL);
+  ro.torqueUpper = VecX::Constant(model.nv, HUGE_VAL);
+  json beyondDrive = json::array();
+  for (int i = 0; i < model.nv; ++i) {
+    if (!model.actuated[i]) continue;
+    const auto it = input.controlLimits.find(model.jointName[i]);
+    const double lo = it != input.controlLimits.end() ? it->second.first : -model.effortLimit[i];
+    const double hi = it != input.controlLimits.end() ? it->second.second : model.effortLimit[i];
+    const double e = plant->effortLimit[i];
+    if (lo < -e || hi > e) beyondDrive.push_back(model.jointName[i]);
+    ro.torqueLower[i] = std::max(lo, -e);
+    ro.torqueUpper[i] = std::min(hi, e);
+  }
+  setup.mjcf.ctrlLower.assign(ro.torqueLower.data(), ro.torqueLower.data() + model.nv);
+  setup.mjcf.ctrlUpper.assign(ro.torqueUpper.data(), ro.torqueUpper.data() + model.nv);
+
   SolutionReplay out;
-  out.mjcf = exportMjcf(model, setup.mjcf);
+  out.mjcf = exportMjcf(*plant, setup.mjcf);
   const ModelPtr m = loadXmlString(out.mjcf, "model.xml");
-  const Replayer replayer(model, m.get());
+  const Replayer replayer(*plant, m.get());
 
   // the plan: one pass, or `cycles` cycles of a periodic plan
   Reference reference = trajectoryReference(
       input.model, traj, input.muscles,
       muscles && !inLoop ? MuscleFeedforward::PlannedTorque : MuscleFeedforward::None);
   const double t0 = traj.startTime(), planDuration = traj.endTime() - t0;
-  ReplayOptions& ro = setup.replay;
   ro.startTime = t0;
   ro.recordSamples = true;
   const double controlPeriod =
@@ -640,7 +741,7 @@ SolutionReplay replaySolution(const SolutionReplayInput& input,
   }
   std::unique_ptr<MuscleActuator> actuator;
   if (inLoop) {
-    actuator = std::make_unique<MuscleActuator>(input.model, input.muscles, traj);
+    actuator = std::make_unique<MuscleActuator>(plant, plantMuscles, traj);
     ro.actuatorModel = actuator.get();
   }
   out.result = replayer.run(reference, ro);
@@ -664,6 +765,16 @@ SolutionReplay replaySolution(const SolutionReplayInput& input,
   r["period_s"] = period;
   r["timestep_s"] = m->opt.timestep;
   r["control_rate_hz"] = ro.controlRate;
+  r["servo"] = ro.servo;
+  r["latency_s"] = ro.latency;
+  r["sensor_noise"] = {
+      {"position", ro.positionNoise}, {"velocity", ro.velocityNoise}, {"seed", ro.seed}};
+  r["plant_model"] = setup.plantUrdf.empty() ? json(nullptr) : json(setup.plantUrdf);
+  r["plant_mass_kg"] = plant->totalMass();
+  r["plan_mass_kg"] = model.totalMass();
+  if (muscles) r["muscle_strength"] = setup.muscleStrength;
+  // joints whose planned torque bounds exceed what the simulated drive can give
+  r["torque_bounds_beyond_drive"] = beyondDrive;
   json gains = json::object();
   for (int i = 0; i < model.nv; ++i)
     if (model.actuated[i])
@@ -688,7 +799,7 @@ SolutionReplay replaySolution(const SolutionReplayInput& input,
     open.recordSamples = false;
     std::unique_ptr<MuscleActuator> openActuator;
     if (inLoop) {
-      openActuator = std::make_unique<MuscleActuator>(input.model, input.muscles, traj);
+      openActuator = std::make_unique<MuscleActuator>(plant, plantMuscles, traj);
       open.actuatorModel = openActuator.get();
     }
     const ReplayMetrics om = replayer.run(reference, open).metrics;

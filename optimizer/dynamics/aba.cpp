@@ -65,7 +65,7 @@ const VecX& aba(const Model& model, Data& data, const Eigen::Ref<const VecX>& q,
     const Mat6& IA = data.IA[i];
     Vec6& U = data.U[i];
     U.noalias() = IA * S;
-    const double Dinv = 1.0 / S.dot(U);
+    const double Dinv = 1.0 / (S.dot(U) + model.armature[i]);  // the rotor's own inertia
     data.Dinv[i] = Dinv;
     const double ui = tau[i] - S.dot(data.pA[i]);
     data.u[i] = ui;

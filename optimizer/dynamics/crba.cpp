@@ -13,7 +13,7 @@ const MatX& crba(const Model& model, Data& data, const Eigen::Ref<const VecX>& q
   for (int i = n - 1; i >= 0; --i) {
     // F: force needed to accelerate subtree i along S_i, carried up to every ancestor j.
     Vec6 F = data.Ycrb[i] * data.S[i];
-    data.M(i, i) = data.S[i].dot(F);
+    data.M(i, i) = data.S[i].dot(F) + model.armature[i];
     int j = i;
     while (model.parent[j] >= 0) {
       F = data.liMi[j].actForce(F);

@@ -214,7 +214,7 @@ void velocityPasses(const Model& model, Data& data, DerivativeData& dd,
     r2.head<3>().noalias() += B2.transpose() * S.tail<3>();
     r2.tail<3>().setZero();
     dd.dtau_dv(i, i) = 2.0 * r1.dot(dd.dv[i]) + r2.head<3>().dot(S.head<3>());
-    data.M(i, i) = r1.dot(S);
+    data.M(i, i) = r1.dot(S) + model.armature[i];
     const int p = model.parent[i];
     if (p < 0) continue;
     Vec6 Gv;
@@ -265,7 +265,7 @@ void accelerationPasses(const Model& model, Data& data, DerivativeData& dd,
     if (p >= 0) dd.oF[p] += dd.oF[i];
     dd.oF[i] += dd.oF0[i];
     const Vec6& F = dd.oF[i];
-    data.tau[i] = S.dot(F);
+    data.tau[i] = S.dot(F) + model.armature[i] * a[i];
     const Vec6& r1 = dd.YS[i];
     const Vec6& r2 = dd.BtS[i];
     dd.dtau_dq(i, i) = r1.dot(dd.da[i]) + r2.head<3>().dot(dd.dv[i].head<3>());

@@ -25,7 +25,7 @@ const VecX& rnea(const Model& model, Data& data, const Eigen::Ref<const VecX>& q
     if (fext) data.f[i] -= (*fext)[i];
   }
   for (int i = model.nbodies - 1; i >= 0; --i) {
-    data.tau[i] = data.S[i].dot(data.f[i]);
+    data.tau[i] = data.S[i].dot(data.f[i]) + model.armature[i] * a[i];
     const int p = model.parent[i];
     if (p >= 0) data.f[p] += data.liMi[i].actForce(data.f[i]);
   }

@@ -262,6 +262,9 @@ struct Builder {
 void finalize(Model& model) {
   const int n = model.nbodies;
   model.nq = model.nv = n;
+  model.armature.assign(n, 0.0);
+  model.stallTorque.assign(n, std::numeric_limits<double>::infinity());
+  model.noLoadSpeed.assign(n, std::numeric_limits<double>::infinity());
   model.children.assign(n, {});
   model.subtreeEnd.assign(n, 0);
   for (int i = 0; i < n; ++i) {

@@ -218,6 +218,31 @@ BuiltProblem buildProblem(const Scenario& sc, int gridOverride) {
       }
     }
     applyRanges(ps.controlBounds, controlKeys, 0, phase.controlLower, phase.controlUpper);
+    // the drives' torque-speed lines (colloco/model/actuators.hpp): −τ_s <= τ + (τ_s/ω_0) v <= τ_s
+    if (!sc.muscleModel) {
+      std::vector<int> limited;
+      for (int c = 0; c < phase.nu(); ++c) {
+        const int j = model.jointIndex(controlKeys[c]);
+        if (std::isfinite(model.stallTorque[j]) && std::isfinite(model.noLoadSpeed[j]))
+          limited.push_back(c);
+      }
+      if (!limited.empty()) {
+        const int rows = static_cast<int>(limited.size());
+        Eigen::MatrixXd A = Eigen::MatrixXd::Zero(rows, phase.nx());
+        Eigen::MatrixXd B = Eigen::MatrixXd::Zero(rows, phase.nu());
+        Eigen::VectorXd lo(rows), hi(rows);
+        for (int r = 0; r < rows; ++r) {
+          const int c = limited[r], j = model.jointIndex(controlKeys[c]);
+          const double ts = model.stallTorque[j];
+          B(r, c) = 1.0;
+          A(r, nv + j) = ts / model.noLoadSpeed[j];
+          lo[r] = -ts;
+          hi[r] = ts;
+        }
+        phase.pathConstraints.push_back(std::make_shared<LinearPointConstraint>(
+            std::move(A), std::move(B), std::move(lo), std::move(hi), "torque_speed"));
+      }
+    }
 
     // boundary conditions
     const auto boundary = [&](const StateRanges& s, Eigen::VectorXd& lo, Eigen::VectorXd& hi) {
@@ -552,6 +577,33 @@ nlohmann::json solutionJson(const Scenario& sc, const ScenarioSolution& sol) {
                   {"joints", sc.model->jointName}};
   if (!sc.lockedJoints.empty()) doc["model"]["locked_joints"] = sc.lockedJoints;
   if (sc.balanceInertia) doc["model"]["balance_inertia"] = true;
+  if (!sc.actuators.empty()) {
+    json drives = json::object();
+    for (const auto& [joint, values] : actuatorValues(sc.actuators)) {
+      drives[joint] = values;
+      drives[joint]["type"] = sc.actuators.at(joint).type;
+    }
+    doc["model"]["actuators"] = drives;
+  }
+  if (!sc.muscleModel) {
+    // the plan's torque bounds per actuated joint, over all phases: the replay's ctrlrange
+    json limits = json::object();
+    for (int j = 0; j < sc.model->nv; ++j) {
+      if (!sc.model->actuated[j]) continue;
+      const double e = sc.model->effortLimit[j];
+      double lo = HUGE_VAL, hi = -HUGE_VAL;
+      for (const ScenarioPhase& ps : sc.phases) {
+        const auto it = ps.controlBounds.find(sc.model->jointName[j]);
+        const bool own = it != ps.controlBounds.end();
+        lo = std::min(lo, own ? it->second.min : -e);
+        hi = std::max(hi, own ? it->second.max : e);
+      }
+      if (std::isfinite(lo) || std::isfinite(hi))
+        limits[sc.model->jointName[j]] = {std::isfinite(lo) ? json(lo) : json(nullptr),
+                                          std::isfinite(hi) ? json(hi) : json(nullptr)};
+    }
+    doc["model"]["control_limits"] = limits;
+  }
   if (sc.muscleModel) {
     std::vector<std::string> names;
     for (const auto& m : sc.muscleModel->muscles) names.push_back(m.name);

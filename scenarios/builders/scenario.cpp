@@ -7,6 +7,7 @@
 #include <nlohmann/json.hpp>
 #include <sstream>
 
+#include "colloco/model/actuators.hpp"
 #include "colloco/nlp/ipopt_solver.hpp"
 
 namespace colloco::scenario {
@@ -589,7 +590,7 @@ Scenario parseScenario(const std::string& text, const std::string& file,
   // model
   const YamlNode modelNode = root.at("model");
   modelNode.expectKeys({"urdf", "floating_base", "muscles", "contacts", "mirror", "locked_joints",
-                        "balance_inertia"});
+                        "balance_inertia", "actuators"});
   const YamlNode urdfNode = modelNode.at("urdf");
   sc.urdf = resolve(directory, urdfNode.asString());
   sc.floatingBase = modelNode.boolean("floating_base", false);
@@ -603,7 +604,12 @@ Scenario parseScenario(const std::string& text, const std::string& file,
     for (const auto& key : lj.keys()) opts.lockedJoints[key] = lj.at(key).asNumber();
   }
   try {
-    sc.model = std::make_shared<const Model>(loadUrdf(sc.urdf, opts));
+    Model model = loadUrdf(sc.urdf, opts);
+    if (modelNode.has("actuators")) {
+      sc.actuators = readActuators(modelNode.at("actuators"), model, directory);
+      applyActuators(model, sc.actuators);
+    }
+    sc.model = std::make_shared<const Model>(std::move(model));
   } catch (const ModelError& e) {
     // a locked joint the URDF does not have is the file's key, not the URDF's fault
     const std::string what = e.what();

@@ -57,6 +57,11 @@ int runReplay(const ReplayArgs& args) {
     input.solutionJoints = sol.joints;
     input.replay = sc.replay;
     input.configFile = sc.file;
+    input.actuators = sc.actuators;
+    input.urdfOptions.floatingBase = sc.floatingBase;
+    input.urdfOptions.lockedJoints = sc.lockedJoints;
+    input.urdfOptions.balanceInertia = sc.balanceInertia;
+    input.controlLimits = sol.controlLimits;
     validation = sc.validation;
     if (!sol.musclesFile.empty() && !sc.muscleModel)
       throw InputError(args.solution + ": the solution is muscle-driven, the scenario " + sc.file +

@@ -57,6 +57,10 @@ Model randomModel(std::mt19937& rng, int index) {
   opt.links = 3 + (index * 7) % 28;
   if (index == 0) opt.links = 30;
   Model model = loadUrdfString(test::randomTreeUrdf(rng, opt), {index % 2 == 1});
+  // every third tree has drives: a reflected rotor inertia on each actuated joint
+  if (index % 3 == 0)
+    for (int i = 0; i < model.nv; ++i)
+      if (model.actuated[i]) model.armature[i] = test::randomVector(rng, 1, 0.001, 0.05)[0];
   // a frame off the origin of the last body, besides the links merged as frames
   model.addFrame("tip", model.bodyName.back(), SE3(Mat3::Identity(), Vec3(0.1, -0.05, 0.2)));
   return model;

@@ -86,6 +86,60 @@ TEST(MjcfExport, RandomTreesMatchNativeDynamics) {
   record("random_trees", worst);
 }
 
+// Drives on: armature (reflected rotor inertia) and viscous damping on every actuated joint. The
+// native M includes the armature, MuJoCo's qM its dof_armature; q̈ = M⁻¹ (τ + τ_damping − b) in
+// both. Coulomb friction is left out here: MuJoCo solves frictionloss as a constraint, the plan
+// smooths it (tests/mujoco/passive_mujoco_test.cpp checks its export and sign).
+TEST(MjcfExport, DrivesWithArmatureAndDampingMatch) {
+  std::mt19937 rng(11);
+  Worst worst;
+  for (int t = 0; t < 16; ++t) {
+    test::RandomTreeOptions opt;
+    opt.links = 2 + (t * 5) % 28;
+    UrdfOptions uo;
+    uo.floatingBase = t % 2 == 1;
+    Model model = loadUrdfString(test::randomTreeUrdf(rng, opt, "driven"), uo);
+    for (int i = 0; i < model.nv; ++i) {
+      if (!model.actuated[i]) continue;
+      model.armature[i] = test::randomVector(rng, 1, 0.001, 0.1)[0];
+      model.damping[i] = test::randomVector(rng, 1, 0.0, 0.5)[0];
+    }
+    SCOPED_TRACE("tree " + std::to_string(t));
+    test::MujocoReference ref(model, mj::loadXmlString(mj::exportMjcf(model), "driven.xml"),
+                              /*passiveForces=*/true);
+    Data data(model);
+    Worst w;
+    for (int s = 0; s < 50; ++s) {
+      VecX q = test::randomVector(rng, model.nv, -2.5, 2.5);
+      if (model.floatingBase) q[4] = test::randomVector(rng, 1, -1.2, 1.2)[0];
+      const VecX v = test::randomVector(rng, model.nv, -3, 3);
+      const VecX tau = test::randomVector(rng, model.nv, -10, 10);
+      ref.evaluate(q, v, tau);
+      crba(model, data, q);
+      w.M = std::max(w.M, test::relativeError(data.M, ref.massMatrix()));
+      w.bias =
+          std::max(w.bias, test::relativeError(nonLinearEffects(model, data, q, v), ref.bias()));
+      VecX total = tau;
+      for (int i = 0; i < model.nv; ++i) total[i] -= model.damping[i] * v[i];
+      w.acc = std::max(w.acc, test::relativeError(aba(model, data, q, v, total), ref.qacc()));
+      // RNEA at MuJoCo's q̈ gives back the applied torque, armature included
+      w.acc = std::max(w.acc, test::relativeError(rnea(model, data, q, v, ref.qacc()), total));
+    }
+    EXPECT_LT(w.M, kTolerance);
+    EXPECT_LT(w.bias, kTolerance);
+    EXPECT_LT(w.acc, kTolerance);
+    worst.add(w);
+    // the armature is what makes them agree: without it the mass matrices differ
+    Model bare = model;
+    std::fill(bare.armature.begin(), bare.armature.end(), 0.0);
+    Data bareData(bare);
+    crba(bare, bareData, VecX::Zero(bare.nv));
+    ref.evaluate(VecX::Zero(bare.nv), VecX::Zero(bare.nv), VecX::Zero(bare.nv));
+    EXPECT_GT(test::relativeError(bareData.M, ref.massMatrix()), 1e-4);
+  }
+  record("driven_trees", worst);
+}
+
 TEST(MjcfExport, ShippedModelsMatchNativeDynamics) {
   int checked = 0;
   std::mt19937 rng(11);

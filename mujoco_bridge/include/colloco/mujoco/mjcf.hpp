@@ -22,7 +22,8 @@
 // - Every native frame becomes a site of the same name on its body; contact spheres and box
 //   soles are geoms named after their frame. A floor plane; small visual capsules along the
 //   links (contype = conaffinity = 0, no mass); motors (gear 1) on the actuated joints, named like
-//   the joint, ctrlrange = ±effort limit when finite; a light and a camera.
+//   the joint, ctrlrange = MjcfOptions::ctrlLower/ctrlUpper or ±effort limit when finite; the
+//   joints' armature (reflected rotor inertia), damping and frictionloss; a light and a camera.
 #pragma once
 
 #include <limits>
@@ -72,9 +73,12 @@ struct MjcfOptions {
   std::vector<ContactBox> contactBoxes;
   bool linkCollision = false;  ///< visual link geoms also collide with the floor (fall checks)
   bool actuators = true;       ///< motors on the actuated joints
-  bool visualGeoms = true;     ///< capsules along links and spheres at joints, for rendering
-  double visualRadius = 0.0;   ///< capsule radius [m]; <= 0: 1.5 % of the model's extent
-  int offscreenWidth = 640;    ///< <visual><global offwidth offheight>, pixels
+  /// ctrlrange of the motors, dim nv (empty: ±model.effortLimit); an infinite pair leaves the
+  /// motor unlimited.
+  std::vector<double> ctrlLower, ctrlUpper;
+  bool visualGeoms = true;    ///< capsules along links and spheres at joints, for rendering
+  double visualRadius = 0.0;  ///< capsule radius [m]; <= 0: 1.5 % of the model's extent
+  int offscreenWidth = 640;   ///< <visual><global offwidth offheight>, pixels
   int offscreenHeight = 480;
 };
 

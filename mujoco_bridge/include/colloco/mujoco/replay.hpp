@@ -1,11 +1,16 @@
 // Replay of a planned motion in MuJoCo under PD + feedforward control, and tracking metrics.
 //
-// MuJoCo integrates the model exported by exportMjcf (mjcf.hpp); every control period the
-// controller reads MuJoCo's q, v (native order, mapped by joint name) and applies on each
-// actuated joint
-//     τ = sat( u_ff(t) + Kp (q*(t) − q) + Kd (v*(t) − v) ),   sat = clamp to ±effort limit,
-// held constant (zero-order hold) until the next control update. The floating base is never
-// actuated. The reference is a callable, so any plan representation can be replayed.
+// MuJoCo integrates the model exported by exportMjcf (mjcf.hpp). The controller is a servo, as
+// in a robot's joint drives: the reference q*, v* and the feedforward u_ff are sampled at the
+// control rate and held, while the PD loop closes at every MuJoCo step on the measured state
+// (MuJoCo's q, v, native order, mapped by joint name; optionally delayed by `latency` and with
+// seeded Gaussian sensor noise):
+//     τ = sat( u_ff(t_k) + Kp (q*(t_k) − q̃) + Kd (v*(t_k) − ṽ) ),
+// where sat clamps to the drive's torque interval at the current joint speed (the plan's torque
+// bounds, the effort limit and the torque–speed line of colloco/model/actuators.hpp). With
+// `servo` off the whole τ is computed at the control instants and held (zero-order hold), as a
+// torque command sent over a bus would be. The floating base is never actuated. The reference is
+// a callable, so any plan representation can be replayed.
 //
 // An optional ActuatorModel is part of the plant rather than of the controller (e.g. the kick's
 // muscles): at every MuJoCo step it maps the time and MuJoCo's own q, v to generalized forces
@@ -53,15 +58,25 @@ using ContactSchedule = std::function<bool(double t, int foot)>;
 Reference periodicReference(Reference oneCycle, double startTime, double period, VecX shift);
 
 struct ReplayOptions {
-  double startTime = 0.0;      ///< plan time at which the replay starts (MuJoCo starts there)
-  double duration = 1.0;       ///< simulated time [s]
-  double controlRate = 1000;   ///< controller updates per second; a whole number of MuJoCo steps
-  bool openLoop = false;       ///< Kp = Kd = 0: feedforward only (a diagnostic)
-  VecX kp, kd;                 ///< per-joint gains, dim nv (native order); empty: the defaults
-  double kpDefault = 100.0;    ///< [N·m/rad or N/m]
-  double kdDefault = 5.0;      ///< [N·m·s/rad or N·s/m]
-  bool saturate = true;        ///< clamp τ to ±effort limit (where finite)
-  double fallHeight = -1e300;  ///< floating base: fell when base_z drops below this [m]
+  double startTime = 0.0;     ///< plan time at which the replay starts (MuJoCo starts there)
+  double duration = 1.0;      ///< simulated time [s]
+  double controlRate = 1000;  ///< controller updates per second; a whole number of MuJoCo steps
+  bool openLoop = false;      ///< Kp = Kd = 0: feedforward only (a diagnostic)
+  VecX kp, kd;                ///< per-joint gains, dim nv (native order); empty: the defaults
+  double kpDefault = 100.0;   ///< [N·m/rad or N/m]
+  double kdDefault = 5.0;     ///< [N·m·s/rad or N·s/m]
+  bool saturate = true;       ///< clamp τ to the drive's interval (where finite)
+  /// PD at every MuJoCo step on the held reference (a servo); false: τ held over the period.
+  bool servo = true;
+  /// The plan's torque bounds per joint, dim nv (empty: ±effort limit); τ is clamped to their
+  /// intersection with the drive's limits.
+  VecX torqueLower, torqueUpper;
+  double latency =
+      0.0;  ///< the controller sees the state this long ago [s], a whole number of steps
+  double positionNoise = 0.0;          ///< std of the Gaussian noise on each measured q [rad or m]
+  double velocityNoise = 0.0;          ///< std of the noise on each measured v [rad/s or m/s]
+  unsigned seed = 1;                   ///< of the sensor noise
+  double fallHeight = -1e300;          ///< floating base: fell when base_z drops below this [m]
   std::string floorGeom = "floor";     ///< for the fall check and foot contacts
   std::vector<std::string> footGeoms;  ///< geoms allowed to touch the floor; contacts recorded
   double cyclePeriod = 0.0;   ///< > 0: a periodic gait; ReplayMetrics::cycles counts its cycles
@@ -119,9 +134,9 @@ struct ReplayMetrics {
   bool hasContactSchedule = false;      ///< plannedStance was given (agreement meaningful)
   double contactAgreement = 0.0;        ///< mean of the feet's agreement
   double footSlipMax = 0.0;             ///< largest per-foot slip [m]
-  double saturatedFraction = 0.0;       ///< share of (sample, joint) pairs clamped at the limit
-  bool fell = false;                    ///< base below fallHeight or a non-foot geom on the floor
-  double fellAt = -1.0;                 ///< time of the fall, −1 if none
+  double saturatedFraction = 0.0;  ///< share of controller evaluations × joints clamped at a limit
+  bool fell = false;               ///< base below fallHeight or a non-foot geom on the floor
+  double fellAt = -1.0;            ///< time of the fall, −1 if none
   int samples = 0;
   double cycles = 0.0;  ///< cycles completed before the end or the fall (with cyclePeriod > 0)
 };

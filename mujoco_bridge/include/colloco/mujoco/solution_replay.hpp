@@ -35,6 +35,17 @@
 //               solimp: [0.9, 0.95, 0.001, 0.5, 2],
 //               noslip_iterations: 10}   # MuJoCo's no-slip pass (0: off): sticking feet
 //     compare_open_loop: true  # also replay feedforward only and report its joint errors
+//     servo: true              # PD at every MuJoCo step on the held reference (false: the
+//                              # whole torque held over the control period)
+//     latency: 0.002           # the controller sees the state this long ago [s]
+//     sensor_noise: {position: 0.001, velocity: 0.01, seed: 1}   # Gaussian std [rad, rad/s]
+//     model: heavier.urdf      # the robot MuJoCo simulates, if not the plan's: a URDF with the
+//                              # same joints (relative to the scenario), loaded like the plan's
+//                              # model with the same drives; the controller keeps the plan's
+//     muscle_strength: 0.8     # muscles in the loop: every maximal isometric force scaled
+// The controller's torque is clamped to the plan's torque bounds (solution model.control_limits)
+// intersected with the simulated robot's effort limits and torque-speed lines; MuJoCo's
+// ctrlrange is that intersection.
 #pragma once
 
 #include <yaml-cpp/yaml.h>
@@ -46,6 +57,7 @@
 #include <string>
 #include <vector>
 
+#include "colloco/model/actuators.hpp"
 #include "colloco/model/model.hpp"
 #include "colloco/mujoco/mjcf.hpp"
 #include "colloco/mujoco/replay.hpp"
@@ -129,6 +141,9 @@ struct SolutionDocument {
   std::map<std::string, double> lockedJoints;  ///< "model.locked_joints" (UrdfOptions)
   bool balanceInertia = false;                 ///< "model.balance_inertia" (UrdfOptions)
   std::vector<std::string> joints;             ///< "model.joints", empty if absent
+  ActuatorMap actuators;                       ///< "model.actuators" (the drives, per joint)
+  /// "model.control_limits": the plan's torque bounds per actuated joint [lo, hi] (±inf: open).
+  std::map<std::string, std::pair<double, double>> controlLimits;
 };
 
 /// Reads and checks a solution file (JSON object with a "trajectory"; NaN or null values, wrong
@@ -144,6 +159,11 @@ struct SolutionReplayInput {
   std::vector<std::string> solutionJoints;  ///< joint names the solution declares (may be empty)
   YAML::Node replay;                        ///< the scenario's `replay` map (null: defaults)
   std::string configFile;                   ///< file of `replay`, for messages
+  /// How the model was loaded and its drives: replay.model loads another URDF the same way.
+  UrdfOptions urdfOptions;
+  ActuatorMap actuators;
+  /// The plan's torque bounds per joint (empty: ±effort limit), see SolutionDocument.
+  std::map<std::string, std::pair<double, double>> controlLimits;
 };
 
 /// The model (and muscles) named in the solution's "model" section, loaded from the URDF and
@@ -167,6 +187,8 @@ struct SolutionReplay {
 /// The MJCF options and replay options that `input.replay` describes (InputFileError naming the
 /// file and key for a bad value).
 struct ReplaySetup {
+  std::string plantUrdf;  ///< replay.model resolved (empty: the plan's model)
+  double muscleStrength = 1.0;
   MjcfOptions mjcf;
   ReplayOptions replay;
   bool musclesInLoop = true;

@@ -59,6 +59,16 @@ struct Model {
   /// −f_i tanh(v_i / frictionSmoothingSpeed) [N·m or N]. 0 without <dynamics> and for the
   /// floating-base coordinates. See colloco/dynamics/passive.hpp.
   std::vector<double> coulombFriction;
+  /// Reflected rotor inertia a_i >= 0 of the joint's drive [kg·m² or kg]: a rotor of inertia J_r
+  /// behind a gear of ratio G adds a_i = J_r G² to the joint's own inertia, i.e. to M_ii (what
+  /// MuJoCo calls the joint's armature). ABA, CRBA, RNEA and their derivatives include it. 0 from
+  /// a URDF (which cannot express it) and for the floating-base coordinates; set by a scenario's
+  /// model.actuators (colloco/model/actuators.hpp).
+  std::vector<double> armature;
+  /// Torque–speed line of the joint's drive (colloco/model/actuators.hpp): stall torque τ_s
+  /// [N·m or N] and no-load speed ω_0 [rad/s or m/s]; +inf (no limit) unless a drive sets them.
+  std::vector<double> stallTorque;
+  std::vector<double> noLoadSpeed;
   std::vector<std::vector<int>> children;
   std::vector<int> subtreeEnd;  ///< bodies i..subtreeEnd[i]-1 form the subtree of i
 

@@ -15,6 +15,7 @@
 #include <string>
 #include <vector>
 
+#include "colloco/model/actuators.hpp"
 #include "colloco/model/model.hpp"
 #include "colloco/muscle/muscle.hpp"
 #include "colloco/ocp/mirror.hpp"
@@ -160,6 +161,7 @@ struct Scenario {
   bool floatingBase = false;
   std::map<std::string, double> lockedJoints;  ///< model.locked_joints (a reduced model)
   bool balanceInertia = false;                 ///< model.balance_inertia
+  ActuatorMap actuators;  ///< model.actuators, already applied to `model`
   std::shared_ptr<const Model> model;
   std::shared_ptr<const MuscleModel> muscleModel;  ///< null if torque-driven
   std::vector<ContactSpec> contacts;               ///< model.contacts

@@ -1,0 +1,63 @@
+// The walk's plan replayed over the controller settings a user may choose: PD gains scaled
+// ×0.5 to ×4 and control rates from 100 Hz to 1 kHz (the servo closes its loop at every MuJoCo
+// step; the reference and feedforward update at the control rate). Every replay must meet every
+// validation threshold of the scenario. The plan is solved once; each replay runs `colloco
+// replay` on a copy of the scenario with only the replay settings changed.
+#include <gtest/gtest.h>
+#include <yaml-cpp/yaml.h>
+
+#include <filesystem>
+#include <fstream>
+
+#include "support/run_command.hpp"
+
+namespace colloco {
+namespace {
+
+namespace fs = std::filesystem;
+
+// The scenario as a YAML tree whose model files are absolute, so that a copy may live anywhere.
+YAML::Node portableScenario(const std::string& file) {
+  YAML::Node doc = YAML::LoadFile(file);
+  const fs::path dir = fs::path(file).parent_path();
+  for (const char* key : {"urdf", "actuators"}) {
+    if (doc["model"][key] && doc["model"][key].IsScalar())
+      doc["model"][key] = fs::absolute(dir / doc["model"][key].as<std::string>()).string();
+  }
+  return doc;
+}
+
+TEST(ServoSweep, WalkPassesOverGainsAndControlRates) {
+  const std::string scenario = std::string(COLLOCO_SOURCE_DIR) + "/scenarios/humanoid_walk.yaml";
+  const std::string dir = test::makeTempDir("servo_sweep");
+  const auto solved = test::runCommand(test::collocoBinary() + " optimize " + scenario +
+                                       " --quiet --out " + dir + "/plan");
+  ASSERT_EQ(solved.exitCode, 0) << solved.err;
+  const YAML::Node base = portableScenario(scenario);
+  ASSERT_TRUE(base["replay"]["gains"]["kp"]) << "the walk gives kp and kd";
+  const double kp = base["replay"]["gains"]["kp"].as<double>();
+  const double kd = base["replay"]["gains"]["kd"].as<double>();
+  int runs = 0;
+  for (double scale : {0.5, 1.0, 2.0, 4.0}) {
+    for (int rate : {100, 250, 500, 1000}) {
+      YAML::Node variant = YAML::Clone(base);
+      variant["replay"]["gains"]["kp"] = kp * scale;
+      variant["replay"]["gains"]["kd"] = kd * scale;
+      variant["replay"]["control_rate"] = rate;
+      const std::string file =
+          dir + "/walk_x" + std::to_string(scale) + "_" + std::to_string(rate) + ".yaml";
+      YAML::Emitter out;
+      out << variant;
+      test::writeFile(file, out.c_str());
+      const auto r =
+          test::runCommand(test::collocoBinary() + " replay " + dir +
+                           "/plan/solution.json --scenario " + file + " --out " + dir + "/replay");
+      EXPECT_EQ(r.exitCode, 0) << "gains x" << scale << ", " << rate << " Hz:\n" << r.out << r.err;
+      ++runs;
+    }
+  }
+  EXPECT_EQ(runs, 16);
+}
+
+}  // namespace
+}  // namespace colloco
