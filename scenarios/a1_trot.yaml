@@ -80,5 +80,8 @@ validation:
   contact_agreement: {min: 0.90}
   base_height_rms_m: {max: 0.02}
   base_orientation_rms_rad: {max: 0.05}
+  support_force_ratio: {min: 0.9, max: 1.1}   # the floor carries the weight the plan carries
+  friction_ratio: {min: 1.0}   # the floor offers the friction the plan assumed
+  feedforward_beyond_drive_fraction: {max: 0.0}   # the drives can give the planned torques
 render:
   camera: {azimuth: 60, elevation: -15, distance: 1.5}

@@ -100,5 +100,8 @@ validation:
   forward_speed_error_relative: {max: 0.10}
   contact_agreement: {min: 0.90}
   base_orientation_rms_rad: {max: 0.05}
+  support_force_ratio: {min: 0.9, max: 1.1}   # the floor carries the weight the plan carries
+  friction_ratio: {min: 1.0}   # the floor offers the friction the plan assumed
+  feedforward_beyond_drive_fraction: {max: 0.0}   # the drives can give the planned torques
 render:
   camera: {azimuth: 60, elevation: -10, distance: 2.5}

@@ -46,6 +46,7 @@ validation:
   joint_rms_rad: {max: 0.01}
   fell: {equals: false}
   reserve_to_muscle_ratio: {max: 0.1}
+  feedforward_beyond_drive_fraction: {max: 0.0}   # the drives can give the planned torques
 render:
   speed: 0.1          # the kick lasts about 0.23 s: show it ten times slower
   snapshots: 6

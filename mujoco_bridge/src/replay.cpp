@@ -162,7 +162,7 @@ ReplayResult Replayer::run(const Reference& reference, const ReplayOptions& opt)
     if (opt.velocityNoise > 0.0)
       for (int i = 0; i < nv; ++i) vm[i] += opt.velocityNoise * normal(rng);
   };
-  long saturated = 0, evaluations = 0;
+  long saturated = 0, evaluations = 0, feedforwardOutside = 0;
   // τ on the actuated joints from the held reference and the measured state; vTrue: the joint
   // speeds that set the drive's torque-speed interval
   const auto control = [&](const VecX& vTrue) {
@@ -174,6 +174,9 @@ ReplayResult Replayer::run(const Reference& reference, const ReplayOptions& opt)
         torqueSpeedBounds(model_, i, vTrue[i], lo, hi);
         lo = std::max(lo, tauLo[i]);
         hi = std::min(hi, tauHi[i]);
+        // the plan's own torque is outside what the drive gives (round-off aside)
+        const double slack = 1e-9 * std::max(1.0, std::abs(uff[i]));
+        if (uff[i] > hi + slack || uff[i] < lo - slack) ++feedforwardOutside;
         if (u > hi || u < lo) {
           u = std::clamp(u, lo, std::max(lo, hi));
           ++saturated;
@@ -195,12 +198,12 @@ ReplayResult Replayer::run(const Reference& reference, const ReplayOptions& opt)
     result.samples.assign(
         static_cast<size_t>(controls + 1),
         ReplaySample{0.0, zero, zero, zero, zero, zero, zero, zero, std::vector<bool>(nFeet, false),
-                     std::vector<bool>(nFeet, false)});
+                     std::vector<bool>(nFeet, false), std::vector<Vec3>(nFeet, Vec3::Zero())});
   }
   std::vector<bool> touching(nFeet, false), planned(nFeet, false), prevOk(nFeet, false);
   std::vector<long> agree(nFeet, 0), stance(nFeet, 0), plannedCount(nFeet, 0);
   std::vector<double> slip(nFeet, 0.0);
-  std::vector<Vec3> prevPos(nFeet, Vec3::Zero());
+  std::vector<Vec3> prevPos(nFeet, Vec3::Zero()), footForce(nFeet, Vec3::Zero());
   VecX sumSq = VecX::Zero(nv), maxErr = VecX::Zero(nv);
   double basePosSq = 0, baseRotSq = 0, fbSq = 0, ffSq = 0, ctrlSq = 0, actSq = 0;
   long actuatedSamples = 0;
@@ -242,6 +245,7 @@ ReplayResult Replayer::run(const Reference& reference, const ReplayOptions& opt)
       if (!met.fell && q[2] < opt.fallHeight) met.fell = true, met.fellAt = t;
     }
     std::fill(touching.begin(), touching.end(), false);
+    std::fill(footForce.begin(), footForce.end(), Vec3::Zero());
     for (int c = 0; c < d->ncon; ++c) {
       const int g1 = d->contact[c].geom1, g2 = d->contact[c].geom2;
       if (floor < 0 || (g1 != floor && g2 != floor)) continue;
@@ -249,6 +253,13 @@ ReplayResult Replayer::run(const Reference& reference, const ReplayOptions& opt)
       const auto it = std::find(feet.begin(), feet.end(), other);
       if (it != feet.end()) {
         touching[it - feet.begin()] = true;
+        // mj_contactForce: geom1's force on geom2 in the contact frame (rows: normal, tangents)
+        mjtNum f6[6];
+        mj_contactForce(m_, d, c, f6);
+        const mjtNum* R = d->contact[c].frame;
+        Vec3 fw(0, 0, 0);
+        for (int r = 0; r < 3; ++r) fw += f6[r] * Vec3(R[3 * r], R[3 * r + 1], R[3 * r + 2]);
+        footForce[it - feet.begin()] += other == g2 ? fw : Vec3(-fw);
       } else if (!met.fell) {
         met.fell = true;
         met.fellAt = t;
@@ -296,6 +307,7 @@ ReplayResult Replayer::run(const Reference& reference, const ReplayOptions& opt)
       s.tauActuatorModel = tauAct;
       s.footContact = touching;
       s.footPlanned = planned;
+      s.footForce = footForce;
     }
     ++met.samples;
     if (k == controls) break;
@@ -368,6 +380,7 @@ ReplayResult Replayer::run(const Reference& reference, const ReplayOptions& opt)
   }
   met.contactAgreement = nFeet > 0 ? agreementSum / nFeet : 0.0;
   met.saturatedFraction = evaluations > 0 ? double(saturated) / evaluations : 0.0;
+  met.feedforwardOutsideFraction = evaluations > 0 ? double(feedforwardOutside) / evaluations : 0.0;
   return result;
 }
 

@@ -314,6 +314,35 @@ SolutionDocument loadSolutionFile(const std::string& path) {
         }
       }
     }
+    if (s.doc.contains("contact_model")) {
+      s.planFriction = s.doc.at("contact_model").at("friction").get<double>();
+      if (!(s.planFriction > 0.0) || !std::isfinite(s.planFriction))
+        throw SolutionError(path + ": contact_model.friction must be a number > 0");
+    }
+    if (s.doc.contains("contact_forces")) {
+      const json& cf = s.doc.at("contact_forces");
+      if (!cf.is_array() || cf.size() != s.trajectory.phases.size())
+        throw SolutionError(path + ": \"contact_forces\" must have one entry per trajectory phase");
+      for (size_t p = 0; p < cf.size(); ++p) {
+        std::map<std::string, std::vector<Vec3>> phase;
+        const size_t n = s.trajectory.phases[p].times.size();
+        for (const auto& [contact, entry] : cf[p].at("contacts").items()) {
+          std::vector<Vec3> forces;
+          for (const auto& f : entry.at("force")) {
+            const auto a = f.get<std::vector<double>>();
+            if (a.size() != 3 || !std::isfinite(a[0] + a[1] + a[2]))
+              throw SolutionError(path + ": contact_forces." + contact +
+                                  ": expected finite [fx, fy, fz]");
+            forces.emplace_back(a[0], a[1], a[2]);
+          }
+          if (forces.size() != n)
+            throw SolutionError(path + ": contact_forces." + contact +
+                                ": one force per grid point expected");
+          phase[contact] = std::move(forces);
+        }
+        s.planForces.push_back(std::move(phase));
+      }
+    }
   } catch (const json::exception& e) {
     throw SolutionError(path + ": model or scenario information: " + e.what());
   }
@@ -344,6 +373,8 @@ SolutionReplayInput inputFromSolution(const SolutionDocument& sol) {
     in.urdfOptions = uo;
     in.actuators = sol.actuators;
     in.controlLimits = sol.controlLimits;
+    in.planForces = sol.planForces;
+    in.planFriction = sol.planFriction;
     if (!sol.musclesFile.empty())
       in.muscles = std::make_shared<const MuscleModel>(loadMuscles(sol.musclesFile, *model));
   } catch (const std::exception& e) {
@@ -578,6 +609,7 @@ json metricsJson(const Model& model, const ReplayMetrics& met, bool periodicOrCo
   r["feedback_torque_rms"] = number(met.feedbackTorqueRms);
   r["controller_torque_rms"] = number(met.controllerTorqueRms);
   r["saturated_fraction"] = met.saturatedFraction;
+  r["feedforward_beyond_drive_fraction"] = met.feedforwardOutsideFraction;
   r["samples"] = met.samples;
   json joints = json::array();
   for (const auto& j : met.joints) {
@@ -614,7 +646,9 @@ std::string timeseriesCsv(const Model& model, const ReplayOptions& opt, const Re
       if (actuatorModel) o << ',' << n << "_tau_actuator";
     }
   }
-  for (const auto& f : opt.footGeoms) o << ',' << f << "_contact," << f << "_planned";
+  for (const auto& f : opt.footGeoms)
+    o << ',' << f << "_contact," << f << "_planned," << f << "_force_x," << f << "_force_y," << f
+      << "_force_z";
   o << '\n';
   for (const auto& s : res.samples) {
     o << s.t;
@@ -626,10 +660,74 @@ std::string timeseriesCsv(const Model& model, const ReplayOptions& opt, const Re
       }
     }
     for (size_t f = 0; f < s.footContact.size(); ++f)
-      o << ',' << int(s.footContact[f]) << ',' << int(s.footPlanned[f]);
+      o << ',' << int(s.footContact[f]) << ',' << int(s.footPlanned[f]) << ',' << s.footForce[f].x()
+        << ',' << s.footForce[f].y() << ',' << s.footForce[f].z();
     o << '\n';
   }
   return o.str();
+}
+
+// The plan's force on foot `contact` at time t (linear between grid points; zero when the plan
+// has that contact in swing). Periodic plans: t is taken within the cycle.
+Vec3 plannedForce(const SolutionReplayInput& input, const std::string& contact, double t) {
+  const Trajectory& traj = input.trajectory;
+  const int p = std::clamp(traj.phaseAt(t), 0, static_cast<int>(traj.phases.size()) - 1);
+  if (static_cast<size_t>(p) >= input.planForces.size()) return Vec3::Zero();
+  const auto it = input.planForces[p].find(contact);
+  if (it == input.planForces[p].end()) return Vec3::Zero();
+  const TrajectoryPhase& ph = traj.phases[p];
+  const int j = ph.interval(t);
+  const double t0 = ph.times[j], t1 = ph.times[j + 1];
+  const double s = t1 > t0 ? std::clamp((t - t0) / (t1 - t0), 0.0, 1.0) : 0.0;
+  return (1.0 - s) * it->second[j] + s * it->second[j + 1];
+}
+
+// Contact forces, plan against MuJoCo, over the control samples (see replaySolution's header).
+void contactForceMetrics(const SolutionReplayInput& input, const ReplayOptions& ro,
+                         const ReplayResult& res, double period, double friction, json& r) {
+  const std::vector<std::string>& feet = ro.footGeoms;
+  const char* keys[] = {
+      "normal_force_rms_error_bw", "support_force_ratio", "impact_peak_bw", "friction_use_max_sim",
+      "friction_use_max_plan",     "plan_friction",       "sim_friction",   "friction_ratio"};
+  for (const char* k : keys) r[k] = nullptr;
+  r["contact_forces"] = json::array();
+  if (feet.empty() || input.planForces.empty() || res.samples.empty()) return;
+  const double weight = input.model->totalMass() * input.model->gravity.norm();
+  const double t0 = input.trajectory.startTime();
+  const double loaded = 0.05 * weight / static_cast<double>(feet.size());  // a foot bears load
+  double errSq = 0, simSum = 0, planSum = 0, peak = 0, useSim = 0, usePlan = 0;
+  std::vector<double> footErrSq(feet.size(), 0.0), footPeak(feet.size(), 0.0);
+  for (const ReplaySample& smp : res.samples) {
+    const double tc = period > 0 ? t0 + std::fmod(std::max(0.0, smp.t - t0), period) : smp.t;
+    for (size_t f = 0; f < feet.size(); ++f) {
+      const Vec3 fp = plannedForce(input, feet[f], tc);
+      const Vec3& fs = smp.footForce[f];
+      const double e = fs.z() - fp.z();
+      errSq += e * e;
+      footErrSq[f] += e * e;
+      simSum += fs.z();
+      planSum += fp.z();
+      peak = std::max(peak, fs.z());
+      footPeak[f] = std::max(footPeak[f], fs.z());
+      if (fs.z() > loaded) useSim = std::max(useSim, fs.head<2>().norm() / (friction * fs.z()));
+      if (fp.z() > loaded) usePlan = std::max(usePlan, fp.head<2>().norm() / (friction * fp.z()));
+    }
+  }
+  const double n = static_cast<double>(res.samples.size());
+  r["normal_force_rms_error_bw"] = number(std::sqrt(errSq / (n * feet.size())) / weight);
+  r["support_force_ratio"] = planSum > 0 ? number(simSum / planSum) : json(nullptr);
+  r["impact_peak_bw"] = number(peak / weight);
+  r["friction_use_max_sim"] = number(useSim);
+  r["friction_use_max_plan"] = number(usePlan);
+  r["plan_friction"] = input.planFriction > 0 ? json(input.planFriction) : json(nullptr);
+  r["sim_friction"] = friction;
+  r["friction_ratio"] =
+      input.planFriction > 0 ? number(friction / input.planFriction) : json(nullptr);
+  for (size_t f = 0; f < feet.size(); ++f)
+    r["contact_forces"].push_back(
+        {{"geom", feet[f]},
+         {"normal_force_rms_error_bw", number(std::sqrt(footErrSq[f] / n) / weight)},
+         {"peak_bw", number(footPeak[f] / weight)}});
 }
 
 }  // namespace
@@ -756,6 +854,7 @@ SolutionReplay replaySolution(const SolutionReplayInput& input,
   } else {
     r["base_height_rms_m"] = nullptr;
   }
+  contactForceMetrics(input, ro, out.result, periodic ? period : 0.0, setup.mjcf.friction[0], r);
   r["open_loop"] = ro.openLoop;
   r["mode"] = !muscles ? "torque" : (inLoop ? "muscles_in_loop" : "muscle_torque_feedforward");
   r["duration_s"] = ro.duration;

@@ -3,6 +3,7 @@
 #include <sys/stat.h>
 #include <unistd.h>
 
+#include <array>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -12,6 +13,7 @@
 #include <optional>
 #include <stdexcept>
 
+#include "colloco/dynamics/kinematics.hpp"
 #include "colloco/muscle/musculoskeletal_dynamics.hpp"
 #include "colloco/nlp/ipopt_solver.hpp"
 #include "colloco/nlp/report_json.hpp"
@@ -638,6 +640,71 @@ nlohmann::json solutionJson(const Scenario& sc, const ScenarioSolution& sol) {
                              {"optimized", k < sc.phases.size()}});
   }
   doc["trajectory"] = traj.toJson();
+
+  // the plan's contact forces (world axes, on the robot) at every grid point of every phase,
+  // from the phase's own constrained dynamics at the planned state and torques; flat contacts
+  // also give the wrench's moment and the centre of pressure on the ground (z = 0)
+  if (!sc.muscleModel) {
+    json contactForces = json::array();
+    for (const auto& ph : traj.phases) {
+      json phaseForces = json::object();
+      std::vector<std::string> points, flats;
+      for (const auto& c : ph.contacts) {
+        const ContactSpec* spec = sc.contact(c);
+        (spec && spec->type == ContactSpec::Type::Flat ? flats : points).push_back(c);
+      }
+      std::shared_ptr<PointContactDynamics> pd;
+      std::shared_ptr<FlatContactDynamics> fd;
+      if (!points.empty() && flats.empty())
+        pd = std::make_shared<PointContactDynamics>(sc.model, framesOf(*sc.model, points));
+      else if (!flats.empty() && points.empty())
+        fd = std::make_shared<FlatContactDynamics>(sc.model, framesOf(*sc.model, flats));
+      std::vector<std::string> names = pd ? points : flats;
+      std::vector<std::vector<std::array<double, 3>>> f(names.size()), cop(names.size());
+      if (pd || fd) {
+        Dynamics& dyn = pd ? static_cast<Dynamics&>(*pd) : static_cast<Dynamics&>(*fd);
+        Eigen::VectorXd xdot(ph.nx()), x(ph.nx()), u(ph.nu()), p(0);
+        Data data(*sc.model);
+        for (int j = 0; j < ph.gridPoints(); ++j) {
+          x = ph.states.col(j);
+          u = ph.controls.col(j);
+          dyn.eval(ph.times[j], x, u, p, xdot);
+          for (size_t k = 0; k < names.size(); ++k) {
+            const int kk = static_cast<int>(k);
+            if (pd) {
+              const auto fk = pd->contactForces().segment<3>(3 * kk);
+              f[k].push_back({fk[0], fk[1], fk[2]});
+            } else {
+              const auto w = fd->wrench().segment<6>(6 * kk);  // [moment; force] at the frame
+              f[k].push_back({w[3], w[4], w[5]});
+              // the frame's origin r0 on the ground; CoP where the moment about it has no
+              // horizontal part: c = r0 + (−n_y, n_x) / f_z
+              forwardKinematics(*sc.model, data, x.head(sc.nv()));
+              const Vec3 r0 = framePlacement(*sc.model, data, sc.model->frameIndex(names[k])).p;
+              const double fz = w[5];
+              if (fz > 1e-9)
+                cop[k].push_back({r0.x() - w[1] / fz, r0.y() + w[0] / fz, 0.0});
+              else
+                cop[k].push_back({r0.x(), r0.y(), 0.0});
+            }
+          }
+        }
+      }
+      for (size_t k = 0; k < names.size(); ++k) {
+        phaseForces[names[k]] = {{"force", f[k]}};
+        if (fd) phaseForces[names[k]]["cop"] = cop[k];
+      }
+      contactForces.push_back({{"name", ph.name}, {"times", ph.times}, {"contacts", phaseForces}});
+    }
+    doc["contact_forces"] = contactForces;
+    // the largest friction coefficient any phase's constraints allow the plan: the floor it was
+    // made for
+    double mu = 0.0;
+    for (const ScenarioPhase& ps : sc.phases)
+      if (!ps.contacts.empty() && ps.constraints.friction)
+        mu = std::max(mu, *ps.constraints.friction);
+    if (mu > 0.0) doc["contact_model"] = {{"friction", mu}};
+  }
 
   if (sc.muscleModel && !traj.phases.empty()) {
     const MuscleModel& mm = *sc.muscleModel;

@@ -851,6 +851,11 @@ Scenario parseScenario(const std::string& text, const std::string& file,
   };
   opaque("replay", sc.replay);
   opaque("validation", sc.validation);
+  if (root.has("validation") && sc.validation.size() == 0)
+    root.at("validation")
+        .fail(
+            "a validation must list at least one check (leave the key out for the recommended "
+            "checks)");
   opaque("render", sc.render);
   completeReplayDefaults(sc);
   return sc;

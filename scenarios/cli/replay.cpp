@@ -62,6 +62,8 @@ int runReplay(const ReplayArgs& args) {
     input.urdfOptions.lockedJoints = sc.lockedJoints;
     input.urdfOptions.balanceInertia = sc.balanceInertia;
     input.controlLimits = sol.controlLimits;
+    input.planForces = sol.planForces;
+    input.planFriction = sol.planFriction;
     validation = sc.validation;
     if (!sol.musclesFile.empty() && !sc.muscleModel)
       throw InputError(args.solution + ": the solution is muscle-driven, the scenario " + sc.file +
@@ -80,9 +82,9 @@ int runReplay(const ReplayArgs& args) {
   }
 
   bool passed = true;
-  if (validation && !validation.IsNull()) {
-    const YamlNode v(validation, scenarioFile, "validation");
-    replay.report["validation"] = validateReplay(replay.report["replay"], v);
+  if (!scenarioFile.empty()) {
+    replay.report["validation"] =
+        validateScenarioReplay(replay.report["replay"], validation, scenarioFile);
     passed = replay.report["validation"]["passed"].get<bool>();
   }
   const std::string outDir = args.out.empty() ? "renders/" + input.name : args.out;

@@ -345,18 +345,14 @@ int replayValidateRender(const RunArgs& args, Progress& progress, const RunScena
                 (rep.value("fell", false) ? ", FELL" : ", did not fall"));
 
   // 3. validate
-  bool passed = true;
-  if (sc.validation && !sc.validation.IsNull()) {
-    const YamlNode v(sc.validation, sc.file, "validation");
-    replay.report["validation"] = validateReplay(rep, v);
-    passed = replay.report["validation"]["passed"].get<bool>();
-    for (const auto& c : replay.report["validation"]["checks"]) {
-      progress.done(std::string("  ") + (c["passed"].get<bool>() ? "pass  " : "FAIL  ") +
-                    c["name"].get<std::string>() + " = " + c["value"].dump() + "  " +
-                    c["limit"].dump());
-    }
-  } else {
-    replay.report["validation"] = {{"passed", true}, {"checks", nlohmann::json::array()}};
+  replay.report["validation"] = validateScenarioReplay(rep, sc.validation, sc.file);
+  const bool passed = replay.report["validation"]["passed"].get<bool>();
+  if (replay.report["validation"]["recommended"].get<bool>())
+    progress.done("  (no validation in the scenario: the recommended checks)");
+  for (const auto& c : replay.report["validation"]["checks"]) {
+    progress.done(std::string("  ") + (c["passed"].get<bool>() ? "pass  " : "FAIL  ") +
+                  c["name"].get<std::string>() + " = " + c["value"].dump() + "  " +
+                  c["limit"].dump());
   }
   mj::writeReplayOutputs(outDir.string(), replay);
 

@@ -1,6 +1,7 @@
 #include "urdf_edit.hpp"
 
 #include <cstdio>
+#include <regex>
 #include <stdexcept>
 
 namespace colloco::test {
@@ -29,6 +30,34 @@ std::string withJointDynamics(const std::string& urdf,
     pos = close;
   }
   out += urdf.substr(pos);
+  return out;
+}
+
+std::string withScaledMasses(const std::string& urdf, double factor) {
+  // value="...", ixx="..." etc. inside <mass .../> and <inertia .../> tags only
+  static const std::regex tag("<(mass|inertia)\\b[^>]*>");
+  static const std::regex attribute("\\b(value|ixx|ixy|ixz|iyy|iyz|izz)=\"([^\"]*)\"");
+  std::string out;
+  auto last = urdf.cbegin();
+  for (auto it = std::sregex_iterator(urdf.begin(), urdf.end(), tag); it != std::sregex_iterator();
+       ++it) {
+    out.append(last, urdf.cbegin() + it->position());
+    const std::string t = it->str();
+    std::string scaled;
+    auto tl = t.cbegin();
+    for (auto a = std::sregex_iterator(t.begin(), t.end(), attribute); a != std::sregex_iterator();
+         ++a) {
+      scaled.append(tl, t.cbegin() + a->position());
+      char buf[64];
+      std::snprintf(buf, sizeof(buf), "%.17g", std::stod((*a)[2].str()) * factor);
+      scaled += (*a)[1].str() + "=\"" + buf + "\"";
+      tl = t.cbegin() + a->position() + a->length();
+    }
+    scaled.append(tl, t.cend());
+    out += scaled;
+    last = urdf.cbegin() + it->position() + it->length();
+  }
+  out.append(last, urdf.cend());
   return out;
 }
 

@@ -97,6 +97,8 @@ struct ReplaySample {
   VecX tauActuatorModel;          ///< τ_act of the actuator model at t (0 without one)
   std::vector<bool> footContact;  ///< per ReplayOptions::footGeoms: touching the floor
   std::vector<bool> footPlanned;  ///< per foot: planned stance (false without a schedule)
+  /// per foot: the floor's force on the foot geom, summed over its contacts, world axes [N]
+  std::vector<Vec3> footForce;
 };
 
 /// Per foot: contact-schedule agreement and slip.
@@ -135,8 +137,11 @@ struct ReplayMetrics {
   double contactAgreement = 0.0;        ///< mean of the feet's agreement
   double footSlipMax = 0.0;             ///< largest per-foot slip [m]
   double saturatedFraction = 0.0;  ///< share of controller evaluations × joints clamped at a limit
-  bool fell = false;               ///< base below fallHeight or a non-foot geom on the floor
-  double fellAt = -1.0;            ///< time of the fall, −1 if none
+  /// share of controller evaluations × joints whose planned torque u_ff alone lies outside the
+  /// drive's interval (a plan the simulated drives cannot follow)
+  double feedforwardOutsideFraction = 0.0;
+  bool fell = false;     ///< base below fallHeight or a non-foot geom on the floor
+  double fellAt = -1.0;  ///< time of the fall, −1 if none
   int samples = 0;
   double cycles = 0.0;  ///< cycles completed before the end or the fall (with cyclePeriod > 0)
 };

@@ -144,6 +144,11 @@ struct SolutionDocument {
   ActuatorMap actuators;                       ///< "model.actuators" (the drives, per joint)
   /// "model.control_limits": the plan's torque bounds per actuated joint [lo, hi] (±inf: open).
   std::map<std::string, std::pair<double, double>> controlLimits;
+  /// "contact_forces": per trajectory phase, contact → the plan's force on the robot at each grid
+  /// point (world axes [N]); empty when the file has none.
+  std::vector<std::map<std::string, std::vector<Vec3>>> planForces;
+  /// "contact_model.friction": the friction coefficient the plan's constraints allow (0: none).
+  double planFriction = 0.0;
 };
 
 /// Reads and checks a solution file (JSON object with a "trajectory"; NaN or null values, wrong
@@ -164,6 +169,9 @@ struct SolutionReplayInput {
   ActuatorMap actuators;
   /// The plan's torque bounds per joint (empty: ±effort limit), see SolutionDocument.
   std::map<std::string, std::pair<double, double>> controlLimits;
+  /// The plan's contact forces per trajectory phase (SolutionDocument::planForces; may be empty).
+  std::vector<std::map<std::string, std::vector<Vec3>>> planForces;
+  double planFriction = 0.0;  ///< SolutionDocument::planFriction
 };
 
 /// The model (and muscles) named in the solution's "model" section, loaded from the URDF and
@@ -206,7 +214,16 @@ ReplaySetup replaySetup(const SolutionReplayInput& input, const SolutionReplayOp
 /// forward_speed_error_relative (|sim − plan| / |plan|) and contact_agreement (null where not
 /// applicable), feedback_ratio,
 /// "joints" (per joint), "feet", and for muscle models "muscles" (reserve and muscle torque RMS
-/// and their ratio). Throws SolutionError (bad solution) or InputFileError (bad replay map).
+/// and their ratio). Contact forces, the plan's (solution "contact_forces", linear between grid
+/// points, zero in swing) against MuJoCo's floor force on each foot geom at every control sample:
+/// normal_force_rms_error_bw (RMS of f_z,sim − f_z,plan over feet and samples, over the plan's
+/// body weight), support_force_ratio (mean total f_z in MuJoCo over the plan's: 1 when the floor
+/// carries the weight the plan carries), impact_peak_bw, friction_use_max_sim and
+/// friction_use_max_plan (largest |f_t| / (μ_sim f_z) over loaded samples), plan_friction,
+/// sim_friction and friction_ratio (μ_sim / μ_plan), and per foot "contact_forces"; null without
+/// contacts. Saturation: saturated_fraction, feedforward_beyond_drive_fraction, and
+/// torque_bounds_beyond_drive (joints whose planned bounds exceed the simulated drive's).
+/// Throws SolutionError (bad solution) or InputFileError (bad replay map).
 SolutionReplay replaySolution(const SolutionReplayInput& input,
                               const SolutionReplayOptions& options = {});
 

@@ -1,0 +1,144 @@
+// The verdict can fail: plans replayed on a robot or a floor they were not made for, and a plan
+// its drives cannot follow, fail validation, each on the check that measures the mismatch.
+//   - the trot and the walk on their robot with every link mass and inertia ×1.5:
+//     support_force_ratio (MuJoCo's floor carries 1.5× the weight the plan's forces carry);
+//   - the trot and the walk on a floor with friction 0.2: friction_ratio (the plan assumed 0.5);
+//   - the kick with muscles 20 % weaker: reserve_to_muscle_ratio;
+//   - the Bryson-Denham example, whose planned force exceeds the slider's 1 N effort limit:
+//     feedforward_beyond_drive_fraction (of the recommended checks; the file has none).
+// Each mismatch is a copy of the shipped scenario with only its replay settings changed.
+#include <gtest/gtest.h>
+#include <yaml-cpp/yaml.h>
+
+#include <filesystem>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <sstream>
+
+#include "support/run_command.hpp"
+#include "support/urdf_edit.hpp"
+
+namespace colloco {
+namespace {
+
+namespace fs = std::filesystem;
+const std::string kSource = COLLOCO_SOURCE_DIR;
+
+std::string readText(const std::string& path) {
+  std::ifstream in(path);
+  std::stringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+// The scenario as a YAML tree whose model files are absolute, so that a copy may live anywhere.
+YAML::Node portableScenario(const std::string& file) {
+  YAML::Node doc = YAML::LoadFile(file);
+  const fs::path dir = fs::path(file).parent_path();
+  for (const char* key : {"urdf", "actuators", "muscles"}) {
+    if (doc["model"][key] && doc["model"][key].IsScalar())
+      doc["model"][key] = fs::absolute(dir / doc["model"][key].as<std::string>()).string();
+  }
+  return doc;
+}
+
+void writeYaml(const std::string& path, const YAML::Node& doc) {
+  YAML::Emitter out;
+  out << doc;
+  test::writeFile(path, out.c_str());
+}
+
+// The checks that failed in a replay's report.json.
+std::vector<std::string> failedChecks(const std::string& report) {
+  std::ifstream in(report);
+  const nlohmann::json doc = nlohmann::json::parse(in);
+  std::vector<std::string> out;
+  for (const auto& c : doc.at("validation").at("checks"))
+    if (!c.at("passed").get<bool>()) out.push_back(c.at("name").get<std::string>());
+  return out;
+}
+
+bool contains(const std::vector<std::string>& v, const std::string& s) {
+  return std::find(v.begin(), v.end(), s) != v.end();
+}
+
+class Mismatch : public ::testing::TestWithParam<const char*> {
+ protected:
+  void SetUp() override {
+    dir_ = test::makeTempDir(std::string("mismatch_") + GetParam());
+    scenario_ = kSource + "/scenarios/" + GetParam() + ".yaml";
+    const auto r = test::runCommand(test::collocoBinary() + " optimize " + scenario_ +
+                                    " --quiet --out " + dir_ + "/plan");
+    ASSERT_EQ(r.exitCode, 0) << r.err;
+  }
+  // Replays the plan with `variant` (a copy of the scenario) and returns the failed checks.
+  std::vector<std::string> replay(const YAML::Node& variant, const std::string& name) {
+    const std::string file = dir_ + "/" + name + ".yaml";
+    writeYaml(file, variant);
+    const auto r = test::runCommand(test::collocoBinary() + " replay " + dir_ +
+                                    "/plan/solution.json --scenario " + file + " --quiet --out " +
+                                    dir_ + "/" + name);
+    EXPECT_EQ(r.exitCode, 1) << name << ": validation must fail\n" << r.err;
+    return failedChecks(dir_ + "/" + name + "/report.json");
+  }
+  std::string dir_, scenario_;
+};
+
+TEST_P(Mismatch, NominalReplayPasses) {
+  const auto r = test::runCommand(test::collocoBinary() + " replay " + dir_ +
+                                  "/plan/solution.json --scenario " + scenario_ +
+                                  " --quiet --out " + dir_ + "/nominal");
+  EXPECT_EQ(r.exitCode, 0) << r.err;
+}
+
+TEST_P(Mismatch, HeavierRobotFails) {
+  YAML::Node v = portableScenario(scenario_);
+  const std::string heavy = dir_ + "/heavy.urdf";
+  test::writeFile(heavy,
+                  test::withScaledMasses(readText(v["model"]["urdf"].as<std::string>()), 1.5));
+  v["replay"]["model"] = heavy;
+  const auto failed = replay(v, "heavy");
+  EXPECT_TRUE(contains(failed, "support_force_ratio"));
+}
+
+TEST_P(Mismatch, SlipperyFloorFails) {
+  YAML::Node v = portableScenario(scenario_);
+  YAML::Node friction;
+  friction.push_back(0.2);
+  friction.push_back(0.005);
+  friction.push_back(0.0001);
+  v["replay"]["contact"]["friction"] = friction;
+  const auto failed = replay(v, "slippery");
+  EXPECT_TRUE(contains(failed, "friction_ratio"));
+}
+
+INSTANTIATE_TEST_SUITE_P(Gaits, Mismatch, ::testing::Values("trot", "humanoid_walk"));
+
+TEST(MismatchKick, WeakerMusclesFail) {
+  const std::string dir = test::makeTempDir("mismatch_kick");
+  const std::string scenario = kSource + "/scenarios/kick.yaml";
+  ASSERT_EQ(test::runCommand(test::collocoBinary() + " optimize " + scenario + " --quiet --out " +
+                             dir + "/plan")
+                .exitCode,
+            0);
+  YAML::Node v = portableScenario(scenario);
+  v["replay"]["muscle_strength"] = 0.8;
+  writeYaml(dir + "/weak.yaml", v);
+  const auto r = test::runCommand(test::collocoBinary() + " replay " + dir +
+                                  "/plan/solution.json --scenario " + dir +
+                                  "/weak.yaml --quiet --out " + dir + "/weak");
+  EXPECT_EQ(r.exitCode, 1) << r.err;
+  EXPECT_TRUE(contains(failedChecks(dir + "/weak/report.json"), "reserve_to_muscle_ratio"));
+}
+
+TEST(MismatchDrives, BrysonDenhamSaturatesAndFails) {
+  const std::string dir = test::makeTempDir("mismatch_bd");
+  const auto r =
+      test::runCommand(test::collocoBinary() + " run " + kSource +
+                       "/scenarios/examples/bryson_denham.yaml --no-render --out " + dir);
+  EXPECT_EQ(r.exitCode, 1) << r.out << r.err;
+  EXPECT_TRUE(contains(failedChecks(dir + "/report.json"), "feedforward_beyond_drive_fraction"));
+}
+
+}  // namespace
+}  // namespace colloco
