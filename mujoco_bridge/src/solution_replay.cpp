@@ -314,6 +314,7 @@ SolutionDocument loadSolutionFile(const std::string& path) {
         }
       }
     }
+    if (s.doc.contains("plan_checks")) s.planChecks = s.doc.at("plan_checks");
     if (s.doc.contains("contact_model")) {
       s.planFriction = s.doc.at("contact_model").at("friction").get<double>();
       if (!(s.planFriction > 0.0) || !std::isfinite(s.planFriction))
@@ -375,6 +376,7 @@ SolutionReplayInput inputFromSolution(const SolutionDocument& sol) {
     in.controlLimits = sol.controlLimits;
     in.planForces = sol.planForces;
     in.planFriction = sol.planFriction;
+    in.planChecks = sol.planChecks;
     if (!sol.musclesFile.empty())
       in.muscles = std::make_shared<const MuscleModel>(loadMuscles(sol.musclesFile, *model));
   } catch (const std::exception& e) {
@@ -855,6 +857,13 @@ SolutionReplay replaySolution(const SolutionReplayInput& input,
     r["base_height_rms_m"] = nullptr;
   }
   contactForceMetrics(input, ro, out.result, periodic ? period : 0.0, setup.mjcf.friction[0], r);
+  const json& pc = input.planChecks;
+  const bool checked = pc.is_object();
+  r["plan_state_bounds_violated_fraction"] =
+      checked ? pc.at("state_bounds").at("violated_fraction") : json(nullptr);
+  r["plan_path_violated_fraction"] = checked ? pc.at("path_violated_fraction") : json(nullptr);
+  r["plan_reintegration_drift_max"] =
+      checked ? pc.at("reintegration").at("position_drift_max") : json(nullptr);
   r["open_loop"] = ro.openLoop;
   r["mode"] = !muscles ? "torque" : (inLoop ? "muscles_in_loop" : "muscle_torque_feedforward");
   r["duration_s"] = ro.duration;

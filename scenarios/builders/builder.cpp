@@ -21,6 +21,7 @@
 #include "colloco/ocp/contact_phase.hpp"
 #include "colloco/ocp/flat_contact.hpp"
 #include "colloco/scenario/joint_space_dynamics.hpp"
+#include "colloco/scenario/plan_checks.hpp"
 
 namespace colloco::scenario {
 
@@ -640,6 +641,7 @@ nlohmann::json solutionJson(const Scenario& sc, const ScenarioSolution& sol) {
                              {"optimized", k < sc.phases.size()}});
   }
   doc["trajectory"] = traj.toJson();
+  doc["plan_checks"] = planChecks(buildProblem(sc), sol.result.trajectory, sc.nv());
 
   // the plan's contact forces (world axes, on the robot) at every grid point of every phase,
   // from the phase's own constrained dynamics at the planned state and torques; flat contacts

@@ -64,6 +64,7 @@ int runReplay(const ReplayArgs& args) {
     input.controlLimits = sol.controlLimits;
     input.planForces = sol.planForces;
     input.planFriction = sol.planFriction;
+    input.planChecks = sol.planChecks;
     validation = sc.validation;
     if (!sol.musclesFile.empty() && !sc.muscleModel)
       throw InputError(args.solution + ": the solution is muscle-driven, the scenario " + sc.file +

@@ -149,6 +149,8 @@ struct SolutionDocument {
   std::vector<std::map<std::string, std::vector<Vec3>>> planForces;
   /// "contact_model.friction": the friction coefficient the plan's constraints allow (0: none).
   double planFriction = 0.0;
+  /// "plan_checks": the plan between its nodes and re-integrated (null when absent).
+  nlohmann::json planChecks;
 };
 
 /// Reads and checks a solution file (JSON object with a "trajectory"; NaN or null values, wrong
@@ -172,6 +174,7 @@ struct SolutionReplayInput {
   /// The plan's contact forces per trajectory phase (SolutionDocument::planForces; may be empty).
   std::vector<std::map<std::string, std::vector<Vec3>>> planForces;
   double planFriction = 0.0;  ///< SolutionDocument::planFriction
+  nlohmann::json planChecks;  ///< SolutionDocument::planChecks
 };
 
 /// The model (and muscles) named in the solution's "model" section, loaded from the URDF and
@@ -222,7 +225,10 @@ ReplaySetup replaySetup(const SolutionReplayInput& input, const SolutionReplayOp
 /// friction_use_max_plan (largest |f_t| / (μ_sim f_z) over loaded samples), plan_friction,
 /// sim_friction and friction_ratio (μ_sim / μ_plan), and per foot "contact_forces"; null without
 /// contacts. Saturation: saturated_fraction, feedforward_beyond_drive_fraction, and
-/// torque_bounds_beyond_drive (joints whose planned bounds exceed the simulated drive's).
+/// torque_bounds_beyond_drive (joints whose planned bounds exceed the simulated drive's). The
+/// plan's own checks (solution "plan_checks", colloco/scenario/plan_checks.hpp) as
+/// plan_state_bounds_violated_fraction, plan_path_violated_fraction and
+/// plan_reintegration_drift_max (null when the solution has none).
 /// Throws SolutionError (bad solution) or InputFileError (bad replay map).
 SolutionReplay replaySolution(const SolutionReplayInput& input,
                               const SolutionReplayOptions& options = {});
