@@ -15,3 +15,8 @@ target_include_directories(colloco_optimizer PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/
 target_link_libraries(colloco_optimizer
   PUBLIC Eigen3::Eigen nlohmann_json::nlohmann_json yaml-cpp
   PRIVATE urdfdom::urdfdom_model console_bridge::console_bridge PkgConfig::IPOPT)
+# TinyXML (the parser urdfdom uses): the URDF check reads the document before urdfdom does
+find_path(TINYXML_INCLUDE_DIR tinyxml.h REQUIRED)
+find_library(TINYXML_LIBRARY tinyxml REQUIRED)
+target_include_directories(colloco_optimizer PRIVATE ${TINYXML_INCLUDE_DIR})
+target_link_libraries(colloco_optimizer PRIVATE ${TINYXML_LIBRARY})

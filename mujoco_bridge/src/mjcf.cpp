@@ -1,4 +1,5 @@
 #include "colloco/mujoco/mjcf.hpp"
+#include "colloco/util/file_io.hpp"
 
 #include <unistd.h>
 
@@ -431,27 +432,7 @@ std::string exportMjcf(const Model& model, const MjcfOptions& options) {
 }
 
 void writeFileAtomically(const std::string& path, const std::string& content) {
-  namespace fs = std::filesystem;
-  const fs::path target(path);
-  fs::path tmp = target;
-  tmp += ".tmp." + std::to_string(::getpid());
-  {
-    std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
-    if (out) out.write(content.data(), static_cast<std::streamsize>(content.size()));
-    out.close();
-    if (!out) {
-      std::error_code ignored;
-      fs::remove(tmp, ignored);
-      throw std::runtime_error(path + ": cannot write the file");
-    }
-  }
-  std::error_code ec;
-  fs::rename(tmp, target, ec);
-  if (ec) {
-    std::error_code ignored;
-    fs::remove(tmp, ignored);
-    throw std::runtime_error(path + ": cannot write the file: " + ec.message());
-  }
+  colloco::writeFileAtomically(path, content);
 }
 
 void writeMjcf(const std::string& path, const Model& model, const MjcfOptions& options) {

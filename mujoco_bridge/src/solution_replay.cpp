@@ -10,6 +10,7 @@
 
 #include "colloco/dynamics/crba.hpp"
 #include "colloco/dynamics/data.hpp"
+#include "colloco/util/file_io.hpp"
 #include "colloco/util/yaml_reader.hpp"
 
 namespace colloco::mj {
@@ -709,7 +710,7 @@ SolutionReplay replaySolution(const SolutionReplayInput& input,
 void writeReplayOutputs(const std::string& dir, const SolutionReplay& replay) {
   std::error_code ec;
   fs::create_directories(dir, ec);
-  if (ec) throw std::runtime_error("cannot create directory " + dir + ": " + ec.message());
+  if (ec) throw OutputError(dir + ": cannot create the directory: " + ec.message());
   const fs::path d(dir);
   writeFileAtomically((d / "model.xml").string(), replay.mjcf);
   writeFileAtomically((d / "timeseries.csv").string(), replay.timeseriesCsv);

@@ -6,12 +6,13 @@
 
 #include <cmath>
 #include <fstream>
-#include <functional>
 #include <map>
 #include <mutex>
 #include <sstream>
 
 #include "colloco/model/model.hpp"
+#include "colloco/util/file_io.hpp"
+#include "urdf_check.hpp"
 
 namespace colloco {
 
@@ -19,18 +20,6 @@ const char* const kFloatingBaseJointNames[6] = {"base_x",   "base_y",     "base_
                                                 "base_yaw", "base_pitch", "base_roll"};
 
 namespace {
-
-// Collects urdfdom's console messages so that they can be put into our error message.
-class CollectingHandler : public console_bridge::OutputHandler {
- public:
-  void log(const std::string& text, console_bridge::LogLevel level, const char*, int) override {
-    if (level >= console_bridge::CONSOLE_BRIDGE_LOG_WARN) {
-      if (!messages.empty()) messages += "; ";
-      messages += text;
-    }
-  }
-  std::string messages;
-};
 
 std::mutex& parserMutex() {
   static std::mutex m;
@@ -108,8 +97,32 @@ struct Builder {
     return I;
   }
 
-  // Adds `link` (and its subtree) as part of body `body` at placement bodyMlink.
-  void addLink(const urdf::Link& link, int body, const SE3& bodyMlink) {
+  // One step of the depth-first walk over the URDF tree: a link to add as part of body `body`
+  // at placement bodyMlink, or a joint whose child link hangs there. The walk keeps its own
+  // stack, so a chain of any length loads; children are visited in urdfdom's order, and bodies
+  // and frames are numbered in pre-order.
+  struct Step {
+    const urdf::Link* link;
+    const urdf::Joint* joint;  // null: add `link` itself; else add `joint` with child `link`
+    int body;
+    SE3 bodyMlink;
+  };
+
+  void addTree(const urdf::Link& root, int rootBody) {
+    std::vector<Step> stack{{&root, nullptr, rootBody, SE3::Identity()}};
+    while (!stack.empty()) {
+      const Step step = stack.back();
+      stack.pop_back();
+      if (step.joint) {
+        addJoint(*step.joint, *step.link, step.body, step.bodyMlink, stack);
+      } else {
+        addLink(*step.link, step.body, step.bodyMlink, stack);
+      }
+    }
+  }
+
+  // Adds `link` as part of body `body` at placement bodyMlink; its child joints go on `stack`.
+  void addLink(const urdf::Link& link, int body, const SE3& bodyMlink, std::vector<Step>& stack) {
     Frame frame;
     frame.name = link.name;
     frame.body = body;
@@ -124,12 +137,14 @@ struct Builder {
         model.rootInertia = model.rootInertia + I;
       }
     }
-    for (const auto& joint : link.child_joints) {
+    // reversed, so that the first child joint is taken off the stack first
+    for (auto it = link.child_joints.rbegin(); it != link.child_joints.rend(); ++it) {
+      const auto& joint = *it;
       const auto child = urdfModel.getLink(joint->child_link_name);
       if (!child)
         fail("joint '" + joint->name + "'",
              "child link '" + joint->child_link_name + "' does not exist");
-      addJoint(*joint, *child, body, bodyMlink);
+      stack.push_back({child.get(), joint.get(), body, bodyMlink});
     }
   }
 
@@ -158,12 +173,14 @@ struct Builder {
     return SE3(Eigen::AngleAxisd(value, axis).toRotationMatrix(), Vec3::Zero());
   }
 
-  void addJoint(const urdf::Joint& joint, const urdf::Link& child, int body, const SE3& bodyMlink) {
+  // Adds `joint` (a body, or nothing if fixed or locked); its child link goes on `stack`.
+  void addJoint(const urdf::Joint& joint, const urdf::Link& child, int body, const SE3& bodyMlink,
+                std::vector<Step>& stack) {
     const std::string where = "joint '" + joint.name + "'";
     const auto locked = options.lockedJoints.find(joint.name);
     const SE3 placement = bodyMlink * toSE3(joint.parent_to_joint_origin_transform);
     if (locked != options.lockedJoints.end()) {
-      addLink(child, body, placement * lockedMotion(joint, locked->second));
+      stack.push_back({&child, nullptr, body, placement * lockedMotion(joint, locked->second)});
       model.lockedJoints[joint.name] = locked->second;
       return;
     }
@@ -177,7 +194,7 @@ struct Builder {
     }
     switch (joint.type) {
       case urdf::Joint::FIXED:
-        addLink(child, body, placement);
+        stack.push_back({&child, nullptr, body, placement});
         return;
       case urdf::Joint::REVOLUTE:
       case urdf::Joint::CONTINUOUS:
@@ -232,7 +249,7 @@ struct Builder {
     }
     model.damping.push_back(damping);
     model.coulombFriction.push_back(friction);
-    addLink(child, index, SE3::Identity());
+    stack.push_back({&child, nullptr, index, SE3::Identity()});
   }
 
   void addFloatingBase() {
@@ -300,27 +317,56 @@ void checkMovesMass(const Model& model, const std::string& source) {
   }
 }
 
+// Releases a urdfdom model without recursion: each link owns its children through
+// shared pointers, so dropping the root of a long chain would destroy it one nested call per
+// link.
+struct FlatRelease {
+  urdf::ModelInterfaceSharedPtr& model;
+  ~FlatRelease() {
+    if (!model) return;
+    for (auto& [name, link] : model->links_) {
+      (void)name;
+      link->child_links.clear();
+      link->child_joints.clear();
+    }
+  }
+};
+
 }  // namespace
 
 Model loadUrdfString(const std::string& xml, const UrdfOptions& options,
                      const std::string& sourceName) {
+  // every reason comes from this check: urdfdom's own messages are never formatted (below)
+  const detail::UrdfCounts declared = detail::checkUrdfText(xml, sourceName);
   urdf::ModelInterfaceSharedPtr urdfModel;
-  std::string messages;
+  const FlatRelease release{urdfModel};
+  std::string failure;
   {
     std::lock_guard<std::mutex> lock(parserMutex());
-    CollectingHandler handler;
-    console_bridge::useOutputHandler(&handler);
+    // urdfdom passes text from the file as the format string of console_bridge's log call
+    // (e.g. a "%n" in an <origin>): with no output handler and level NONE, console_bridge
+    // returns before formatting anything
+    const console_bridge::LogLevel level = console_bridge::getLogLevel();
+    console_bridge::noOutputHandler();
+    console_bridge::setLogLevel(console_bridge::CONSOLE_BRIDGE_LOG_NONE);
     try {
       urdfModel = urdf::parseURDF(xml);
     } catch (const std::exception& e) {
-      handler.messages += e.what();
+      failure = e.what();
     }
+    console_bridge::setLogLevel(level);
     console_bridge::restorePreviousOutputHandler();
-    messages = handler.messages;
   }
   if (!urdfModel) {
-    throw ModelError(sourceName + ": not a valid URDF: " +
-                     (messages.empty() ? std::string("parser rejected the document") : messages));
+    throw ModelError(sourceName + ": not a valid URDF: urdfdom rejected the document" +
+                     (failure.empty() ? std::string() : " (" + failure + ")"));
+  }
+  // urdfdom drops elements it cannot read; after the check above nothing may be missing
+  if (urdfModel->links_.size() != declared.links || urdfModel->joints_.size() != declared.joints) {
+    throw ModelError(sourceName + ": urdfdom read " + std::to_string(urdfModel->links_.size()) +
+                     " links and " + std::to_string(urdfModel->joints_.size()) +
+                     " joints of the file's " + std::to_string(declared.links) + " and " +
+                     std::to_string(declared.joints));
   }
   // a link that is the child of two joints closes a kinematic loop
   std::map<std::string, std::string> parentJointOf;
@@ -360,7 +406,7 @@ Model loadUrdfString(const std::string& xml, const UrdfOptions& options,
     builder.addFloatingBase();
     rootBody = 5;
   }
-  builder.addLink(*root, rootBody, SE3::Identity());
+  builder.addTree(*root, rootBody);
   if (model.nbodies == 0) {
     throw ModelError(sourceName + ": the URDF has no movable joint (and no floating base)");
   }
@@ -370,11 +416,10 @@ Model loadUrdfString(const std::string& xml, const UrdfOptions& options,
 }
 
 Model loadUrdf(const std::string& path, const UrdfOptions& options) {
-  std::ifstream in(path);
-  if (!in) throw ModelError(path + ": cannot open the file");
-  std::stringstream buffer;
-  buffer << in.rdbuf();
-  return loadUrdfString(buffer.str(), options, path);
+  std::string text;
+  const std::string error = readWholeFile(path, text);
+  if (!error.empty()) throw ModelError(path + ": cannot read the URDF: " + error);
+  return loadUrdfString(text, options, path);
 }
 
 int Model::jointIndex(const std::string& n) const {

@@ -1,4 +1,5 @@
 #include "colloco/trajectory/trajectory.hpp"
+#include "colloco/util/file_io.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -232,10 +233,7 @@ Trajectory Trajectory::fromJson(const nlohmann::json& j) {
 }
 
 void Trajectory::save(const std::string& path) const {
-  std::ofstream out(path);
-  if (!out) throw std::runtime_error("cannot write trajectory file " + path);
-  out << toJson().dump(1) << "\n";
-  if (!out) throw std::runtime_error("failed writing trajectory file " + path);
+  writeFileAtomically(path, toJson().dump(1) + "\n");
 }
 
 Trajectory Trajectory::load(const std::string& path) {

@@ -1,33 +1,119 @@
 #include "colloco/util/yaml_reader.hpp"
 
+#include <algorithm>
 #include <cmath>
-#include <fstream>
-#include <sstream>
+#include <cstring>
+#include <map>
+
+#include "colloco/util/file_io.hpp"
 
 namespace colloco {
 
 YamlNode::YamlNode(YAML::Node node, std::string file, std::string path)
     : node_(std::move(node)), file_(std::move(file)), path_(std::move(path)) {}
 
-YamlNode YamlNode::parse(const std::string& text, const std::string& file) {
-  try {
-    YAML::Node root = YAML::Load(text);
-    if (!root.IsDefined() || root.IsNull()) {
-      throw InputFileError(file + ": the file is empty");
+namespace {
+
+// Deepest nesting of flow collections ([...], {...}) a file may have: yaml-cpp parses them
+// recursively, so a deeper one would overflow the stack. Scenario and muscle files need a few.
+constexpr int kMaxFlowNesting = 64;
+// Nodes a document may expand to (aliases count once per use), against alias bombs.
+constexpr size_t kMaxNodes = 2000000;
+
+// Line where flow nesting first exceeds kMaxFlowNesting, or 0. Quoted scalars and comments are
+// skipped; anything else that looks like a bracket counts (an overestimate is harmless here).
+int tooDeepFlow(const std::string& s) {
+  int depth = 0, line = 1;
+  char quote = 0;
+  bool comment = false;
+  for (size_t i = 0; i < s.size(); ++i) {
+    const char c = s[i];
+    if (c == '\n') {
+      ++line;
+      comment = false;
+      continue;
     }
-    return YamlNode(root, file, "");
-  } catch (const YAML::ParserException& e) {
-    throw InputFileError(file + ":" + std::to_string(e.mark.line + 1) +
-                         ": not valid YAML: " + e.msg);
+    if (comment) continue;
+    if (quote) {
+      if (c == quote) quote = 0;
+      continue;
+    }
+    if ((c == '"' || c == '\'') && (i == 0 || std::strchr(" \t[{,:", s[i - 1]))) {
+      quote = c;
+    } else if (c == '#' && (i == 0 || s[i - 1] == ' ' || s[i - 1] == '\t')) {
+      comment = true;
+    } else if (c == '[' || c == '{') {
+      if (++depth > kMaxFlowNesting) return line;
+    } else if (c == ']' || c == '}') {
+      depth = std::max(0, depth - 1);
+    }
+  }
+  return 0;
+}
+
+// Every map of the document: scalar keys, each key once (yaml-cpp keeps the first of two
+// equal keys without a word). Iterative, so the depth of the document does not matter.
+void checkMaps(const YAML::Node& root, const std::string& file) {
+  std::vector<YAML::Node> stack{root};
+  size_t visited = 0;
+  while (!stack.empty()) {
+    const YAML::Node node = stack.back();
+    stack.pop_back();
+    if (++visited > kMaxNodes)
+      throw InputFileError(file + ": the document expands to more than " +
+                           std::to_string(kMaxNodes) + " nodes (aliases)");
+    if (node.IsSequence()) {
+      for (auto it = node.begin(); it != node.end(); ++it) stack.push_back(*it);
+    } else if (node.IsMap()) {
+      std::map<std::string, int> seen;
+      for (auto it = node.begin(); it != node.end(); ++it) {
+        const int line = it->first.Mark().line + 1;
+        if (!it->first.IsScalar())
+          throw InputFileError(file + ":" + std::to_string(line) +
+                               ": a key must be a plain name, not a list or a map");
+        const std::string& key = it->first.Scalar();
+        const auto [first, inserted] = seen.emplace(key, line);
+        if (!inserted)
+          throw InputFileError(file + ":" + std::to_string(line) + ": key '" + key +
+                               "' appears twice in the same map (first on line " +
+                               std::to_string(first->second) + ")");
+        stack.push_back(it->second);
+      }
+    }
   }
 }
 
+}  // namespace
+
+YamlNode YamlNode::parse(const std::string& text, const std::string& file) {
+  const size_t bad = firstInvalidUtf8(text);
+  if (bad != std::string::npos)
+    throw InputFileError(file + ":" + std::to_string(lineAt(text, bad)) +
+                         ": not valid UTF-8 (byte offset " + std::to_string(bad) + ")");
+  if (const int line = tooDeepFlow(text))
+    throw InputFileError(file + ":" + std::to_string(line) + ": lists or maps nested more than " +
+                         std::to_string(kMaxFlowNesting) + " deep");
+  YAML::Node root;
+  try {
+    root = YAML::Load(text);
+  } catch (const YAML::Exception& e) {
+    throw InputFileError(file + ":" + std::to_string(e.mark.line + 1) +
+                         ": not valid YAML: " + e.msg);
+  }
+  if (!root.IsDefined() || root.IsNull()) throw InputFileError(file + ": the file is empty");
+  try {
+    checkMaps(root, file);
+  } catch (const YAML::Exception& e) {
+    throw InputFileError(file + ":" + std::to_string(e.mark.line + 1) + ": " + e.msg);
+  }
+  return YamlNode(root, file, "");
+}
+
 YamlNode YamlNode::load(const std::string& file) {
-  std::ifstream in(file, std::ios::binary);
-  if (!in) throw InputFileError(file + ": cannot open the file");
-  std::stringstream buffer;
-  buffer << in.rdbuf();
-  return parse(buffer.str(), file);
+  std::string text;
+  const std::string error = readWholeFile(file, text);
+  if (!error.empty()) throw InputFileError(file + ": cannot read the file: " + error);
+  return parse(text, file);
 }
 
 void YamlNode::fail(const std::string& message) const {

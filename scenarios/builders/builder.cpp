@@ -1,4 +1,5 @@
 #include "colloco/scenario/builder.hpp"
+#include "colloco/util/file_io.hpp"
 
 #include <sys/stat.h>
 #include <unistd.h>
@@ -632,24 +633,10 @@ void writeJsonAtomically(const nlohmann::json& doc, const std::string& path) {
   const fs::path dir = target.has_parent_path() ? target.parent_path() : fs::path(".");
   std::error_code ec;
   fs::create_directories(dir, ec);
-  if (ec) throw std::runtime_error("cannot create directory " + dir.string() + ": " + ec.message());
-  std::string tmpl = (dir / ("." + target.filename().string() + ".XXXXXX")).string();
-  const int fd = mkstemp(tmpl.data());
-  if (fd < 0) throw std::runtime_error("cannot create a temporary file in " + dir.string());
-  const std::string text = doc.dump(1) + "\n";
-  bool ok = ::fchmod(fd, 0644) == 0;
-  for (size_t done = 0; ok && done < text.size();) {
-    const ssize_t w = ::write(fd, text.data() + done, text.size() - done);
-    ok = w > 0;
-    if (ok) done += static_cast<size_t>(w);
-  }
-  ok = ::fsync(fd) == 0 && ok;
-  ok = ::close(fd) == 0 && ok;
-  if (ok) ok = std::rename(tmpl.c_str(), path.c_str()) == 0;
-  if (!ok) {
-    std::remove(tmpl.c_str());
-    throw std::runtime_error("cannot write " + path);
-  }
+  if (ec) throw OutputError(dir.string() + ": cannot create the directory: " + ec.message());
+  // invalid UTF-8 is refused by the readers; replacing it here keeps dump() from throwing
+  writeFileAtomically(path, doc.dump(1, ' ', false, nlohmann::json::error_handler_t::replace) +
+                                "\n");
 }
 
 }  // namespace colloco::scenario

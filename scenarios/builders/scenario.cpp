@@ -8,6 +8,7 @@
 #include <sstream>
 
 #include "colloco/nlp/ipopt_solver.hpp"
+#include "colloco/util/file_io.hpp"
 
 namespace colloco::scenario {
 
@@ -857,12 +858,11 @@ const ContactSpec* Scenario::contact(const std::string& frame) const {
 }
 
 Scenario loadScenario(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw InputFileError(path + ": cannot open the scenario file");
-  std::stringstream buffer;
-  buffer << in.rdbuf();
+  std::string text;
+  const std::string error = readWholeFile(path, text);
+  if (!error.empty()) throw InputFileError(path + ": cannot read the scenario file: " + error);
   const std::string dir = fs::path(path).parent_path().string();
-  return parseScenario(buffer.str(), path, dir.empty() ? "." : dir);
+  return parseScenario(text, path, dir.empty() ? "." : dir);
 }
 
 }  // namespace colloco::scenario

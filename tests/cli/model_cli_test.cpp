@@ -134,7 +134,7 @@ INSTANTIATE_TEST_SUITE_P(
         BadCase{"MissingFile", "model /nonexistent/robot.urdf",
                 "/nonexistent/robot.urdf: cannot open"},
         BadCase{"Malformed", "model " + kBad + "malformed.urdf",
-                "malformed.urdf: not a valid URDF"},
+                "malformed.urdf:3: not well-formed XML"},
         BadCase{"Planar", "model " + kBad + "planar_joint.urdf",
                 "joint 'slider_plane': planar joints"},
         BadCase{"Floating", "model " + kBad + "floating_joint.urdf",
