@@ -303,7 +303,8 @@ SolutionReplayInput inputFromSolution(const SolutionDocument& sol) {
   if (sol.urdf.empty())
     throw SolutionError(sol.file +
                         ": the solution names no model (\"model.urdf\"); give --scenario");
-  if (!fs::is_regular_file(sol.urdf))
+  std::error_code urdfError;
+  if (!fs::is_regular_file(sol.urdf, urdfError))
     throw SolutionError(sol.file + ": model.urdf '" + sol.urdf + "' not found; give --scenario");
   try {
     UrdfOptions uo;

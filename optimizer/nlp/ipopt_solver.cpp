@@ -112,13 +112,18 @@ class TnlpAdapter : public Ipopt::TNLP {
                              Ipopt::Index, const Ipopt::IpoptData*,
                              Ipopt::IpoptCalculatedQuantities*) override {
     report_.iterations = iter;
+    const double elapsed = std::chrono::duration<double>(Clock::now() - start_).count();
+    if (elapsed > options_.maxWallSeconds) {
+      wallTimeExceeded_ = true;
+      return false;
+    }
     if (!options_.iterationCallback) return true;
     IterationInfo info;
     info.iteration = iter;
     info.objective = obj_value;
     info.primalInfeasibility = inf_pr;
     info.dualInfeasibility = inf_du;
-    info.elapsedSeconds = std::chrono::duration<double>(Clock::now() - start_).count();
+    info.elapsedSeconds = elapsed;
     return options_.iterationCallback(info);
   }
   void finalize_solution(Ipopt::SolverReturn, Ipopt::Index n, const Ipopt::Number* x,
@@ -134,6 +139,7 @@ class TnlpAdapter : public Ipopt::TNLP {
   }
 
   bool finalized() const { return finalized_; }
+  bool wallTimeExceeded() const { return wallTimeExceeded_; }
 
  private:
   SparseNlp& nlp_;
@@ -143,6 +149,7 @@ class TnlpAdapter : public Ipopt::TNLP {
   std::vector<double> xl_, xu_, gl_, gu_;
   Clock::time_point start_;
   bool finalized_ = false;
+  bool wallTimeExceeded_ = false;
 };
 
 const char* statusName(Ipopt::ApplicationReturnStatus s) {
@@ -288,6 +295,7 @@ void runIpopt(SparseNlp& nlp, const SolverOptions& options, const char* linearSo
 
   // an empty file name: never read a stray ipopt.opt from the working directory
   Ipopt::ApplicationReturnStatus status = app->Initialize("");
+  bool wallTimeExceeded = false;
   if (!optionsOk) status = Ipopt::Invalid_Option;
   if (status == Ipopt::Solve_Succeeded) {
     Ipopt::SmartPtr<TnlpAdapter> tnlp = new TnlpAdapter(nlp, options, exactHessian, report);
@@ -296,6 +304,7 @@ void runIpopt(SparseNlp& nlp, const SolverOptions& options, const char* linearSo
       if (!reportsIpoptCpuTimes(options)) cheapClock.emplace();
       status = app->OptimizeTNLP(Ipopt::SmartPtr<Ipopt::TNLP>(GetRawPtr(tnlp)));
     }
+    wallTimeExceeded = tnlp->wallTimeExceeded();
     auto stats = app->Statistics();
     if (IsValid(stats)) report.iterations = stats->IterationCount();
     if (!tnlp->finalized()) {
@@ -307,6 +316,7 @@ void runIpopt(SparseNlp& nlp, const SolverOptions& options, const char* linearSo
   }
   report.ipoptReturnCode = static_cast<int>(status);
   report.status = statusName(status);
+  if (wallTimeExceeded) report.status = "max_wall_time";
   report.converged =
       status == Ipopt::Solve_Succeeded || status == Ipopt::Solved_To_Acceptable_Level;
 }

@@ -139,6 +139,12 @@ void installRemovalOnSignal() {
   sigaction(SIGTERM, &action, nullptr);
 }
 
+void createDirectories(const std::string& dir) {
+  std::error_code ec;
+  std::filesystem::create_directories(dir, ec);
+  if (ec) throw OutputError(dir + ": cannot create the directory: " + ec.message());
+}
+
 void moveIntoPlace(const std::string& tmp, const std::string& path) {
   if (::rename(tmp.c_str(), path.c_str()) != 0) writeFailed(path, tmp, errno);
   unregisterTemporaryFile(tmp);

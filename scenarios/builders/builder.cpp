@@ -4,6 +4,7 @@
 #include <sys/stat.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -93,6 +94,7 @@ void applyRanges(const std::map<std::string, Range>& ranges, const std::vector<s
 SolverOptions solverOptions(const Scenario& sc) {
   SolverOptions o;
   o.verbose = sc.solver.verbose;
+  o.maxWallSeconds = sc.solver.maxWallTime;
   // defaults measured on the kick (see scenarios/builders/README.md): L-BFGS Hessian
   o.set("hessian_approximation", "limited-memory");
   if (sc.solver.hessian == "jacobian_differences") o.set("hessian_approximation", "exact");
@@ -506,6 +508,58 @@ Trajectory completeCycle(const Scenario& sc, const Trajectory& solved) {
   return out;
 }
 
+namespace {
+
+// Reorders the rows of `guess` to the problem's state and control names, phase by phase; a
+// guess from another model (a name missing) is refused, whatever its sizes. Returns the reason,
+// or an empty string.
+std::string matchGuessByName(const OptimalControlProblem& problem, Trajectory& guess) {
+  const auto reorder = [](const std::vector<std::string>& want,
+                          const std::vector<std::string>& have, const Eigen::MatrixXd& rows,
+                          const std::string& what, const std::string& phase,
+                          Eigen::MatrixXd& out) -> std::string {
+    if (want.empty()) return "";
+    if (rows.size() == 0) {
+      out = rows;
+      return "";
+    }
+    if (have.size() != static_cast<size_t>(rows.rows()))
+      return "phase '" + phase + "' names no " + what + "s (a guess is matched by name)";
+    out.resize(static_cast<Eigen::Index>(want.size()), rows.cols());
+    for (size_t r = 0; r < want.size(); ++r) {
+      const auto it = std::find(have.begin(), have.end(), want[r]);
+      if (it == have.end())
+        return "phase '" + phase + "' has no " + what + " '" + want[r] +
+               "' (the guess is for another model or scenario)";
+      out.row(static_cast<Eigen::Index>(r)) = rows.row(it - have.begin());
+    }
+    return "";
+  };
+  for (size_t k = 0; k < problem.phases.size() && k < guess.phases.size(); ++k) {
+    const Phase& p = problem.phases[k];
+    TrajectoryPhase& g = guess.phases[k];
+    Eigen::MatrixXd x, xd, u;
+    std::string why = reorder(p.stateNames, g.stateNames, g.states, "state", g.name, x);
+    if (why.empty())
+      why = reorder(p.stateNames, g.stateNames, g.stateDerivatives, "state", g.name, xd);
+    if (why.empty())
+      why = reorder(p.controlNames, g.controlNames, g.controls, "control", g.name, u);
+    if (!why.empty()) return why;
+    if (!p.stateNames.empty()) {
+      g.states = x;
+      g.stateDerivatives = xd;
+      g.stateNames = p.stateNames;
+    }
+    if (!p.controlNames.empty()) {
+      g.controls = u;
+      g.controlNames = p.controlNames;
+    }
+  }
+  return "";
+}
+
+}  // namespace
+
 ScenarioSolution optimizeScenario(const Scenario& sc, int gridOverride,
                                   std::function<bool(const IterationInfo&)> progress) {
   const auto start = Clock::now();
@@ -513,15 +567,23 @@ ScenarioSolution optimizeScenario(const Scenario& sc, int gridOverride,
   built.collocation.solver.iterationCallback = std::move(progress);
   std::optional<Trajectory> guess;
   if (!sc.guess.trajectory.empty()) {
-    try {
-      nlohmann::json j;
-      std::ifstream in(sc.guess.trajectory);
-      in >> j;
-      guess = Trajectory::fromJson(j.contains("trajectory") ? j["trajectory"] : j);
-    } catch (const std::exception& e) {
+    const auto fail = [&](const std::string& why) {
       throw InputFileError(sc.guess.mark.message("cannot use guess trajectory '" +
-                                                 sc.guess.trajectory + "': " + e.what()));
+                                                 sc.guess.trajectory + "': " + why));
+    };
+    try {
+      std::string text;
+      const std::string error = readWholeFile(sc.guess.trajectory, text);
+      if (!error.empty()) fail(error);
+      const nlohmann::json j = nlohmann::json::parse(text);
+      guess = Trajectory::fromJson(j.contains("trajectory") ? j["trajectory"] : j);
+    } catch (const InputFileError&) {
+      throw;
+    } catch (const std::exception& e) {
+      fail(e.what());
     }
+    const std::string why = matchGuessByName(built.problem, *guess);
+    if (!why.empty()) fail(why);
   }
   if (!guess && built.guess) guess = built.guess;
   ScenarioSolution sol;
@@ -635,8 +697,8 @@ void writeJsonAtomically(const nlohmann::json& doc, const std::string& path) {
   fs::create_directories(dir, ec);
   if (ec) throw OutputError(dir.string() + ": cannot create the directory: " + ec.message());
   // invalid UTF-8 is refused by the readers; replacing it here keeps dump() from throwing
-  writeFileAtomically(path, doc.dump(1, ' ', false, nlohmann::json::error_handler_t::replace) +
-                                "\n");
+  writeFileAtomically(path,
+                      doc.dump(1, ' ', false, nlohmann::json::error_handler_t::replace) + "\n");
 }
 
 }  // namespace colloco::scenario

@@ -36,6 +36,13 @@ SourceMark markOf(const YamlNode& n) {
   throw InputFileError(m.message(what));
 }
 
+// Whether `path` names a regular file; a name the system refuses (too long, a loop of links)
+// counts as no file, so the caller's message names the key.
+bool isFile(const std::string& path) {
+  std::error_code ec;
+  return fs::is_regular_file(path, ec);
+}
+
 std::string resolve(const std::string& directory, const std::string& path) {
   const fs::path p(path);
   return p.is_absolute() ? p.string() : (fs::path(directory) / p).lexically_normal().string();
@@ -594,7 +601,7 @@ Scenario parseScenario(const std::string& text, const std::string& file,
   const YamlNode urdfNode = modelNode.at("urdf");
   sc.urdf = resolve(directory, urdfNode.asString());
   sc.floatingBase = modelNode.boolean("floating_base", false);
-  if (!fs::is_regular_file(sc.urdf)) urdfNode.fail("model file '" + sc.urdf + "' not found");
+  if (!isFile(sc.urdf)) urdfNode.fail("model file '" + sc.urdf + "' not found");
   UrdfOptions opts;
   opts.floatingBase = sc.floatingBase;
   opts.balanceInertia = modelNode.boolean("balance_inertia", false);
@@ -623,7 +630,7 @@ Scenario parseScenario(const std::string& text, const std::string& file,
   if (modelNode.has("muscles")) {
     const YamlNode mNode = modelNode.at("muscles");
     sc.muscles = resolve(directory, mNode.asString());
-    if (!fs::is_regular_file(sc.muscles)) mNode.fail("muscle file '" + sc.muscles + "' not found");
+    if (!isFile(sc.muscles)) mNode.fail("muscle file '" + sc.muscles + "' not found");
     try {
       sc.muscleModel = std::make_shared<const MuscleModel>(loadMuscles(sc.muscles, *sc.model));
     } catch (const MuscleError& e) {
@@ -778,7 +785,12 @@ Scenario parseScenario(const std::string& text, const std::string& file,
   // solver
   if (root.has("solver")) {
     const YamlNode s = root.at("solver");
-    s.expectKeys({"hessian", "ipopt", "verbose"});
+    s.expectKeys({"hessian", "ipopt", "verbose", "max_wall_time"});
+    if (s.has("max_wall_time")) {
+      sc.solver.maxWallTime = s.number("max_wall_time");
+      if (!(sc.solver.maxWallTime > 0))
+        s.at("max_wall_time").fail("the solve's wall-clock limit must be > 0 seconds");
+    }
     sc.solver.hessian = s.string("hessian", sc.solver.hessian);
     if (sc.solver.hessian == "exact")
       s.at("hessian").fail(
@@ -797,6 +809,11 @@ Scenario parseScenario(const std::string& text, const std::string& file,
         const std::string value = v.asString();
         const std::string error = setIpoptOptionFromText(check, key, value);
         if (!error.empty()) v.fail(error);
+        // Ipopt lists the HSL solvers, but Debian's build loads none of them at run time
+        if (key == "linear_solver" && value != "ma27" && value != "mumps")
+          v.fail("linear solver '" + value +
+                 "' is not available in this build (expected ma27, which is colloco's sparse "
+                 "LDLᵀ, or mumps)");
         sc.solver.ipopt[key] = value;
       }
     }
@@ -819,7 +836,7 @@ Scenario parseScenario(const std::string& text, const std::string& file,
     if (g.has("trajectory")) {
       const YamlNode t = g.at("trajectory");
       sc.guess.trajectory = resolve(directory, t.asString());
-      if (!fs::is_regular_file(sc.guess.trajectory))
+      if (!isFile(sc.guess.trajectory))
         t.fail("guess trajectory '" + sc.guess.trajectory + "' not found");
     }
     if (g.has("controls")) {

@@ -13,6 +13,8 @@ int main(int argc, char** argv) {
   // every command may solve NLPs or replay in MuJoCo: keep freed memory for reuse (see
   // ipopt_solver.hpp); the benchmarks then measure what the commands run
   colloco::keepFreedMemoryForReuse();
+  // an interrupted run leaves no temporary files (file_io.hpp)
+  colloco::installRemovalOnSignal();
   addModelCommands(app, exitCode);
   addBenchCommand(app, exitCode);
   addOptimizeCommand(app, exitCode);
@@ -35,6 +37,12 @@ int main(int argc, char** argv) {
   } catch (const colloco::ModelError& e) {
     std::cerr << "colloco: error: " << e.what() << "\n";
     return kBadInput;
+  } catch (const NumericalError& e) {
+    std::cerr << "colloco: error: " << e.what() << "\n";
+    return kSolverFailure;
+  } catch (const colloco::OutputError& e) {
+    std::cerr << "colloco: error: " << e.what() << "\n";
+    return kOutputFailure;
   } catch (const std::exception& e) {
     std::cerr << "colloco: error: " << e.what() << "\n";
     return kBadInput;

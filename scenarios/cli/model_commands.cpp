@@ -18,11 +18,14 @@
 namespace colloco::cli {
 
 std::string readFile(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw InputError(path + ": cannot open the file");
-  std::stringstream buffer;
-  buffer << in.rdbuf();
-  return buffer.str();
+  std::string text;
+  const std::string error = readWholeFile(path, text);
+  if (!error.empty()) throw InputError(path + ": cannot read the file: " + error);
+  const size_t bad = firstInvalidUtf8(text);
+  if (bad != std::string::npos)
+    throw InputError(path + ":" + std::to_string(lineAt(text, bad)) +
+                     ": not valid UTF-8 (byte offset " + std::to_string(bad) + ")");
+  return text;
 }
 
 namespace {
@@ -130,6 +133,19 @@ VecX readJointVector(const Model& model, const nlohmann::json& state, const std:
   return x;
 }
 
+// NumericalError naming the model, the state file and the first joint of `x` that is not finite.
+void requireFinite(const Model& model, const std::string& stateFile, const std::string& what,
+                   const VecX& x) {
+  for (int i = 0; i < x.size(); ++i) {
+    if (std::isfinite(x[i])) continue;
+    std::ostringstream value;
+    value << x[i];
+    throw NumericalError(model.sourceFile + ": model " + model.name + ": " + what + " of joint '" +
+                         model.jointName[i] + "' is " + value.str() + " at the state in " +
+                         stateFile + " (the state's magnitudes overflow the dynamics)");
+  }
+}
+
 }  // namespace
 
 void addModelCommands(CLI::App& app, int& exitCode) {
@@ -145,33 +161,35 @@ void addModelCommands(CLI::App& app, int& exitCode) {
                   "replace principal moments that violate the triangle inequality by their mean");
   model->add_flag("--json", asJson, "print JSON instead of text");
   model->callback([&exitCode] {
-    UrdfOptions options;
-    options.floatingBase = floating;
-    options.balanceInertia = balance;
-    for (const std::string& lock : locks) {
-      const size_t eq = lock.find('=');
-      const std::string name = lock.substr(0, eq);
-      double value = 0.0;
-      size_t used = 0;
-      try {
-        if (eq != std::string::npos) value = std::stod(lock.substr(eq + 1), &used);
-      } catch (const std::exception&) {
-        used = 0;
+    exitCode = withContext(modelFile, [] {
+      UrdfOptions options;
+      options.floatingBase = floating;
+      options.balanceInertia = balance;
+      for (const std::string& lock : locks) {
+        const size_t eq = lock.find('=');
+        const std::string name = lock.substr(0, eq);
+        double value = 0.0;
+        size_t used = 0;
+        try {
+          if (eq != std::string::npos) value = std::stod(lock.substr(eq + 1), &used);
+        } catch (const std::exception&) {
+          used = 0;
+        }
+        if (eq == std::string::npos || name.empty() || used == 0 || used != lock.size() - eq - 1 ||
+            !std::isfinite(value)) {
+          throw InputError("--lock " + lock + ": expected NAME=VALUE with a finite number");
+        }
+        if (!options.lockedJoints.emplace(name, value).second)
+          throw InputError("--lock " + lock + ": joint '" + name + "' is locked twice");
       }
-      if (eq == std::string::npos || name.empty() || used == 0 || used != lock.size() - eq - 1 ||
-          !std::isfinite(value)) {
-        throw InputError("--lock " + lock + ": expected NAME=VALUE with a finite number");
+      const Model m = loadUrdf(modelFile, options);
+      if (asJson) {
+        std::cout << modelJson(m).dump(2) << "\n";
+      } else {
+        printModel(m, std::cout);
       }
-      if (!options.lockedJoints.emplace(name, value).second)
-        throw InputError("--lock " + lock + ": joint '" + name + "' is locked twice");
-    }
-    const Model m = loadUrdf(modelFile, options);
-    if (asJson) {
-      std::cout << modelJson(m).dump(2) << "\n";
-    } else {
-      printModel(m, std::cout);
-    }
-    exitCode = kOk;
+      return static_cast<int>(kOk);
+    });
   });
 
   auto* dyn = app.add_subcommand("dynamics", "forward dynamics of a model at a state, as JSON");
@@ -184,37 +202,56 @@ void addModelCommands(CLI::App& app, int& exitCode) {
   dyn->add_flag("--mass-matrix", massMatrix, "also print the mass matrix and the bias forces");
   dyn->add_flag("--derivatives", derivatives, "also print dqdd_dq, dqdd_dv, dqdd_dtau");
   dyn->callback([&exitCode] {
-    const Model m = loadUrdf(dynModel, {dynFloating});
-    const std::string text = readFile(stateFile);
-    nlohmann::json state;
-    try {
-      state = nlohmann::json::parse(text);
-    } catch (const nlohmann::json::parse_error& e) {
-      throw InputError(stateFile + ": not valid JSON: " + e.what());
-    }
-    if (!state.is_object()) throw InputError(stateFile + ": expected a JSON object");
-    for (auto it = state.begin(); it != state.end(); ++it) {
-      if (it.key() != "q" && it.key() != "v" && it.key() != "tau") {
-        throw InputError(stateFile + ": unknown key \"" + it.key() + "\" (expected q, v, tau)");
+    exitCode = withContext(dynModel + " (state " + stateFile + ")", [] {
+      const Model m = loadUrdf(dynModel, {dynFloating});
+      const std::string text = readFile(stateFile);
+      nlohmann::json state;
+      try {
+        state = nlohmann::json::parse(text);
+      } catch (const nlohmann::json::exception& e) {
+        // parse errors, and numbers beyond a double (out_of_range.406)
+        throw InputError(stateFile + ": not valid JSON: " + e.what());
       }
-    }
-    const VecX q = readJointVector(m, state, "q", stateFile);
-    const VecX v = readJointVector(m, state, "v", stateFile);
-    const VecX tau = readJointVector(m, state, "tau", stateFile);
-    Data data(m);
-    nlohmann::json out;
-    out["model"] = m.name;
-    out["joints"] = m.jointName;
-    const VecX qdd = aba(m, data, q, v, tau);
-    out["qdd"] = jointObject(m, qdd);
-    if (massMatrix) {
-      crba(m, data, q);
-      out["mass_matrix"] = matrixJson(data.M);
-      out["bias"] = jointObject(m, nonLinearEffects(m, data, q, v));
-    }
-    if (derivatives) addDerivativesJson(m, q, v, tau, out);
-    std::cout << out.dump(2) << "\n";
-    exitCode = kOk;
+      if (!state.is_object()) throw InputError(stateFile + ": expected a JSON object");
+      for (auto it = state.begin(); it != state.end(); ++it) {
+        if (it.key() != "q" && it.key() != "v" && it.key() != "tau") {
+          throw InputError(stateFile + ": unknown key \"" + it.key() + "\" (expected q, v, tau)");
+        }
+      }
+      const VecX q = readJointVector(m, state, "q", stateFile);
+      const VecX v = readJointVector(m, state, "v", stateFile);
+      const VecX tau = readJointVector(m, state, "tau", stateFile);
+      Data data(m);
+      nlohmann::json out;
+      out["model"] = m.name;
+      out["joints"] = m.jointName;
+      const VecX qdd = aba(m, data, q, v, tau);
+      requireFinite(m, stateFile, "qdd", qdd);
+      out["qdd"] = jointObject(m, qdd);
+      if (massMatrix) {
+        crba(m, data, q);
+        const MatX M = data.M;
+        const VecX bias = nonLinearEffects(m, data, q, v);
+        if (!M.allFinite())
+          throw NumericalError(dynModel + ": model " + m.name +
+                               ": the mass matrix at the state in " + stateFile + " is not finite");
+        requireFinite(m, stateFile, "bias", bias);
+        out["mass_matrix"] = matrixJson(M);
+        out["bias"] = jointObject(m, bias);
+      }
+      if (derivatives) {
+        addDerivativesJson(m, q, v, tau, out);
+        for (const char* key : {"dqdd_dq", "dqdd_dv", "dqdd_dtau"}) {
+          for (const auto& row : out[key])
+            for (const auto& x : row)
+              if (!x.is_number() || !std::isfinite(x.get<double>()))
+                throw NumericalError(dynModel + ": model " + m.name + ": " + key +
+                                     " at the state in " + stateFile + " is not finite");
+        }
+      }
+      std::cout << out.dump(2) << "\n";
+      return static_cast<int>(kOk);
+    });
   });
 }
 

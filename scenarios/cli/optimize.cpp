@@ -26,7 +26,6 @@ struct OptimizeArgs {
 
 int runOptimize(const OptimizeArgs& args) {
   const scenario::Scenario sc = scenario::loadScenario(args.scenario);
-  if (args.grid != 0 && args.grid < 2) throw InputError("--grid: a grid needs at least 2 points");
   const std::string outDir = args.out.empty() ? "renders/" + sc.name : args.out;
 
   // progress: one live line on a terminal, nothing otherwise (the summary follows)
@@ -80,18 +79,15 @@ void addOptimizeCommand(CLI::App& app, int& exitCode) {
   auto args = std::make_shared<OptimizeArgs>();
   auto* sub = app.add_subcommand("optimize", "solve a scenario's optimal control problem");
   sub->add_option("scenario", args->scenario, "scenario file (YAML)")->required();
-  sub->add_option("--grid", args->grid, "grid points of every phase (overrides the file)");
+  sub->add_option("--grid", args->grid, "grid points of every phase (overrides the file)")
+      ->check(CLI::Range(2, 100000));
   sub->add_option("--out", args->out, "output directory (default renders/<scenario name>)");
   sub->add_option("--repeat", args->repeat,
                   "solve K times and keep the fastest (timing; default 1)")
       ->check(CLI::PositiveNumber);
   sub->add_flag("--quiet", args->quiet, "print nothing but errors");
   sub->callback([args, &exitCode] {
-    try {
-      exitCode = runOptimize(*args);
-    } catch (const InputFileError& e) {
-      throw InputError(e.what());
-    }
+    exitCode = withContext(args->scenario, [&] { return runOptimize(*args); });
   });
 }
 

@@ -43,8 +43,9 @@ int runReplay(const ReplayArgs& args) {
   // the scenario: given, or the one the solution names (if it still exists; loadSolutionFile
   // resolves it against the solution's folder)
   std::string scenarioFile = args.scenario;
+  std::error_code ignored;
   if (scenarioFile.empty() && !sol.scenarioFile.empty() &&
-      std::filesystem::is_regular_file(sol.scenarioFile))
+      std::filesystem::is_regular_file(sol.scenarioFile, ignored))
     scenarioFile = sol.scenarioFile;
   mj::SolutionReplayInput input;
   YAML::Node validation;
@@ -72,6 +73,10 @@ int runReplay(const ReplayArgs& args) {
     replay = mj::replaySolution(input, opt);
   } catch (const mj::SolutionError& e) {
     throw InputError(args.solution + ": " + e.what());
+  } catch (const std::invalid_argument& e) {
+    // the replay settings come from the scenario file (or the solution's defaults)
+    throw InputError((input.configFile.empty() ? args.solution : input.configFile) + ": " +
+                     e.what());
   }
 
   bool passed = true;
@@ -133,15 +138,9 @@ void addReplayCommand(CLI::App& app, int& exitCode) {
   sub->add_option("--out", args->out, "output directory (default renders/<scenario name>)");
   sub->add_flag("--quiet", args->quiet, "print nothing but errors");
   sub->callback([args, &exitCode] {
-    try {
-      exitCode = runReplay(*args);
-    } catch (const InputFileError& e) {
-      throw InputError(e.what());
-    } catch (const mj::SolutionError& e) {
-      throw InputError(e.what());
-    } catch (const mj::MujocoError& e) {
-      throw InputError(std::string("MuJoCo: ") + e.what());
-    }
+    const std::string context =
+        args->solution + (args->scenario.empty() ? "" : " (scenario " + args->scenario + ")");
+    exitCode = withContext(context, [&] { return runReplay(*args); });
   });
 }
 

@@ -121,7 +121,7 @@ std::vector<report::FigureRef> writeFigures(const fs::path& dir, const Model& mo
                                             const MuscleModel* muscles,
                                             const mj::ReplayResult& replay,
                                             const Trajectory& plan) {
-  fs::create_directories(dir);
+  createDirectories(dir.string());
   std::vector<report::FigureRef> refs;
   auto add = [&](const std::string& name, const report::Figure& fig, const std::string& caption) {
     report::plotFigure((dir / name).string(), fig);
@@ -270,7 +270,7 @@ std::function<bool(const IterationInfo&)> iterationLine(Progress& progress,
 
 fs::path outputDir(const RunArgs& args, const RunScenario& sc) {
   const fs::path dir = args.out.empty() ? fs::path("renders") / sc.name : fs::path(args.out);
-  fs::create_directories(dir);
+  createDirectories(dir.string());
   return dir;
 }
 
@@ -428,12 +428,46 @@ RunScenario loadRunScenario(const std::string& path) {
   return sc;
 }
 
+namespace {
+
+struct RenderArgs {
+  std::string dir, scenario;
+  bool quiet = false, verbose = false;
+};
+
+int renderDir(const RenderArgs& args) {
+  const fs::path dir(args.dir);
+  const std::string solutionFile = (dir / "solution.json").string();
+  nlohmann::json solution;
+  try {
+    solution = nlohmann::json::parse(readFile(solutionFile));
+  } catch (const nlohmann::json::exception& e) {
+    throw InputError(solutionFile + ": not valid JSON: " + e.what());
+  }
+  std::string scenarioFile = args.scenario;
+  if (scenarioFile.empty()) {
+    // stored relative to the solution's folder; `solution` itself is written back unchanged
+    const nlohmann::json resolved = scenario::resolveSolutionPaths(solution, solutionFile);
+    scenarioFile = resolved.value("scenario", nlohmann::json::object()).value("file", "");
+    if (scenarioFile.empty()) {
+      throw InputError(solutionFile + ": names no scenario file; give --scenario");
+    }
+  }
+  const RunScenario sc = loadRunScenario(scenarioFile);
+  const SolveReport r = reportFromSolution(solution, solutionFile);
+  RunArgs run;
+  run.scenario = scenarioFile;
+  run.out = args.dir;
+  run.quiet = args.quiet;
+  run.verbose = args.verbose;
+  Progress progress(args.quiet, args.verbose);
+  return replayValidateRender(run, progress, sc, dir, solution, r);
+}
+
+}  // namespace
+
 void addRenderCommand(CLI::App& app, int& exitCode) {
-  struct Args {
-    std::string dir, scenario;
-    bool quiet = false, verbose = false;
-  };
-  auto args = std::make_shared<Args>();
+  auto args = std::make_shared<RenderArgs>();
   auto* sub = app.add_subcommand(
       "render", "replay DIR/solution.json again and write the video, filmstrip, figures, pages");
   sub->add_option("dir", args->dir, "output folder of colloco run or optimize")->required();
@@ -442,32 +476,7 @@ void addRenderCommand(CLI::App& app, int& exitCode) {
   sub->add_flag("--quiet", args->quiet, "no progress output");
   sub->add_flag("--verbose", args->verbose, "progress lines also when not on a terminal");
   sub->callback([args, &exitCode] {
-    const fs::path dir(args->dir);
-    const std::string solutionFile = (dir / "solution.json").string();
-    nlohmann::json solution;
-    try {
-      solution = nlohmann::json::parse(readFile(solutionFile));
-    } catch (const nlohmann::json::parse_error& e) {
-      throw InputError(solutionFile + ": not valid JSON: " + e.what());
-    }
-    std::string scenarioFile = args->scenario;
-    if (scenarioFile.empty()) {
-      // stored relative to the solution's folder; `solution` itself is written back unchanged
-      const nlohmann::json resolved = scenario::resolveSolutionPaths(solution, solutionFile);
-      scenarioFile = resolved.value("scenario", nlohmann::json::object()).value("file", "");
-      if (scenarioFile.empty()) {
-        throw InputError(solutionFile + ": names no scenario file; give --scenario");
-      }
-    }
-    const RunScenario sc = loadRunScenario(scenarioFile);
-    const SolveReport r = reportFromSolution(solution, solutionFile);
-    RunArgs run;
-    run.scenario = scenarioFile;
-    run.out = args->dir;
-    run.quiet = args->quiet;
-    run.verbose = args->verbose;
-    Progress progress(args->quiet, args->verbose);
-    exitCode = replayValidateRender(run, progress, sc, dir, solution, r);
+    exitCode = withContext(args->dir + "/solution.json", [&] { return renderDir(*args); });
   });
 }
 
@@ -482,7 +491,9 @@ void addRunCommand(CLI::App& app, int& exitCode) {
   sub->add_flag("--no-render", args->noRender, "skip the video, filmstrip, figures and page");
   sub->add_flag("--quiet", args->quiet, "no progress output");
   sub->add_flag("--verbose", args->verbose, "progress lines also when not on a terminal");
-  sub->callback([args, &exitCode] { exitCode = runScenario(*args); });
+  sub->callback([args, &exitCode] {
+    exitCode = withContext(args->scenario, [&] { return runScenario(*args); });
+  });
 }
 
 }  // namespace colloco::cli

@@ -25,32 +25,34 @@ void addValidateCommand(CLI::App& app, int& exitCode) {
       ->required();
   sub->add_flag("--write", args->write, "store the verdict in the report");
   sub->callback([args, &exitCode] {
-    nlohmann::json report;
-    try {
-      report = nlohmann::json::parse(readFile(args->report));
-    } catch (const nlohmann::json::parse_error& e) {
-      throw InputError(args->report + ": not valid JSON: " + e.what());
-    }
-    if (!report.is_object() || !report.contains("replay") || !report["replay"].is_object()) {
-      throw InputError(args->report + ": expected an object with a \"replay\" object");
-    }
-    const RunScenario sc = loadRunScenario(args->scenario);
-    if (!sc.validation || sc.validation.IsNull()) {
-      throw InputError(args->scenario + ": the scenario has no `validation` map");
-    }
-    const nlohmann::json verdict =
-        validateReplay(report["replay"], YamlNode(sc.validation, sc.file, "validation"));
-    for (const auto& c : verdict["checks"]) {
-      std::cout << (c["passed"].get<bool>() ? "pass  " : "FAIL  ") << c["name"].get<std::string>()
-                << " = " << c["value"].dump() << "  " << c["limit"].dump() << "\n";
-    }
-    const bool passed = verdict["passed"].get<bool>();
-    std::cout << (passed ? "validation passed\n" : "validation FAILED\n");
-    if (args->write) {
-      report["validation"] = verdict;
-      scenario::writeJsonAtomically(report, args->report);
-    }
-    exitCode = passed ? kOk : kValidationFailed;
+    exitCode = withContext(args->report + " (scenario " + args->scenario + ")", [&] {
+      nlohmann::json report;
+      try {
+        report = nlohmann::json::parse(readFile(args->report));
+      } catch (const nlohmann::json::exception& e) {
+        throw InputError(args->report + ": not valid JSON: " + e.what());
+      }
+      if (!report.is_object() || !report.contains("replay") || !report["replay"].is_object()) {
+        throw InputError(args->report + ": expected an object with a \"replay\" object");
+      }
+      const RunScenario sc = loadRunScenario(args->scenario);
+      if (!sc.validation || sc.validation.IsNull()) {
+        throw InputError(args->scenario + ": the scenario has no `validation` map");
+      }
+      const nlohmann::json verdict =
+          validateReplay(report["replay"], YamlNode(sc.validation, sc.file, "validation"));
+      for (const auto& c : verdict["checks"]) {
+        std::cout << (c["passed"].get<bool>() ? "pass  " : "FAIL  ") << c["name"].get<std::string>()
+                  << " = " << c["value"].dump() << "  " << c["limit"].dump() << "\n";
+      }
+      const bool passed = verdict["passed"].get<bool>();
+      std::cout << (passed ? "validation passed\n" : "validation FAILED\n");
+      if (args->write) {
+        report["validation"] = verdict;
+        scenario::writeJsonAtomically(report, args->report);
+      }
+      return passed ? kOk : kValidationFailed;
+    });
   });
 }
 

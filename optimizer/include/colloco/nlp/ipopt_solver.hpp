@@ -2,6 +2,7 @@
 // Solve a SparseNlp with Ipopt. This header does not include Ipopt; only optimizer/nlp/*.cpp do.
 
 #include <functional>
+#include <limits>
 #include <map>
 #include <string>
 #include <vector>
@@ -28,6 +29,10 @@ struct SolverOptions {
   bool verbose = false;
   /// Called once per iteration; return false to stop the solve (status "user_stop").
   std::function<bool(const IterationInfo&)> iterationCallback;
+  /// Wall-clock limit of the solve in seconds, checked after every iteration (also in Ipopt's
+  /// restoration phase): past it the solve stops with status "max_wall_time". Ipopt 3.11 has
+  /// only max_cpu_time, which a loaded machine or a blocked solver does not reach.
+  double maxWallSeconds = std::numeric_limits<double>::infinity();
 
   void set(const std::string& name, const std::string& value) { stringOptions[name] = value; }
   void set(const std::string& name, const char* value) { stringOptions[name] = value; }
@@ -46,7 +51,8 @@ struct NlpSizes {
 
 /// Outcome of one solve.
 struct SolveReport {
-  /// "optimal", "acceptable", "infeasible", "max_iterations", "max_cpu_time", "user_stop",
+  /// "optimal", "acceptable", "infeasible", "max_iterations", "max_cpu_time", "max_wall_time",
+  /// "user_stop",
   /// "search_direction_too_small", "diverging", "restoration_failed", "error_in_step",
   /// "not_enough_degrees_of_freedom", "invalid_problem", "invalid_option", "invalid_number",
   /// "feasible_point_found", "error".

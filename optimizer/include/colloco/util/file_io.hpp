@@ -31,6 +31,10 @@ int lineAt(const std::string& text, std::size_t offset);
 /// previously at `path` (if any) is untouched, and OutputError names `path` and the reason.
 void writeFileAtomically(const std::string& path, const std::string& content);
 
+/// Creates `dir` and its parents if missing; OutputError "DIR: cannot create the directory:
+/// REASON" if it cannot.
+void createDirectories(const std::string& dir);
+
 /// Moves the finished temporary file `tmp` to `path` (rename), or removes `tmp` and throws
 /// OutputError naming `path` and the reason.
 void moveIntoPlace(const std::string& tmp, const std::string& path);

@@ -141,6 +141,9 @@ struct Solver {
   /// the dynamics supply second derivatives.
   std::string hessian = "limited_memory";
   bool verbose = false;
+  /// Wall-clock limit of the whole solve in seconds (solver.max_wall_time): the solve stops
+  /// with status "max_wall_time" after the iteration that crosses it.
+  double maxWallTime = 600.0;
 };
 
 struct Guess {
