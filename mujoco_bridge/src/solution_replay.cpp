@@ -10,6 +10,7 @@
 
 #include "colloco/dynamics/crba.hpp"
 #include "colloco/dynamics/data.hpp"
+#include "colloco/util/file_io.hpp"
 #include "colloco/util/yaml_reader.hpp"
 
 namespace colloco::mj {
@@ -360,7 +361,8 @@ SolutionReplayInput inputFromSolution(const SolutionDocument& sol) {
   if (sol.urdf.empty())
     throw SolutionError(sol.file +
                         ": the solution names no model (\"model.urdf\"); give --scenario");
-  if (!fs::is_regular_file(sol.urdf))
+  std::error_code urdfError;
+  if (!fs::is_regular_file(sol.urdf, urdfError))
     throw SolutionError(sol.file + ": model.urdf '" + sol.urdf + "' not found; give --scenario");
   try {
     UrdfOptions uo;
@@ -928,7 +930,7 @@ SolutionReplay replaySolution(const SolutionReplayInput& input,
 void writeReplayOutputs(const std::string& dir, const SolutionReplay& replay) {
   std::error_code ec;
   fs::create_directories(dir, ec);
-  if (ec) throw std::runtime_error("cannot create directory " + dir + ": " + ec.message());
+  if (ec) throw OutputError(dir + ": cannot create the directory: " + ec.message());
   const fs::path d(dir);
   writeFileAtomically((d / "model.xml").string(), replay.mjcf);
   writeFileAtomically((d / "timeseries.csv").string(), replay.timeseriesCsv);
