@@ -9,6 +9,17 @@ set(CMAKE_CXX_STANDARD 17)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)
 set(CMAKE_CXX_EXTENSIONS OFF)
 set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+# The libraries are static and may be linked into shared objects (a Python extension module).
+set(CMAKE_POSITION_INDEPENDENT_CODE ON)
+if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
+  # GCC's position-independent code otherwise assumes global functions may be interposed at
+  # load time and does not inline them within a translation unit
+  add_compile_options(-fno-semantic-interposition)
+endif()
+
+include(GNUInstallDirs)
+set(COLLOCO_INSTALL_CMAKEDIR ${CMAKE_INSTALL_LIBDIR}/cmake/colloco)
+set(COLLOCO_INSTALL_DATADIR ${CMAKE_INSTALL_DATADIR}/colloco)
 
 option(COLLOCO_BUILD_TESTS "Build the GoogleTest suite" ON)
 option(COLLOCO_BUILD_BENCHMARKS "Build the Google Benchmark executables" ON)
@@ -38,6 +49,30 @@ pkg_check_modules(OSMESA REQUIRED IMPORTED_TARGET osmesa)
 add_subdirectory(optimizer)
 add_subdirectory(mujoco_bridge)
 add_subdirectory(scenarios)
+
+# Installation: libraries, headers, the executable, the models, a CMake package
+# (find_package(colloco) → colloco::optimizer, colloco::mujoco_bridge, colloco::scenarios) and a
+# pkg-config file.
+install(DIRECTORY models/ DESTINATION ${COLLOCO_INSTALL_DATADIR}/models)
+# the scenario files, in the same layout next to the models (their paths are relative)
+install(DIRECTORY scenarios/ DESTINATION ${COLLOCO_INSTALL_DATADIR}/scenarios
+  FILES_MATCHING PATTERN "*.yaml" PATTERN "builders" EXCLUDE PATTERN "cli" EXCLUDE
+  PATTERN "run" EXCLUDE)
+install(EXPORT colloco-targets NAMESPACE colloco:: DESTINATION ${COLLOCO_INSTALL_CMAKEDIR})
+include(CMakePackageConfigHelpers)
+configure_package_config_file(cmake/colloco-config.cmake.in
+  ${CMAKE_CURRENT_BINARY_DIR}/colloco-config.cmake
+  INSTALL_DESTINATION ${COLLOCO_INSTALL_CMAKEDIR}
+  PATH_VARS COLLOCO_INSTALL_DATADIR)
+write_basic_package_version_file(${CMAKE_CURRENT_BINARY_DIR}/colloco-config-version.cmake
+  COMPATIBILITY SameMinorVersion)
+install(FILES ${CMAKE_CURRENT_BINARY_DIR}/colloco-config.cmake
+  ${CMAKE_CURRENT_BINARY_DIR}/colloco-config-version.cmake
+  DESTINATION ${COLLOCO_INSTALL_CMAKEDIR})
+# relocatable: the prefix is found from the .pc file's own folder
+file(RELATIVE_PATH COLLOCO_PC_TO_PREFIX /prefix/${CMAKE_INSTALL_LIBDIR}/pkgconfig /prefix)
+configure_file(cmake/colloco.pc.in ${CMAKE_CURRENT_BINARY_DIR}/colloco.pc @ONLY)
+install(FILES ${CMAKE_CURRENT_BINARY_DIR}/colloco.pc DESTINATION ${CMAKE_INSTALL_LIBDIR}/pkgconfig)
 
 if(COLLOCO_BUILD_TESTS)
   enable_testing()

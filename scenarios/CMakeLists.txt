@@ -2,14 +2,33 @@
 file(GLOB SCENARIO_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/builders/*.cpp)
 add_library(colloco_scenarios ${SCENARIO_SOURCES})
 add_library(colloco::scenarios ALIAS colloco_scenarios)
-target_include_directories(colloco_scenarios PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/builders/include)
+target_include_directories(colloco_scenarios PUBLIC
+  $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/builders/include>
+  $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
+set_target_properties(colloco_scenarios PROPERTIES EXPORT_NAME scenarios)
 target_link_libraries(colloco_scenarios PUBLIC colloco::optimizer yaml-cpp nlohmann_json::nlohmann_json)
+
+# colloco::run — the stages of `colloco run` after the solve (replay with the scenario's settings,
+# validation), shared by the CLI and the Python module.
+file(GLOB RUN_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/run/*.cpp)
+add_library(colloco_run ${RUN_SOURCES})
+add_library(colloco::run ALIAS colloco_run)
+target_include_directories(colloco_run PUBLIC
+  $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/run/include>
+  $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
+set_target_properties(colloco_run PROPERTIES EXPORT_NAME run)
+target_link_libraries(colloco_run PUBLIC colloco::scenarios colloco::mujoco_bridge)
 
 # The `colloco` command-line program.
 file(GLOB CLI_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/cli/*.cpp)
 add_executable(colloco ${CLI_SOURCES})
-target_link_libraries(colloco PRIVATE colloco::scenarios colloco::optimizer colloco::mujoco_bridge
+target_link_libraries(colloco PRIVATE colloco::run colloco::scenarios colloco::optimizer colloco::mujoco_bridge
   CLI11::CLI11 nlohmann_json::nlohmann_json yaml-cpp)
 target_compile_definitions(colloco PRIVATE COLLOCO_BUILD_TYPE="${CMAKE_BUILD_TYPE}")
 target_include_directories(colloco PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/cli)
 set_target_properties(colloco PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})
+
+install(TARGETS colloco_scenarios colloco_run EXPORT colloco-targets
+  ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR} LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR})
+install(DIRECTORY builders/include/ run/include/ DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+install(TARGETS colloco RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})

@@ -40,6 +40,13 @@ foreach(folder model dynamics muscle collocation mirror contact cli mujoco scena
   colloco_test_folder(${folder})
 endforeach()
 
+# `cmake --install` into a scratch prefix, then an out-of-tree consumer built against it.
+add_test(NAME install_consumer COMMAND ${CMAKE_COMMAND} -DBUILD_DIR=${CMAKE_BINARY_DIR}
+  -DSOURCE_DIR=${CMAKE_CURRENT_SOURCE_DIR}/install/consumer
+  -DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/install_consumer -DLIBDIR=${CMAKE_INSTALL_LIBDIR}
+  -P ${CMAKE_CURRENT_SOURCE_DIR}/install/run_consumer.cmake)
+set_tests_properties(install_consumer PROPERTIES TIMEOUT 300)
+
 if(COLLOCO_BUILD_BENCHMARKS)
   add_subdirectory(benchmarks)
 endif()

@@ -74,47 +74,8 @@ std::string fmt(const char* format, double a) {
   return buf;
 }
 
-/// The scenario's `render` map (all keys optional).
-struct RenderSettings {
-  int width = 640, height = 480, fps = 30, snapshots = 6;
-  bool ghost = true, contactForces = false;
-  double distance = 0.0, azimuth = 90.0, elevation = -15.0;
-  double speed = 1.0;  ///< playback speed: 0.1 shows a fast motion ten times slower
-  bool enabled = true;
-};
-
-RenderSettings renderSettings(const YAML::Node& render, const std::string& file) {
-  RenderSettings s;
-  if (!render || render.IsNull()) return s;
-  const YamlNode r(render, file, "render");
-  r.expectKeys({"enabled", "width", "height", "fps", "speed", "snapshots", "ghost",
-                "contact_forces", "camera"});
-  s.enabled = r.boolean("enabled", true);
-  s.width = r.integer("width", s.width);
-  s.height = r.integer("height", s.height);
-  s.fps = r.integer("fps", s.fps);
-  s.snapshots = r.integer("snapshots", s.snapshots);
-  s.speed = r.number("speed", s.speed);
-  if (!(s.speed > 0.0 && s.speed <= 10.0))
-    r.at("speed").fail("expected a playback speed in (0, 10]");
-  s.ghost = r.boolean("ghost", s.ghost);
-  s.contactForces = r.boolean("contact_forces", s.contactForces);
-  if (s.width < 16 || s.width > 4096 || s.width % 2)
-    r.at("width").fail("expected an even width in 16..4096");
-  if (s.height < 16 || s.height > 4096 || s.height % 2) {
-    r.at("height").fail("expected an even height in 16..4096");
-  }
-  if (s.fps < 1 || s.fps > 240) r.at("fps").fail("expected frames per second in 1..240");
-  if (s.snapshots < 1 || s.snapshots > 24) r.at("snapshots").fail("expected 1..24 snapshots");
-  if (r.has("camera")) {
-    const YamlNode c = r.at("camera");
-    c.expectKeys({"distance", "azimuth", "elevation"});
-    s.distance = c.number("distance", s.distance);
-    s.azimuth = c.number("azimuth", s.azimuth);
-    s.elevation = c.number("elevation", s.elevation);
-  }
-  return s;
-}
+using run::RenderSettings;
+using run::renderSettings;
 
 /// Figures of the replay (and, for muscle models, the paper's Figs. 1–3, 10, 11) into DIR/figures.
 std::vector<report::FigureRef> writeFigures(const fs::path& dir, const Model& model,
@@ -330,33 +291,21 @@ int replayValidateRender(const RunArgs& args, Progress& progress, const RunScena
     return kSolverFailure;
   }
 
-  // 2. replay in MuJoCo
+  // 2. replay in MuJoCo, 3. validate
   progress.update(sc.name + ": replaying in MuJoCo…");
-  const mj::SolutionDocument doc = mj::loadSolutionFile(solutionPath.string());
-  mj::SolutionReplayInput input = mj::inputFromSolution(doc);
-  input.name = sc.name;
-  input.replay = sc.replay;
-  input.configFile = sc.file;
-  mj::SolutionReplay replay = mj::replaySolution(input);
-  for (auto it = report.begin(); it != report.end(); ++it) replay.report[it.key()] = it.value();
+  run::ValidatedReplay validated = run::replayAndValidate(sc, solutionPath.string(), report);
+  const mj::SolutionDocument& doc = validated.document;
+  const mj::SolutionReplayInput& input = validated.input;
+  mj::SolutionReplay& replay = validated.replay;
   const nlohmann::json& rep = replay.report["replay"];
   progress.done(sc.name + ": replay" + fmt(" joint RMS %.3g rad", rep.value("joint_rms_rad", NAN)) +
                 fmt(", max %.3g rad", rep.value("joint_max_rad", NAN)) +
                 (rep.value("fell", false) ? ", FELL" : ", did not fall"));
-
-  // 3. validate
-  bool passed = true;
-  if (sc.validation && !sc.validation.IsNull()) {
-    const YamlNode v(sc.validation, sc.file, "validation");
-    replay.report["validation"] = validateReplay(rep, v);
-    passed = replay.report["validation"]["passed"].get<bool>();
-    for (const auto& c : replay.report["validation"]["checks"]) {
-      progress.done(std::string("  ") + (c["passed"].get<bool>() ? "pass  " : "FAIL  ") +
-                    c["name"].get<std::string>() + " = " + c["value"].dump() + "  " +
-                    c["limit"].dump());
-    }
-  } else {
-    replay.report["validation"] = {{"passed", true}, {"checks", nlohmann::json::array()}};
+  const bool passed = validated.passed;
+  for (const auto& c : replay.report["validation"]["checks"]) {
+    progress.done(std::string("  ") + (c["passed"].get<bool>() ? "pass  " : "FAIL  ") +
+                  c["name"].get<std::string>() + " = " + c["value"].dump() + "  " +
+                  c["limit"].dump());
   }
   mj::writeReplayOutputs(outDir.string(), replay);
 
@@ -364,15 +313,7 @@ int replayValidateRender(const RunArgs& args, Progress& progress, const RunScena
   if (!args.noRender && render.enabled) {
     auto m = mj::loadXmlString(replay.mjcf, "model.xml");
     const auto frames = mj::replayFrames(replay.result, render.fps / render.speed);
-    mj::ReplayVideoOptions vo;
-    vo.render.width = render.width;
-    vo.render.height = render.height;
-    vo.render.contactForces = render.contactForces;
-    vo.render.camera.azimuth = render.azimuth;
-    vo.render.camera.elevation = render.elevation;
-    if (render.distance > 0) vo.render.camera.distance = render.distance;
-    vo.video.fps = render.fps;
-    vo.ghost = render.ghost;
+    mj::ReplayVideoOptions vo = run::videoOptions(render);
     vo.progress = [&](int done, int total) {
       progress.update(sc.name + ": rendering frame " + std::to_string(done) + " / " +
                       std::to_string(total));
@@ -420,13 +361,6 @@ int replayValidateRender(const RunArgs& args, Progress& progress, const RunScena
 }
 
 }  // namespace
-
-RunScenario loadRunScenario(const std::string& path) {
-  const scenario::Scenario s = scenario::loadScenario(path);
-  const RunScenario sc{s.name, s.file, s.description, s.replay, s.validation, s.render};
-  renderSettings(sc.render, sc.file);  // a bad render map is bad input before any work
-  return sc;
-}
 
 void addRenderCommand(CLI::App& app, int& exitCode) {
   struct Args {

@@ -1,20 +1,12 @@
 // The parts of a scenario file that the stages after the solve read (replay, validation,
-// render).
+// render): colloco/run/run.hpp, named in the CLI's namespace.
 #pragma once
 
-#include <yaml-cpp/yaml.h>
-
-#include <string>
+#include "colloco/run/run.hpp"
 
 namespace colloco::cli {
 
-struct RunScenario {
-  std::string name, file, description;
-  YAML::Node replay, validation, render;
-};
-
-/// Reads and checks the scenario file (InputFileError naming file, line and key on bad input),
-/// including its `render` map.
-RunScenario loadRunScenario(const std::string& path);
+using run::loadRunScenario;
+using run::RunScenario;
 
 }  // namespace colloco::cli

@@ -1,8 +1,8 @@
-#include "validation.hpp"
+#include "colloco/run/run.hpp"
 
 #include <cmath>
 
-namespace colloco::cli {
+namespace colloco::run {
 
 nlohmann::json validateReplay(const nlohmann::json& replay, const YamlNode& validation) {
   nlohmann::json result;
@@ -42,4 +42,4 @@ nlohmann::json validateReplay(const nlohmann::json& replay, const YamlNode& vali
   return result;
 }
 
-}  // namespace colloco::cli
+}  // namespace colloco::run

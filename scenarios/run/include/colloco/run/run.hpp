@@ -1,0 +1,76 @@
+// The stages of `colloco run` after the solve, as library functions: the scenario's replay,
+// validation and render settings, the replay of a solution file in MuJoCo with those settings,
+// and the validation of its report. The `colloco` CLI and the Python module both call these.
+#pragma once
+
+#include <yaml-cpp/yaml.h>
+
+#include <nlohmann/json.hpp>
+#include <string>
+
+#include "colloco/mujoco/solution_replay.hpp"
+#include "colloco/mujoco/video.hpp"
+#include "colloco/scenario/scenario.hpp"
+#include "colloco/util/yaml_reader.hpp"
+
+namespace colloco::run {
+
+/// The parts of a scenario file that the stages after the solve read (replay, validation,
+/// render).
+struct RunScenario {
+  std::string name, file, description;
+  YAML::Node replay, validation, render;
+};
+
+/// Reads and checks the scenario file (InputFileError naming file, line and key on bad input),
+/// including its `render` map.
+RunScenario loadRunScenario(const std::string& path);
+
+/// The same parts of a scenario already loaded; checks its `render` map (InputFileError).
+RunScenario runScenarioOf(const scenario::Scenario& scenario);
+
+/// The scenario's `render` map (all keys optional).
+struct RenderSettings {
+  int width = 640, height = 480, fps = 30, snapshots = 6;
+  bool ghost = true, contactForces = false;
+  double distance = 0.0, azimuth = 90.0, elevation = -15.0;
+  double speed = 1.0;  ///< playback speed: 0.1 shows a fast motion ten times slower
+  bool enabled = true;
+};
+
+/// Reads a `render` map (null: defaults). InputFileError naming `file` and the key.
+RenderSettings renderSettings(const YAML::Node& render, const std::string& file);
+
+/// Video options (size, camera, fps, ghost) of `render`; `progress` is left unset.
+mj::ReplayVideoOptions videoOptions(const RenderSettings& render);
+
+/// Judges a replay report against a scenario's thresholds. The scenario's `validation` map names
+/// metrics of the report's "replay" object, each with a bound:
+///   validation:
+///     joint_rms_rad: {max: 0.01}        # value <= max
+///     cycles: {min: 10}                 # value >= min
+///     fell: {equals: false}             # value == the given boolean
+///     forward_speed_error: {max_abs: 0.1}
+/// A metric that is missing or null in the report fails its check.
+/// Returns {"passed": bool, "checks": [{"name", "value", "limit", "passed"}...]}. Throws
+/// InputFileError for a malformed validation map (unknown bound kind, wrong type).
+nlohmann::json validateReplay(const nlohmann::json& replay, const YamlNode& validation);
+
+/// A solution replayed in MuJoCo and judged.
+struct ValidatedReplay {
+  mj::SolutionDocument document;  ///< the solution file as read
+  mj::SolutionReplayInput input;  ///< model, muscles, trajectory and the scenario's replay map
+  /// replay.report holds the keys of `header`, then "scenario", "model", "replay" and
+  /// "validation" ({"passed": true, "checks": []} when the scenario has no validation map).
+  mj::SolutionReplay replay;
+  bool passed = true;
+};
+
+/// Reads the solution file `solutionPath` (as `colloco optimize` writes it), replays it in MuJoCo
+/// with the scenario's `replay` settings, copies the keys of `header` into the report and
+/// validates it against the scenario's `validation` map. Throws mj::SolutionError (a bad
+/// solution) or InputFileError (a bad replay or validation map).
+ValidatedReplay replayAndValidate(const RunScenario& scenario, const std::string& solutionPath,
+                                  const nlohmann::json& header = nlohmann::json::object());
+
+}  // namespace colloco::run
