@@ -9,7 +9,7 @@ set(CMAKE_CXX_STANDARD 17)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)
 set(CMAKE_CXX_EXTENSIONS OFF)
 set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
-# The libraries are static and may be linked into shared objects (a Python extension module).
+# The libraries are static and also linked into the Python extension module (a shared object).
 set(CMAKE_POSITION_INDEPENDENT_CODE ON)
 if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
   # GCC's position-independent code otherwise assumes global functions may be interposed at
@@ -23,6 +23,7 @@ set(COLLOCO_INSTALL_DATADIR ${CMAKE_INSTALL_DATADIR}/colloco)
 
 option(COLLOCO_BUILD_TESTS "Build the GoogleTest suite" ON)
 option(COLLOCO_BUILD_BENCHMARKS "Build the Google Benchmark executables" ON)
+option(COLLOCO_BUILD_PYTHON "Build the Python module colloco (pybind11)" ON)
 set(COLLOCO_SANITIZE "" CACHE STRING "Comma-separated sanitizers, e.g. address,undefined")
 
 add_compile_options(-Wall -Wextra)
@@ -49,6 +50,9 @@ pkg_check_modules(OSMESA REQUIRED IMPORTED_TARGET osmesa)
 add_subdirectory(optimizer)
 add_subdirectory(mujoco_bridge)
 add_subdirectory(scenarios)
+if(COLLOCO_BUILD_PYTHON)
+  add_subdirectory(python)
+endif()
 
 # Installation: libraries, headers, the executable, the models, a CMake package
 # (find_package(colloco) → colloco::optimizer, colloco::mujoco_bridge, colloco::scenarios) and a

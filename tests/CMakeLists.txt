@@ -40,12 +40,27 @@ foreach(folder model dynamics muscle collocation mirror contact cli mujoco scena
   colloco_test_folder(${folder})
 endforeach()
 
-# `cmake --install` into a scratch prefix, then an out-of-tree consumer built against it.
+# `cmake --install` into a scratch prefix, then an out-of-tree consumer built against it (and
+# the installed Python package imported).
+set(COLLOCO_CONSUMER_PYTHON_ARGS)
+if(COLLOCO_BUILD_PYTHON)
+  set(COLLOCO_CONSUMER_PYTHON_ARGS -DPYTHON=${Python_EXECUTABLE}
+    -DPYTHON_DIR=${COLLOCO_PYTHON_INSTALL_DIR})
+endif()
 add_test(NAME install_consumer COMMAND ${CMAKE_COMMAND} -DBUILD_DIR=${CMAKE_BINARY_DIR}
   -DSOURCE_DIR=${CMAKE_CURRENT_SOURCE_DIR}/install/consumer
   -DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/install_consumer -DLIBDIR=${CMAKE_INSTALL_LIBDIR}
+  ${COLLOCO_CONSUMER_PYTHON_ARGS}
   -P ${CMAKE_CURRENT_SOURCE_DIR}/install/run_consumer.cmake)
 set_tests_properties(install_consumer PROPERTIES TIMEOUT 300)
+
+if(COLLOCO_BUILD_PYTHON)
+  # pytest with the build tree's package first on the path; the interpreter the module is for
+  add_test(NAME python_tests COMMAND ${Python_EXECUTABLE} -m pytest -q -p no:cacheprovider
+    ${CMAKE_CURRENT_SOURCE_DIR}/python)
+  set_tests_properties(python_tests PROPERTIES TIMEOUT 300
+    ENVIRONMENT "PYTHONPATH=${CMAKE_BINARY_DIR}/python;COLLOCO_BINARY=$<TARGET_FILE:colloco>;COLLOCO_SOURCE_DIR=${PROJECT_SOURCE_DIR}")
+endif()
 
 if(COLLOCO_BUILD_BENCHMARKS)
   add_subdirectory(benchmarks)

@@ -1,7 +1,7 @@
 # Installs the build tree into a fresh prefix, builds the consumer in tests/install/consumer
 # against it (only the consumer is compiled) and runs it.
 # -DBUILD_DIR=<colloco build> -DSOURCE_DIR=<consumer sources> -DWORK_DIR=<scratch folder>
-# -DLIBDIR=<CMAKE_INSTALL_LIBDIR>
+# -DLIBDIR=<CMAKE_INSTALL_LIBDIR> [-DPYTHON=<interpreter> -DPYTHON_DIR=<package dir in the prefix>]
 file(REMOVE_RECURSE ${WORK_DIR})
 set(prefix ${WORK_DIR}/prefix)
 function(run)
@@ -28,3 +28,9 @@ if(NOT rc EQUAL 0 OR NOT rc2 EQUAL 0 OR NOT EXISTS ${includedir}/colloco/model/m
   message(FATAL_ERROR "pkg-config colloco: ${err}${err2} (includedir '${includedir}')")
 endif()
 message(STATUS "pkg-config colloco: ${flags}")
+
+# the installed Python package imports (when the module is built)
+if(PYTHON)
+  set(ENV{PYTHONPATH} ${prefix}/${PYTHON_DIR}/..)
+  run(${PYTHON} -c "import colloco\nprint('import colloco from', colloco.__file__)")
+endif()
