@@ -355,10 +355,13 @@ Raises ModelError naming the file, element and reason.)doc")
           "frame_index",
           [](const Model& mo, const std::string& name) { return frameId(mo, py::str(name)); },
           py::arg("name"), "Index of a frame; KeyError for an unknown name.")
-      .def("__repr__", [](const Model& mo) {
-        return "<colloco.Model '" + mo.name + "' nv=" + std::to_string(mo.nv) +
-               (mo.floatingBase ? " floating" : "") + ">";
-      });
+      .def(
+          "__repr__",
+          [](const Model& mo) {
+            return "<colloco.Model '" + mo.name + "' nv=" + std::to_string(mo.nv) +
+                   (mo.floatingBase ? " floating" : "") + ">";
+          },
+          "Name, nv and whether the base floats.");
 
   // ---- Data -------------------------------------------------------------------------------
   py::class_<PyData>(m, "Data", R"doc(
@@ -651,8 +654,9 @@ column j at times[j]. `states_by_name` / `controls_by_name` give each row as an 
       .def(
           "to_dict", [](const Trajectory& t) { return toPython(t.toJson()); },
           "The trajectory as the JSON structure of solution.json's \"trajectory\".")
-      .def_static("load", &Trajectory::load, py::arg("path"),
-                  "Reads a trajectory or solution file.");
+      .def_static(
+          "load", &Trajectory::load, py::arg("path"),
+          "Reads a trajectory file (the JSON of Trajectory::save; not a solution document).");
 
   // ---- scenarios --------------------------------------------------------------------------
   py::class_<PyScenario, std::shared_ptr<PyScenario>>(m, "Scenario", R"doc(
@@ -682,8 +686,10 @@ MuJoCo, what counts as a pass. Made by load_scenario().)doc")
             return names;
           },
           "Names of the phases, in time order.")
-      .def("__repr__",
-           [](const PyScenario& s) { return "<colloco.Scenario '" + s.scenario->name + "'>"; });
+      .def(
+          "__repr__",
+          [](const PyScenario& s) { return "<colloco.Scenario '" + s.scenario->name + "'>"; },
+          "The scenario's name.");
 
   py::class_<PySolution, std::shared_ptr<PySolution>>(m, "Solution", R"doc(
 The outcome of optimize(): the trajectory (last iterate, also when not converged), the solve's

@@ -158,3 +158,15 @@ def test_render_video(bryson, tmp_path):
     report = colloco.replay(sc, colloco.optimize(sc, grid=GRID), out_dir=str(tmp_path))
     frames = report.render_video(str(tmp_path / "video.mp4"))
     assert frames > 0 and (tmp_path / "video.mp4").stat().st_size > 1000
+
+
+def test_saved_solution_is_the_cli_file(bryson, cli, tmp_path):
+    sol = colloco.optimize(colloco.load_scenario(bryson), grid=GRID)
+    sol.save(str(tmp_path / "py" / "solution.json"))
+    cli("optimize", bryson, "--grid", GRID, "--out", tmp_path / "cli", "--quiet")
+    ours = json.loads((tmp_path / "py/solution.json").read_text())
+    theirs = json.loads((tmp_path / "cli/solution.json").read_text())
+    for key in ("objective", "iterations", "status"):
+        assert ours["solve"][key] == theirs["solve"][key]
+    ours.pop("solve"), theirs.pop("solve")  # the rest of "solve" is timing
+    assert ours == theirs  # the same document, paths relative to each file's folder
