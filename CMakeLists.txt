@@ -10,8 +10,10 @@ set(CMAKE_CXX_STANDARD_REQUIRED ON)
 set(CMAKE_CXX_EXTENSIONS OFF)
 set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
 # The libraries are static and also linked into the Python extension module (a shared object).
-set(CMAKE_POSITION_INDEPENDENT_CODE ON)
-if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
+if(NOT DEFINED CMAKE_POSITION_INDEPENDENT_CODE)
+  set(CMAKE_POSITION_INDEPENDENT_CODE ON)
+endif()
+if(CMAKE_POSITION_INDEPENDENT_CODE AND CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
   # GCC's position-independent code otherwise assumes global functions may be interposed at
   # load time and does not inline them within a translation unit
   add_compile_options(-fno-semantic-interposition)
@@ -25,6 +27,9 @@ option(COLLOCO_BUILD_TESTS "Build the GoogleTest suite" ON)
 option(COLLOCO_BUILD_BENCHMARKS "Build the Google Benchmark executables" ON)
 option(COLLOCO_BUILD_PYTHON "Build the Python module colloco (pybind11)" ON)
 set(COLLOCO_SANITIZE "" CACHE STRING "Comma-separated sanitizers, e.g. address,undefined")
+if(COLLOCO_BUILD_PYTHON AND NOT CMAKE_POSITION_INDEPENDENT_CODE)
+  message(FATAL_ERROR "COLLOCO_BUILD_PYTHON needs CMAKE_POSITION_INDEPENDENT_CODE=ON")
+endif()
 
 add_compile_options(-Wall -Wextra)
 if(CMAKE_BUILD_TYPE STREQUAL "Release")
