@@ -177,14 +177,17 @@ std::string defaultOutDir(const std::string& outDir, const std::string& name) {
 }
 
 /// Writes DIR/solution.json, replays, validates and writes DIR/report.json, timeseries.csv and
-/// model.xml, as `colloco run --no-render` does. Runs without the GIL.
+/// model.xml, as `colloco run --no-render` does. Runs without the GIL (with it only when
+/// `releaseGil` is false: tests measure the difference).
 std::shared_ptr<PyReport> replayInto(const std::shared_ptr<const PyScenario>& sc,
-                                     const PySolution& sol, const std::string& outDir) {
+                                     const PySolution& sol, const std::string& outDir,
+                                     bool releaseGil = true) {
   auto report = std::make_shared<PyReport>();
   report->scenario = sc;
   report->outDir = defaultOutDir(outDir, sc->run.name);
   const std::string path = (std::filesystem::path(report->outDir) / "solution.json").string();
-  py::gil_scoped_release release;
+  std::optional<py::gil_scoped_release> release;
+  if (releaseGil) release.emplace();
   writeSolution(sol.document, path);
   const nlohmann::json stored = scenario::relativeSolutionPaths(sol.document, path);
   nlohmann::json header;
@@ -840,13 +843,14 @@ GIL (release_gil=False keeps it, only to measure the difference). Returns a Solu
 Ipopt did not converge (check .converged).)doc");
   m.def(
       "replay",
-      [](const std::shared_ptr<PyScenario>& sc, const PySolution& sol, const std::string& outDir) {
-        return replayInto(sc, sol, outDir);
-      },
-      py::arg("scenario"), py::arg("solution"), py::arg("out_dir") = "", R"doc(
+      [](const std::shared_ptr<PyScenario>& sc, const PySolution& sol, const std::string& outDir,
+         bool releaseGil) { return replayInto(sc, sol, outDir, releaseGil); },
+      py::arg("scenario"), py::arg("solution"), py::arg("out_dir") = "", py::kw_only(),
+      py::arg("release_gil") = true, R"doc(
 Replays a solution in MuJoCo with the scenario's `replay` settings and validates it, as
 `colloco run --no-render` does: writes out_dir/solution.json, report.json, timeseries.csv and
-model.xml (out_dir defaults to renders/<scenario name>). Releases the GIL. Raises SolverError
+model.xml (out_dir defaults to renders/<scenario name>). Releases the GIL (release_gil=False
+keeps it, only to measure the difference). Raises SolverError
 when the solution did not converge (report.json then holds the solve only).)doc");
   m.def(
       "run",

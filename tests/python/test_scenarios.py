@@ -123,23 +123,31 @@ def test_two_solves_run_concurrently(source_dir):
     assert overlap(a.interval, b.interval) <= 0, (a.interval, b.interval)
 
 
-def test_two_replays_run_concurrently(bryson, tmp_path):
-    sc = colloco.load_scenario(bryson)
-    sol = colloco.optimize(sc, grid=GRID)
+def replay_in_two_threads(sc, sol, folder, release_gil):
     barrier = threading.Barrier(2)
     reports = [None, None]
 
     def work(k):
         barrier.wait()
-        reports[k] = colloco.replay(sc, sol, out_dir=str(tmp_path / f"r{k}"))
+        reports[k] = colloco.replay(sc, sol, out_dir=str(folder / f"r{k}"), release_gil=release_gil)
 
     threads = [threading.Thread(target=work, args=(k,)) for k in range(2)]
     for t in threads:
         t.start()
     for t in threads:
         t.join()
-    assert overlap(reports[0].interval, reports[1].interval) > 0
-    assert reports[0].report["replay"] == reports[1].report["replay"]  # deterministic
+    return reports
+
+
+def test_two_replays_run_concurrently(bryson, tmp_path):
+    sc = colloco.load_scenario(bryson)
+    sol = colloco.optimize(sc, grid=GRID)
+    a, b = replay_in_two_threads(sc, sol, tmp_path / "free", release_gil=True)
+    assert overlap(a.interval, b.interval) > 0, (a.interval, b.interval)
+    assert a.report["replay"] == b.report["replay"]  # deterministic
+    # negative control: holding the GIL serializes them
+    a, b = replay_in_two_threads(sc, sol, tmp_path / "held", release_gil=False)
+    assert overlap(a.interval, b.interval) <= 0, (a.interval, b.interval)
 
 
 def test_kick_end_to_end_equals_cli(source_dir, cli, tmp_path):
