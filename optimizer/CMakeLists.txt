@@ -14,9 +14,9 @@ add_library(colloco::optimizer ALIAS colloco_optimizer)
 target_include_directories(colloco_optimizer PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include> $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
 set_target_properties(colloco_optimizer PROPERTIES EXPORT_NAME optimizer)
-target_link_libraries(colloco_optimizer
-  PUBLIC Eigen3::Eigen nlohmann_json::nlohmann_json yaml-cpp
-  PRIVATE urdfdom::urdfdom_model console_bridge::console_bridge PkgConfig::IPOPT)
 install(TARGETS colloco_optimizer EXPORT colloco-targets
   ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR} LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR})
 install(DIRECTORY include/ DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+target_link_libraries(colloco_optimizer
+  PUBLIC Eigen3::Eigen nlohmann_json::nlohmann_json yaml-cpp
+  PRIVATE urdfdom::urdfdom_model console_bridge::console_bridge PkgConfig::IPOPT)
