@@ -52,17 +52,55 @@ class SolverError : public std::runtime_error {
 };
 
 /// Data and DerivativeData of one model, with the sizes that identify the model.
+struct Workspace {
+  explicit Workspace(const Model& model) : data(model), ddata(model) {}
+  Data data;
+  DerivativeData ddata;
+};
+
+/// The Python Data: the workspace, shared with the NumPy views of its results (one view per
+/// result, made on first use: the buffers never move), and the sizes of its model.
 struct PyData {
   explicit PyData(const Model& model)
-      : data(model),
-        ddata(model),
+      : workspace(std::make_shared<Workspace>(model)),
+        data(workspace->data),
+        ddata(workspace->ddata),
         nv(model.nv),
         nbodies(model.nbodies),
         nframes(static_cast<int>(model.frames.size())) {}
-  Data data;
-  DerivativeData ddata;
+  PyData(const PyData&) = delete;
+  PyData& operator=(const PyData&) = delete;
+  std::shared_ptr<Workspace> workspace;
+  Data& data;
+  DerivativeData& ddata;
   int nv, nbodies, nframes;
+  std::map<const void*, py::object> views;
 };
+
+/// The read-only NumPy view of `x` (a result in d's workspace), the same array object on every
+/// call. The views keep the workspace alive, not the PyData (no reference cycle).
+template <typename T>
+py::object resultView(PyData& d, const T& x) {
+  auto it = d.views.find(x.data());
+  if (it != d.views.end()) return it->second;
+  py::capsule owner(new std::shared_ptr<Workspace>(d.workspace),
+                    [](void* p) { delete static_cast<std::shared_ptr<Workspace>*>(p); });
+  const auto rows = static_cast<py::ssize_t>(x.rows()), cols = static_cast<py::ssize_t>(x.cols());
+  const auto item = static_cast<py::ssize_t>(sizeof(double));
+  py::array a;
+  if constexpr (T::ColsAtCompileTime == 1) {
+    a = py::array_t<double>({rows}, {item}, x.data(), owner);
+  } else {
+    static_assert(!T::IsRowMajor, "column-major results");
+    a = py::array_t<double>({rows, cols}, {item, item * rows}, x.data(), owner);
+  }
+  a.attr("setflags")(py::arg("write") = false);
+  d.views.emplace(x.data(), a);
+  return std::move(a);
+}
+
+/// A float64 NumPy argument, used in place when C-contiguous float64 (converted once otherwise).
+using Vec = py::array_t<double, py::array::c_style | py::array::forcecast>;
 
 void checkData(const Model& model, const PyData& d) {
   if (d.nv != model.nv || d.nbodies != model.nbodies ||
@@ -78,6 +116,18 @@ void checkVector(const Model& model, const ConstVec& x, const char* name) {
                           " values (model '" + model.name + "' has nv " + std::to_string(model.nv) +
                           "), got " + std::to_string(x.size()));
   }
+}
+
+/// `a` as an Eigen vector of dim model.nv (no copy); ValueError naming `name` otherwise.
+Eigen::Map<const VecX> mapVector(const Model& model, const Vec& a, const char* name) {
+  if (a.ndim() != 1) {
+    throw py::value_error(std::string(name) + ": expected a 1-D array of " +
+                          std::to_string(model.nv) + " values, got " + std::to_string(a.ndim()) +
+                          " dimensions");
+  }
+  Eigen::Map<const VecX> x(a.data(), a.shape(0));
+  checkVector(model, x, name);
+  return x;
 }
 
 std::string joinNames(const std::vector<std::string>& names) {
@@ -104,12 +154,6 @@ int frameId(const Model& model, const py::object& frame) {
                           std::to_string(model.frames.size() - 1));
   }
   return i;
-}
-
-/// A view of `x` whose lifetime is tied to `owner` (read-only: x is const).
-template <typename T>
-py::object view(const T& x, const py::object& owner) {
-  return py::cast(x, py::return_value_policy::reference_internal, owner);
 }
 
 py::object toPython(const nlohmann::json& j) {
@@ -373,117 +417,107 @@ algorithms do not allocate). The array attributes are read-only views of the C++
 overwritten by the next call; .copy() keeps a value.)doc")
       .def(py::init<const Model&>(), py::arg("model"), "Workspace sized for `model`.")
       .def_property_readonly(
-          "qdd", [](py::object self) { return view(self.cast<PyData&>().data.qdd, self); },
+          "qdd", [](PyData& d) { return resultView(d, d.data.qdd); },
           "aba: generalized accelerations (nv).")
       .def_property_readonly(
-          "tau", [](py::object self) { return view(self.cast<PyData&>().data.tau, self); },
+          "tau", [](PyData& d) { return resultView(d, d.data.tau); },
           "rnea: generalized forces (nv).")
       .def_property_readonly(
-          "nle", [](py::object self) { return view(self.cast<PyData&>().data.nle, self); },
+          "nle", [](PyData& d) { return resultView(d, d.data.nle); },
           "nonlinear_effects / gravity_forces: bias forces (nv).")
       .def_property_readonly(
-          "M", [](py::object self) { return view(self.cast<PyData&>().data.M, self); },
+          "M", [](PyData& d) { return resultView(d, d.data.M); },
           "crba: joint-space mass matrix (nv x nv).")
       .def_property_readonly(
-          "com", [](py::object self) { return view(self.cast<PyData&>().data.com, self); },
+          "com", [](PyData& d) { return resultView(d, d.data.com); },
           "center_of_mass: whole-model centre of mass, world frame (3).")
       .def_property_readonly(
           "mass", [](const PyData& d) { return d.data.mass; }, "center_of_mass: total mass.")
       .def_property_readonly(
-          "dqdd_dq", [](py::object self) { return view(self.cast<PyData&>().ddata.dqdd_dq, self); },
+          "dqdd_dq", [](PyData& d) { return resultView(d, d.ddata.dqdd_dq); },
           "aba_derivatives: dqdd/dq (nv x nv).")
       .def_property_readonly(
-          "dqdd_dv", [](py::object self) { return view(self.cast<PyData&>().ddata.dqdd_dv, self); },
+          "dqdd_dv", [](PyData& d) { return resultView(d, d.ddata.dqdd_dv); },
           "aba_derivatives: dqdd/dv (nv x nv).")
       .def_property_readonly(
-          "dqdd_dtau",
-          [](py::object self) { return view(self.cast<PyData&>().ddata.dqdd_dtau, self); },
+          "dqdd_dtau", [](PyData& d) { return resultView(d, d.ddata.dqdd_dtau); },
           "aba_derivatives: dqdd/dtau = M^-1 (nv x nv).")
       .def_property_readonly(
-          "dtau_dq", [](py::object self) { return view(self.cast<PyData&>().ddata.dtau_dq, self); },
+          "dtau_dq", [](PyData& d) { return resultView(d, d.ddata.dtau_dq); },
           "rnea_derivatives (and aba_derivatives at a = qdd): dtau/dq (nv x nv).")
       .def_property_readonly(
-          "dtau_dv", [](py::object self) { return view(self.cast<PyData&>().ddata.dtau_dv, self); },
+          "dtau_dv", [](PyData& d) { return resultView(d, d.ddata.dtau_dv); },
           "rnea_derivatives (and aba_derivatives): dtau/dv (nv x nv).");
 
   // ---- dynamics ---------------------------------------------------------------------------
   m.def(
       "aba",
-      [](const Model& mo, py::object dataObj, const ConstVec& q, const ConstVec& v,
-         const ConstVec& tau) {
-        PyData& d = dataObj.cast<PyData&>();
+      [](const Model& mo, PyData& d, const Vec& q_, const Vec& v_, const Vec& tau_) {
         checkData(mo, d);
-        checkVector(mo, q, "q");
-        checkVector(mo, v, "v");
-        checkVector(mo, tau, "tau");
+        const auto q = mapVector(mo, q_, "q");
+        const auto v = mapVector(mo, v_, "v");
+        const auto tau = mapVector(mo, tau_, "tau");
         aba(mo, d.data, q, v, tau);
-        return view(d.data.qdd, dataObj);
+        return resultView(d, d.data.qdd);
       },
       py::arg("model"), py::arg("data"), py::arg("q"), py::arg("v"), py::arg("tau"), R"doc(
 Forward dynamics by the articulated-body algorithm: qdd = M^-1 (tau - C v - g), each of dim nv.
 Returns data.qdd (a read-only view).)doc");
   m.def(
       "rnea",
-      [](const Model& mo, py::object dataObj, const ConstVec& q, const ConstVec& v,
-         const ConstVec& a) {
-        PyData& d = dataObj.cast<PyData&>();
+      [](const Model& mo, PyData& d, const Vec& q_, const Vec& v_, const Vec& a_) {
         checkData(mo, d);
-        checkVector(mo, q, "q");
-        checkVector(mo, v, "v");
-        checkVector(mo, a, "a");
+        const auto q = mapVector(mo, q_, "q");
+        const auto v = mapVector(mo, v_, "v");
+        const auto a = mapVector(mo, a_, "a");
         rnea(mo, d.data, q, v, a);
-        return view(d.data.tau, dataObj);
+        return resultView(d, d.data.tau);
       },
       py::arg("model"), py::arg("data"), py::arg("q"), py::arg("v"), py::arg("a"), R"doc(
 Inverse dynamics by recursive Newton-Euler: tau = M(q) a + C(q, v) v + g(q), each of dim nv.
 Returns data.tau (a read-only view).)doc");
   m.def(
       "crba",
-      [](const Model& mo, py::object dataObj, const ConstVec& q) {
-        PyData& d = dataObj.cast<PyData&>();
+      [](const Model& mo, PyData& d, const Vec& q_) {
         checkData(mo, d);
-        checkVector(mo, q, "q");
+        const auto q = mapVector(mo, q_, "q");
         crba(mo, d.data, q);
-        return view(d.data.M, dataObj);
+        return resultView(d, d.data.M);
       },
       py::arg("model"), py::arg("data"), py::arg("q"), R"doc(
 Joint-space mass matrix M(q) (nv x nv, both triangles) by the composite rigid-body algorithm.
 Returns data.M (a read-only view).)doc");
   m.def(
       "nonlinear_effects",
-      [](const Model& mo, py::object dataObj, const ConstVec& q, const ConstVec& v) {
-        PyData& d = dataObj.cast<PyData&>();
+      [](const Model& mo, PyData& d, const Vec& q_, const Vec& v_) {
         checkData(mo, d);
-        checkVector(mo, q, "q");
-        checkVector(mo, v, "v");
+        const auto q = mapVector(mo, q_, "q");
+        const auto v = mapVector(mo, v_, "v");
         nonLinearEffects(mo, d.data, q, v);
-        return view(d.data.nle, dataObj);
+        return resultView(d, d.data.nle);
       },
       py::arg("model"), py::arg("data"), py::arg("q"), py::arg("v"),
       "Bias forces C(q, v) v + g(q) (nv). Returns data.nle (a read-only view).");
   m.def(
       "gravity_forces",
-      [](const Model& mo, py::object dataObj, const ConstVec& q) {
-        PyData& d = dataObj.cast<PyData&>();
+      [](const Model& mo, PyData& d, const Vec& q_) {
         checkData(mo, d);
-        checkVector(mo, q, "q");
+        const auto q = mapVector(mo, q_, "q");
         gravityForces(mo, d.data, q);
-        return view(d.data.nle, dataObj);
+        return resultView(d, d.data.nle);
       },
       py::arg("model"), py::arg("data"), py::arg("q"),
       "Gravity forces g(q) (nv). Returns data.nle (a read-only view).");
   m.def(
       "aba_derivatives",
-      [](const Model& mo, py::object dataObj, const ConstVec& q, const ConstVec& v,
-         const ConstVec& tau) {
-        PyData& d = dataObj.cast<PyData&>();
+      [](const Model& mo, PyData& d, const Vec& q_, const Vec& v_, const Vec& tau_) {
         checkData(mo, d);
-        checkVector(mo, q, "q");
-        checkVector(mo, v, "v");
-        checkVector(mo, tau, "tau");
+        const auto q = mapVector(mo, q_, "q");
+        const auto v = mapVector(mo, v_, "v");
+        const auto tau = mapVector(mo, tau_, "tau");
         abaDerivatives(mo, d.data, d.ddata, q, v, tau);
-        return py::make_tuple(view(d.ddata.dqdd_dq, dataObj), view(d.ddata.dqdd_dv, dataObj),
-                              view(d.ddata.dqdd_dtau, dataObj));
+        return py::make_tuple(resultView(d, d.ddata.dqdd_dq), resultView(d, d.ddata.dqdd_dv),
+                              resultView(d, d.ddata.dqdd_dtau));
       },
       py::arg("model"), py::arg("data"), py::arg("q"), py::arg("v"), py::arg("tau"), R"doc(
 Exact partial derivatives of forward dynamics (Carpentier & Mansard 2018): returns
@@ -491,16 +525,14 @@ Exact partial derivatives of forward dynamics (Carpentier & Mansard 2018): retur
 (the accelerations) and data.M.)doc");
   m.def(
       "rnea_derivatives",
-      [](const Model& mo, py::object dataObj, const ConstVec& q, const ConstVec& v,
-         const ConstVec& a) {
-        PyData& d = dataObj.cast<PyData&>();
+      [](const Model& mo, PyData& d, const Vec& q_, const Vec& v_, const Vec& a_) {
         checkData(mo, d);
-        checkVector(mo, q, "q");
-        checkVector(mo, v, "v");
-        checkVector(mo, a, "a");
+        const auto q = mapVector(mo, q_, "q");
+        const auto v = mapVector(mo, v_, "v");
+        const auto a = mapVector(mo, a_, "a");
         rneaDerivatives(mo, d.data, d.ddata, q, v, a);
-        return py::make_tuple(view(d.ddata.dtau_dq, dataObj), view(d.ddata.dtau_dv, dataObj),
-                              view(d.data.M, dataObj));
+        return py::make_tuple(resultView(d, d.ddata.dtau_dq), resultView(d, d.ddata.dtau_dv),
+                              resultView(d, d.data.M));
       },
       py::arg("model"), py::arg("data"), py::arg("q"), py::arg("v"), py::arg("a"), R"doc(
 Exact partial derivatives of inverse dynamics: returns (dtau_dq, dtau_dv, dtau_da = M), each
@@ -579,11 +611,10 @@ Call forward_kinematics first.)doc");
       "Linear rows of frame_jacobian: Jp (3 x nv), pdot = Jp v, world axes.");
   m.def(
       "center_of_mass",
-      [](const Model& mo, py::object dataObj) {
-        PyData& d = dataObj.cast<PyData&>();
+      [](const Model& mo, PyData& d) {
         checkData(mo, d);
         centerOfMass(mo, d.data);
-        return view(d.data.com, dataObj);
+        return resultView(d, d.data.com);
       },
       py::arg("model"), py::arg("data"), R"doc(
 Whole-model centre of mass (3, world frame) into data.com, total mass into data.mass. Call

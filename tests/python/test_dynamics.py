@@ -60,6 +60,10 @@ def test_views_share_memory_and_inputs_are_not_copied():
     first = qdd.copy()
     second = colloco.aba(model, data, q, q, 2.0 * np.ones(model.nv)).copy()
     assert np.array_equal(qdd, second) and not np.array_equal(qdd, first)  # the next call's
+    assert colloco.aba(model, data, q, q, np.ones(model.nv)) is qdd  # one view per result
+    # lists and other dtypes are converted; the view outlives its Data
+    kept = colloco.aba(model, colloco.Data(model), [0, 0], [0, 0], [1, 1])
+    assert np.array_equal(kept, first)
 
 
 def test_rnea_inverts_aba_and_derivatives_match_differences(source_dir):
@@ -105,6 +109,8 @@ def test_bad_input_raises():
     data = colloco.Data(model)
     with pytest.raises(ValueError, match="q: expected 2 values"):
         colloco.aba(model, data, np.zeros(3), np.zeros(2), np.zeros(2))
+    with pytest.raises(ValueError, match="tau: expected a 1-D array"):
+        colloco.aba(model, data, np.zeros(2), np.zeros(2), np.zeros((2, 1)))
     with pytest.raises(KeyError, match="unknown frame 'nope'"):
         colloco.frame_placement(model, data, "nope")
     with pytest.raises(KeyError, match="unknown joint 'nope'"):
