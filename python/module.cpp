@@ -1,9 +1,9 @@
 // The Python module colloco (imported through the package colloco/, which re-exports _colloco).
 //
-// NumPy in and out: vector arguments are Eigen::Ref<const VecX>, so a contiguous float64 array
-// is used in place (other dtypes or strides are converted once). Results of the dynamics are
-// read-only views into Data (like the C++ API, they are overwritten by the next call on the same
-// Data; .copy() keeps them). Scenario solves and replays release the GIL.
+// NumPy in and out: a C-contiguous float64 array argument is used in place (other dtypes, lists
+// or strides are converted once). Results of the dynamics are read-only views of the Data's
+// buffers, one array object per result (like the C++ API, they are overwritten by the next call
+// on the same Data; .copy() keeps them). Scenario solves and replays release the GIL.
 //
 // Errors: ModelError (URDF), InputError (scenario or input files, the CLI's exit code 2),
 // SolutionError (a solution that cannot be replayed), SolverError (no convergence, exit code 3);
