@@ -1,8 +1,8 @@
-#include "validation.hpp"
+#include "colloco/run/run.hpp"
 
 #include <cmath>
 
-namespace colloco::cli {
+namespace colloco::run {
 
 nlohmann::json validateReplay(const nlohmann::json& replay, const YamlNode& validation) {
   if (!validation.isMap() || validation.keys().empty())
@@ -81,4 +81,4 @@ nlohmann::json validateScenarioReplay(const nlohmann::json& replay, const YAML::
   return result;
 }
 
-}  // namespace colloco::cli
+}  // namespace colloco::run
