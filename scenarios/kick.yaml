@@ -39,7 +39,7 @@ solver:
 replay:
   timestep: 0.0005
   integrator: rk4
-  control_rate: 1000
+  control_rate: 2000          # references at every MuJoCo step: the kick moves 0.01 rad in 0.5 ms
   gains: {frequency: 30, damping_ratio: 1}
   muscles: in_loop
 validation:

@@ -131,7 +131,7 @@ ReplayResult Replayer::run(const Reference& reference, const ReplayOptions& opt)
   mjData* d = data.get();
   mj_resetData(m_, d);
   VecX qPlan(nv), vPlan(nv), uff(nv), q(nv), v(nv), tau(nv), ff(nv);
-  VecX qs(nv), vs(nv), qm(nv), vm(nv), tauAct = VecX::Zero(nv);
+  VecX qs(nv), vs(nv), qm(nv), vm(nv), qHeld(nv), tauAct = VecX::Zero(nv);
   reference(opt.startTime, qPlan, vPlan, uff);
   if (qPlan.size() != nv || vPlan.size() != nv)
     throw std::invalid_argument("replay: the reference returned vectors of wrong dimension");
@@ -312,11 +312,14 @@ ReplayResult Replayer::run(const Reference& reference, const ReplayOptions& opt)
     ++met.samples;
     if (k == controls) break;
 
+    qHeld = qPlan;
     // MuJoCo integrates over the period with the reference held; the servo closes the loop and
     // the actuator model runs at every MuJoCo step on MuJoCo's own state
     for (long s = 0; s < stepsPerControl; ++s) {
       if (s > 0) {  // qs, vs: the state after the previous step
         if (opt.servo) {
+          // the held position reference moves on with its own velocity between updates
+          for (int i = 0; i < nv; ++i) qPlan[i] = qHeld[i] + vPlan[i] * (s * dt);
           measure();
           control(vs);
         }

@@ -17,7 +17,8 @@ test::CommandResult validate(const std::string& reportText) {
 
 TEST(ValidateCommand, PassFailAndBadInput) {
   const auto pass = validate(
-      R"({"replay": {"joint_rms_rad": 0.005, "fell": false, "reserve_to_muscle_ratio": 0.01}})");
+      R"({"replay": {"joint_rms_rad": 0.005, "fell": false, "reserve_to_muscle_ratio": 0.01,
+                     "feedforward_beyond_drive_fraction": 0}})");
   EXPECT_EQ(pass.exitCode, 0) << pass.err << pass.out;
   EXPECT_NE(pass.out.find("validation passed"), std::string::npos);
 

@@ -96,6 +96,8 @@ TEST(Invariance, TrotIsTheSameOnARenamedRobotWithFlippedAbductionAxes) {
 
   std::string scenario = readText(kSource + "/scenarios/trot.yaml");
   scenario = replaceAll(scenario, "../models/quadruped/quadruped.urdf", urdf);
+  scenario = replaceAll(scenario, "../models/quadruped/actuators.yaml",
+                        kSource + "/models/quadruped/actuators.yaml");
   const std::string mirror = "  mirror: {pairs: [[fl, fr], [hl, hr]]}\n";
   ASSERT_NE(scenario.find(mirror), std::string::npos);
   scenario = replaceAll(scenario, mirror, "");  // the copy's rule is detected

@@ -2,10 +2,12 @@
 //
 // MuJoCo integrates the model exported by exportMjcf (mjcf.hpp). The controller is a servo, as
 // in a robot's joint drives: the reference q*, v* and the feedforward u_ff are sampled at the
-// control rate and held, while the PD loop closes at every MuJoCo step on the measured state
+// control rate and held (the position reference moving on as q*(t_k) + v*(t_k)(t − t_k), as a
+// servo with velocity feedforward does), while the PD loop closes at every MuJoCo step on the
+// measured state
 // (MuJoCo's q, v, native order, mapped by joint name; optionally delayed by `latency` and with
 // seeded Gaussian sensor noise):
-//     τ = sat( u_ff(t_k) + Kp (q*(t_k) − q̃) + Kd (v*(t_k) − ṽ) ),
+//     τ = sat( u_ff(t_k) + Kp (q*(t_k) + v*(t_k)(t − t_k) − q̃) + Kd (v*(t_k) − ṽ) ),
 // where sat clamps to the drive's torque interval at the current joint speed (the plan's torque
 // bounds, the effort limit and the torque–speed line of colloco/model/actuators.hpp). With
 // `servo` off the whole τ is computed at the control instants and held (zero-order hold), as a
