@@ -52,7 +52,7 @@ replay:
   timestep: 0.0005
   integrator: euler
   control_rate: 1000
-  gains: {kp: 45.0, kd: 0.08}   # x0.5 to x4 at 100 Hz to 1 kHz pass (tests/gaits/servo_sweep_test.cpp)
+  gains: {kp: 60.0, kd: 0.12}   # x0.5 to x4 at 100 Hz to 1 kHz pass (tests/gaits/servo_sweep_test.cpp)
   fall_height: 0.15
   contact:
     friction: [1.0, 0.005, 0.0001]

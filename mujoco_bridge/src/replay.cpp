@@ -174,9 +174,16 @@ ReplayResult Replayer::run(const Reference& reference, const ReplayOptions& opt)
         torqueSpeedBounds(model_, i, vTrue[i], lo, hi);
         lo = std::max(lo, tauLo[i]);
         hi = std::min(hi, tauHi[i]);
-        // the plan's own torque is outside what the drive gives (round-off aside)
-        const double slack = 1e-9 * std::max(1.0, std::abs(uff[i]));
-        if (uff[i] > hi + slack || uff[i] < lo - slack) ++feedforwardOutside;
+        // the plan's own torque is outside what the drive gives at the plan's own speed
+        // (round-off aside)
+        double planLo, planHi;
+        torqueSpeedBounds(model_, i, vPlan[i], planLo, planHi);
+        planLo = std::max(planLo, tauLo[i]);
+        planHi = std::min(planHi, tauHi[i]);
+        // 0.1 % of the drive's range: the solver's constraint tolerance, not an excess
+        const double range = std::isfinite(planHi - planLo) ? planHi - planLo : std::abs(uff[i]);
+        const double slack = 1e-3 * range + 1e-12;
+        if (uff[i] > planHi + slack || uff[i] < planLo - slack) ++feedforwardOutside;
         if (u > hi || u < lo) {
           u = std::clamp(u, lo, std::max(lo, hi));
           ++saturated;

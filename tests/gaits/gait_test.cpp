@@ -146,6 +146,8 @@ TEST(GaitVerdict, RunFailsWhenAThresholdIsMissed) {
   std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
   const std::string urdf = "../models/quadruped/quadruped.urdf";
   text.replace(text.find(urdf), urdf.size(), kSource + "/models/quadruped/quadruped.urdf");
+  const std::string drives = "../models/quadruped/actuators.yaml";
+  text.replace(text.find(drives), drives.size(), kSource + "/models/quadruped/actuators.yaml");
   const std::string from = "joint_rms_rad: {max: 0.05}";
   ASSERT_NE(text.find(from), std::string::npos);
   text.replace(text.find(from), from.size(), "joint_rms_rad: {max: 0.00001}");

@@ -140,7 +140,7 @@ struct ReplayMetrics {
   double footSlipMax = 0.0;             ///< largest per-foot slip [m]
   double saturatedFraction = 0.0;  ///< share of controller evaluations × joints clamped at a limit
   /// share of controller evaluations × joints whose planned torque u_ff alone lies outside the
-  /// drive's interval (a plan the simulated drives cannot follow)
+  /// drive's interval at the planned speed v* (a plan the simulated drives cannot follow)
   double feedforwardOutsideFraction = 0.0;
   bool fell = false;     ///< base below fallHeight or a non-foot geom on the floor
   double fellAt = -1.0;  ///< time of the fall, −1 if none
