@@ -104,27 +104,25 @@ TEST_P(Gait, RunFromAnotherDirectoryPassesInMujoco) {
   EXPECT_TRUE(fs::is_empty(cwd)) << "nothing is written to the working directory";
 }
 
-const std::set<std::string> kQuadrupedChecks = {"cycles",
-                                                "fell",
-                                                "joint_rms_rad",
-                                                "forward_speed_error_relative",
-                                                "contact_agreement",
-                                                "base_height_rms_m"};
+// Every contact motion checks its tracking, its base orientation, and the mismatches a plan for
+// another robot or floor shows (support force, friction ratio, drive limits).
+const std::set<std::string> kContactChecks = {"cycles",
+                                              "fell",
+                                              "joint_rms_rad",
+                                              "forward_speed_error_relative",
+                                              "contact_agreement",
+                                              "base_orientation_rms_rad",
+                                              "support_force_ratio",
+                                              "friction_ratio",
+                                              "feedforward_beyond_drive_fraction"};
 
-const std::set<std::string> kA1Checks = {"cycles",
-                                         "fell",
-                                         "joint_rms_rad",
-                                         "forward_speed_error_relative",
-                                         "contact_agreement",
-                                         "base_height_rms_m",
-                                         "base_orientation_rms_rad"};
-
-const std::set<std::string> kBipedChecks = {"cycles",
-                                            "fell",
-                                            "joint_rms_rad",
-                                            "forward_speed_error_relative",
-                                            "contact_agreement",
-                                            "base_orientation_rms_rad"};
+std::set<std::string> withBaseHeight(std::set<std::string> checks) {
+  checks.insert("base_height_rms_m");
+  return checks;
+}
+const std::set<std::string> kQuadrupedChecks = withBaseHeight(kContactChecks);
+const std::set<std::string> kA1Checks = withBaseHeight(kContactChecks);
+const std::set<std::string> kBipedChecks = kContactChecks;
 
 INSTANTIATE_TEST_SUITE_P(
     Shipped, Gait,
