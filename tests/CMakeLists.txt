@@ -17,7 +17,7 @@ target_link_libraries(colloco_test_support PUBLIC colloco::optimizer colloco::mu
 target_compile_definitions(colloco_test_support PRIVATE ${COLLOCO_TEST_DEFS})
 
 # Test folders whose tests run the `colloco` binary (the others need only the libraries).
-set(COLLOCO_CLI_TEST_FOLDERS cli mujoco scenarios render gaits)
+set(COLLOCO_CLI_TEST_FOLDERS cli mujoco scenarios render gaits hardening)
 
 function(colloco_test_folder folder)
   file(GLOB sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${folder}/*_test.cpp)
@@ -36,9 +36,17 @@ function(colloco_test_folder folder)
   gtest_discover_tests(${target} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
 endfunction()
 
-foreach(folder model dynamics muscle collocation mirror contact cli mujoco scenarios render gaits)
+foreach(folder model dynamics muscle collocation mirror contact cli mujoco scenarios render gaits
+    hardening)
   colloco_test_folder(${folder})
 endforeach()
+
+# A disk that fills up, for the hardening tests (LD_PRELOAD; see full_disk_shim.cpp).
+add_library(colloco_full_disk_shim MODULE ${CMAKE_CURRENT_SOURCE_DIR}/hardening/full_disk_shim.cpp)
+target_link_libraries(colloco_full_disk_shim PRIVATE ${CMAKE_DL_LIBS})
+add_dependencies(hardening_tests colloco_full_disk_shim)
+target_compile_definitions(hardening_tests PRIVATE
+  COLLOCO_FULL_DISK_SHIM="$<TARGET_FILE:colloco_full_disk_shim>")
 
 if(COLLOCO_BUILD_BENCHMARKS)
   add_subdirectory(benchmarks)

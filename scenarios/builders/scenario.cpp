@@ -277,6 +277,9 @@ void loadReference(const YamlNode& refNode, Tracking& t) {
         } catch (const std::exception&) {
           bad(lineNo, "column '" + header[c] + "': expected a number, got '" + cells[c] + "'");
         }
+        if (!std::isfinite(x))
+          bad(lineNo,
+              "column '" + header[c] + "': expected a finite number, got '" + cells[c] + "'");
         (c == 0 ? t.time : t.positions[header[c]]).push_back(x);
       }
     }
