@@ -132,7 +132,7 @@ INSTANTIATE_TEST_SUITE_P(
     Cli, BadInput,
     ::testing::Values(
         BadCase{"MissingFile", "model /nonexistent/robot.urdf",
-                "/nonexistent/robot.urdf: cannot open"},
+                "/nonexistent/robot.urdf: cannot read the URDF: No such file or directory"},
         BadCase{"Malformed", "model " + kBad + "malformed.urdf",
                 "malformed.urdf:3: not well-formed XML"},
         BadCase{"Planar", "model " + kBad + "planar_joint.urdf",

@@ -124,7 +124,8 @@ INSTANTIATE_TEST_SUITE_P(
                       BadRun{"InfeasibleBounds", kBadDir + "infeasible_bounds.yaml",
                              "infeasible_bounds.yaml"},
                       BadRun{"MissingScenario", "/nonexistent/scenario.yaml",
-                             "/nonexistent/scenario.yaml: cannot open"}),
+                             "/nonexistent/scenario.yaml: cannot read the scenario file: No such "
+                             "file or directory"}),
     [](const ::testing::TestParamInfo<BadRun>& info) { return info.param.name; });
 
 }  // namespace
