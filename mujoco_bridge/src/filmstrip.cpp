@@ -100,7 +100,7 @@ void writePng(const std::string& path, const Image& image, const PngOptions& opt
       << " 2>" << shellQuote(log);
   const int status = runWithInput(cmd.str(), image.rgb.data(), image.rgb.size());
   std::error_code ignored;
-  if (!exitedOk(status) || !fs::exists(tmp)) {
+  if (!exitedOk(status) || !fs::exists(tmp) || !detail::completePng(tmp)) {
     const std::string why = readText(log);
     fs::remove(tmp, ignored);
     fs::remove(log, ignored);

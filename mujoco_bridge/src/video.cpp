@@ -137,11 +137,14 @@ void VideoWriter::finish() {
   pthread_sigmask(SIG_SETMASK, &old, nullptr);
   pipe_ = nullptr;
   finished_ = true;
-  const bool ok = status != -1 && WIFEXITED(status) && WEXITSTATUS(status) == 0;
+  const bool exitedOk = status != -1 && WIFEXITED(status) && WEXITSTATUS(status) == 0;
+  const bool ok = exitedOk && detail::completeMp4(tmpPath_);
   if (!ok || frames_ == 0) {
     std::string why;
     if (frames_ == 0)
       why = "no frames were written";
+    else if (exitedOk)
+      why = "the encoder exited 0 but the file is incomplete (no moov box; a full disk?)";
     else if (status != -1 && WIFEXITED(status) && WEXITSTATUS(status) == 127)
       why = "the encoder program was not found";
     else

@@ -205,8 +205,9 @@ FigureFiles plotFigure(const std::string& basePath, const Figure& figure,
                           " figure.gp >log.txt 2>&1 </dev/null";
   const int status = std::system(cmd.c_str());
   const bool ok = status != -1 && WIFEXITED(status) && WEXITSTATUS(status) == 0;
-  if (!ok || (options.png && !fs::exists(dir / "out.png")) ||
-      (options.svg && !fs::exists(dir / "out.svg"))) {
+  // gnuplot exits 0 after a failed write: the files must also be complete
+  if (!ok || (options.png && !mj::detail::completePng((dir / "out.png").string())) ||
+      (options.svg && !mj::detail::completeSvg((dir / "out.svg").string()))) {
     std::string why = readText(dir / "log.txt");
     if (status != -1 && WIFEXITED(status) && WEXITSTATUS(status) == 127)
       why = options.gnuplot + " was not found (Debian package gnuplot-nox)";
