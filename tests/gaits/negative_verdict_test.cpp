@@ -16,37 +16,13 @@
 #include <sstream>
 
 #include "support/run_command.hpp"
+#include "support/scenario_copy.hpp"
 #include "support/urdf_edit.hpp"
 
 namespace colloco {
 namespace {
 
-namespace fs = std::filesystem;
 const std::string kSource = COLLOCO_SOURCE_DIR;
-
-std::string readText(const std::string& path) {
-  std::ifstream in(path);
-  std::stringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
-
-// The scenario as a YAML tree whose model files are absolute, so that a copy may live anywhere.
-YAML::Node portableScenario(const std::string& file) {
-  YAML::Node doc = YAML::LoadFile(file);
-  const fs::path dir = fs::path(file).parent_path();
-  for (const char* key : {"urdf", "actuators", "muscles"}) {
-    if (doc["model"][key] && doc["model"][key].IsScalar())
-      doc["model"][key] = fs::absolute(dir / doc["model"][key].as<std::string>()).string();
-  }
-  return doc;
-}
-
-void writeYaml(const std::string& path, const YAML::Node& doc) {
-  YAML::Emitter out;
-  out << doc;
-  test::writeFile(path, out.c_str());
-}
 
 // The checks that failed in a replay's report.json.
 std::vector<std::string> failedChecks(const std::string& report) {
@@ -74,7 +50,7 @@ class Mismatch : public ::testing::TestWithParam<const char*> {
   // Replays the plan with `variant` (a copy of the scenario) and returns the failed checks.
   std::vector<std::string> replay(const YAML::Node& variant, const std::string& name) {
     const std::string file = dir_ + "/" + name + ".yaml";
-    writeYaml(file, variant);
+    test::writeYaml(file, variant);
     const auto r = test::runCommand(test::collocoBinary() + " replay " + dir_ +
                                     "/plan/solution.json --scenario " + file + " --quiet --out " +
                                     dir_ + "/" + name);
@@ -92,17 +68,17 @@ TEST_P(Mismatch, NominalReplayPasses) {
 }
 
 TEST_P(Mismatch, HeavierRobotFails) {
-  YAML::Node v = portableScenario(scenario_);
+  YAML::Node v = test::portableScenario(scenario_);
   const std::string heavy = dir_ + "/heavy.urdf";
-  test::writeFile(heavy,
-                  test::withScaledMasses(readText(v["model"]["urdf"].as<std::string>()), 1.5));
+  test::writeFile(
+      heavy, test::withScaledMasses(test::readText(v["model"]["urdf"].as<std::string>()), 1.5));
   v["replay"]["model"] = heavy;
   const auto failed = replay(v, "heavy");
   EXPECT_TRUE(contains(failed, "support_force_ratio"));
 }
 
 TEST_P(Mismatch, SlipperyFloorFails) {
-  YAML::Node v = portableScenario(scenario_);
+  YAML::Node v = test::portableScenario(scenario_);
   YAML::Node friction;
   friction.push_back(0.2);
   friction.push_back(0.005);
@@ -121,9 +97,9 @@ TEST(MismatchKick, WeakerMusclesFail) {
                              dir + "/plan")
                 .exitCode,
             0);
-  YAML::Node v = portableScenario(scenario);
+  YAML::Node v = test::portableScenario(scenario);
   v["replay"]["muscle_strength"] = 0.8;
-  writeYaml(dir + "/weak.yaml", v);
+  test::writeYaml(dir + "/weak.yaml", v);
   const auto r = test::runCommand(test::collocoBinary() + " replay " + dir +
                                   "/plan/solution.json --scenario " + dir +
                                   "/weak.yaml --quiet --out " + dir + "/weak");

@@ -10,22 +10,11 @@
 #include <fstream>
 
 #include "support/run_command.hpp"
+#include "support/scenario_copy.hpp"
 
 namespace colloco {
 namespace {
 
-namespace fs = std::filesystem;
-
-// The scenario as a YAML tree whose model files are absolute, so that a copy may live anywhere.
-YAML::Node portableScenario(const std::string& file) {
-  YAML::Node doc = YAML::LoadFile(file);
-  const fs::path dir = fs::path(file).parent_path();
-  for (const char* key : {"urdf", "actuators"}) {
-    if (doc["model"][key] && doc["model"][key].IsScalar())
-      doc["model"][key] = fs::absolute(dir / doc["model"][key].as<std::string>()).string();
-  }
-  return doc;
-}
 
 TEST(ServoSweep, WalkPassesOverGainsAndControlRates) {
   const std::string scenario = std::string(COLLOCO_SOURCE_DIR) + "/scenarios/humanoid_walk.yaml";
@@ -33,7 +22,7 @@ TEST(ServoSweep, WalkPassesOverGainsAndControlRates) {
   const auto solved = test::runCommand(test::collocoBinary() + " optimize " + scenario +
                                        " --quiet --out " + dir + "/plan");
   ASSERT_EQ(solved.exitCode, 0) << solved.err;
-  const YAML::Node base = portableScenario(scenario);
+  const YAML::Node base = test::portableScenario(scenario);
   ASSERT_TRUE(base["replay"]["gains"]["kp"]) << "the walk gives kp and kd";
   const double kp = base["replay"]["gains"]["kp"].as<double>();
   const double kd = base["replay"]["gains"]["kd"].as<double>();
@@ -46,9 +35,7 @@ TEST(ServoSweep, WalkPassesOverGainsAndControlRates) {
       variant["replay"]["control_rate"] = rate;
       const std::string file =
           dir + "/walk_x" + std::to_string(scale) + "_" + std::to_string(rate) + ".yaml";
-      YAML::Emitter out;
-      out << variant;
-      test::writeFile(file, out.c_str());
+      test::writeYaml(file, variant);
       const auto r =
           test::runCommand(test::collocoBinary() + " replay " + dir +
                            "/plan/solution.json --scenario " + file + " --out " + dir + "/replay");
