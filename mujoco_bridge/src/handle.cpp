@@ -14,6 +14,10 @@ void throwingError(const char* msg) {
 void loggingWarning(const char* msg) {
   std::fprintf(stderr, "MuJoCo warning: %s\n", msg);
 }
+std::mutex& loaderMutex() {
+  static std::mutex mutex;
+  return mutex;
+}
 }  // namespace
 
 void installErrorHandlers() {
@@ -37,7 +41,13 @@ ModelPtr loadXmlString(const std::string& xml, const std::string& name) {
   const int index = mj_findFileVFS(&vfs, file.c_str());
   std::copy(xml.begin(), xml.end(), static_cast<char*>(vfs.filedata[index]));
   char error[1024] = "";
-  mjModel* m = mj_loadXML(file.c_str(), &vfs, error, sizeof(error));
+  mjModel* m = nullptr;
+  {
+    // MuJoCo 2.2's loader keeps the last model it parsed in a global (for mj_saveLastXML):
+    // parallel loads (robustness sweeps, Python threads) take turns
+    const std::lock_guard<std::mutex> lock(loaderMutex());
+    m = mj_loadXML(file.c_str(), &vfs, error, sizeof(error));
+  }
   mj_deleteVFS(&vfs);
   if (!m) throw MujocoError(name + ": MuJoCo could not compile the model: " + error);
   return ModelPtr(m);
@@ -46,7 +56,11 @@ ModelPtr loadXmlString(const std::string& xml, const std::string& name) {
 ModelPtr loadXmlFile(const std::string& path) {
   installErrorHandlers();
   char error[1024] = "";
-  mjModel* m = mj_loadXML(path.c_str(), nullptr, error, sizeof(error));
+  mjModel* m = nullptr;
+  {
+    const std::lock_guard<std::mutex> lock(loaderMutex());
+    m = mj_loadXML(path.c_str(), nullptr, error, sizeof(error));
+  }
   if (!m) throw MujocoError(path + ": MuJoCo could not compile the model: " + error);
   return ModelPtr(m);
 }

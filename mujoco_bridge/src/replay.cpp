@@ -127,6 +127,28 @@ ReplayResult Replayer::run(const Reference& reference, const ReplayOptions& opt)
     tauHi[i] = bound(opt.torqueUpper, i, model_.effortLimit[i]);
   }
 
+  struct PushAt {
+    int body;
+    double t0, t1;
+    Vec3 f;
+  };
+  std::vector<PushAt> pushes;
+  for (const Push& p : opt.pushes) {
+    const int b = mj_name2id(m_, mjOBJ_BODY, p.body.c_str());
+    if (b < 0) throw std::invalid_argument("replay: no body named '" + p.body + "' to push");
+    if (!(p.duration >= 0.0) || !std::isfinite(p.time) || !p.force.allFinite())
+      throw std::invalid_argument("replay: a push needs a finite time, force and duration >= 0");
+    pushes.push_back({b, p.time, p.time + p.duration, p.force});
+  }
+  const auto offset = [&](const VecX& o, const char* what) {
+    if (o.size() != 0 && o.size() != nv)
+      throw std::invalid_argument(std::string("replay: the initial ") + what +
+                                  " offset must have dim nv");
+    return o.size() == nv;
+  };
+  const bool offsetQ = offset(opt.initialPositionOffset, "position");
+  const bool offsetV = offset(opt.initialVelocityOffset, "velocity");
+
   DataPtr data = makeData(m_);
   mjData* d = data.get();
   mj_resetData(m_, d);
@@ -135,14 +157,18 @@ ReplayResult Replayer::run(const Reference& reference, const ReplayOptions& opt)
   reference(opt.startTime, qPlan, vPlan, uff);
   if (qPlan.size() != nv || vPlan.size() != nv)
     throw std::invalid_argument("replay: the reference returned vectors of wrong dimension");
-  writeState(d, qPlan, vPlan);
+  q = qPlan;
+  v = vPlan;
+  if (offsetQ) q += opt.initialPositionOffset;
+  if (offsetV) v += opt.initialVelocityOffset;
+  writeState(d, q, v);
   d->time = opt.startTime;
   mj_forward(m_, d);
-  if (opt.actuatorModel) opt.actuatorModel->reset(opt.startTime, qPlan, vPlan);
+  if (opt.actuatorModel) opt.actuatorModel->reset(opt.startTime, q, v);
 
   // the sensor: the last delaySteps + 1 states (a ring), with seeded noise on what is read
-  std::vector<VecX> pastQ(static_cast<size_t>(delaySteps + 1), qPlan);
-  std::vector<VecX> pastV(static_cast<size_t>(delaySteps + 1), vPlan);
+  std::vector<VecX> pastQ(static_cast<size_t>(delaySteps + 1), q);
+  std::vector<VecX> pastV(static_cast<size_t>(delaySteps + 1), v);
   long stepCount = 0;
   std::mt19937 rng(opt.seed);
   std::normal_distribution<double> normal(0.0, 1.0);
@@ -338,6 +364,11 @@ ReplayResult Replayer::run(const Reference& reference, const ReplayOptions& opt)
       for (int i = 0; i < nv; ++i) {
         if (actuatorOf_[i] >= 0) d->ctrl[actuatorOf_[i]] = tau[i];
       }
+      for (const PushAt& p : pushes)
+        for (int a = 0; a < 3; ++a) d->xfrc_applied[6 * p.body + a] = 0.0;
+      for (const PushAt& p : pushes)
+        if (d->time >= p.t0 - 1e-12 && d->time < p.t1 - 1e-12)
+          for (int a = 0; a < 3; ++a) d->xfrc_applied[6 * p.body + a] += p.f[a];
       mj_step(m_, d);
       ++stepCount;
       readState(d, qs, vs);

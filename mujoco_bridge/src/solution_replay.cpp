@@ -846,6 +846,12 @@ SolutionReplay replaySolution(const SolutionReplayInput& input,
     actuator = std::make_unique<MuscleActuator>(plant, plantMuscles, traj);
     ro.actuatorModel = actuator.get();
   }
+  // a perturbed plant or controller (ro.startTime and ro.duration are set)
+  if (options.perturb) {
+    options.perturb(*m, ro);
+    const DataPtr scratch = makeData(m.get());
+    mj_setConst(m.get(), scratch.get());
+  }
   out.result = replayer.run(reference, ro);
   const ReplayMetrics& met = out.result.metrics;
 
@@ -903,7 +909,7 @@ SolutionReplay replaySolution(const SolutionReplayInput& input,
     r["reserve_to_muscle_ratio"] = muscle > 0 ? number(reserve / muscle) : json(nullptr);
   }
   // the same replay without feedback, for comparison
-  if (!ro.openLoop && setup.compareOpenLoop) {
+  if (!ro.openLoop && setup.compareOpenLoop && options.compareOpenLoop) {
     ReplayOptions open = ro;
     open.openLoop = true;
     open.recordSamples = false;

@@ -592,7 +592,7 @@ Scenario parseScenario(const std::string& text, const std::string& file,
   if (!root.isMap()) root.fail("a scenario file must be a map of keys");
   root.expectKeys({"name", "description", "model", "phase", "phases", "bounds", "constraints",
                    "linkages", "objective", "tracking", "solver", "guess", "replay", "validation",
-                   "render"});
+                   "render", "robustness"});
   Scenario sc;
   sc.file = file;
   sc.name = root.string("name", fs::path(file).stem().string());
@@ -878,6 +878,7 @@ Scenario parseScenario(const std::string& text, const std::string& file,
             "a validation must list at least one check (leave the key out for the recommended "
             "checks)");
   opaque("render", sc.render);
+  opaque("robustness", sc.robustness);
   completeReplayDefaults(sc);
   return sc;
 }

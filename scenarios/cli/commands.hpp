@@ -46,6 +46,7 @@ void addReplayCommand(CLI::App& app, int& exitCode);
 void addRunCommand(CLI::App& app, int& exitCode);
 void addValidateCommand(CLI::App& app, int& exitCode);
 void addRenderCommand(CLI::App& app, int& exitCode);
+void addRobustnessCommand(CLI::App& app, int& exitCode);
 
 /// Reads a whole file; InputError naming the path and the reason if it cannot.
 std::string readFile(const std::string& path);

@@ -22,6 +22,7 @@ int main(int argc, char** argv) {
   addRunCommand(app, exitCode);
   addValidateCommand(app, exitCode);
   addRenderCommand(app, exitCode);
+  addRobustnessCommand(app, exitCode);
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {

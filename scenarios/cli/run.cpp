@@ -1,5 +1,6 @@
-// `colloco run SCENARIO.yaml [--out DIR] [--grid N] [--no-render] [--quiet | --verbose]`:
-// optimize → save the solution → replay in MuJoCo → validate → render → report.
+// `colloco run SCENARIO.yaml [--out DIR] [--grid N] [--no-render] [--no-robustness]
+//  [--quiet | --verbose]`: optimize → save the solution → replay in MuJoCo → validate → the
+// robustness sweep (when the scenario has a `robustness` map) → render → report.
 //
 // Outputs in DIR (default renders/<scenario name>), each written atomically: solution.json,
 // model.xml, timeseries.csv, report.json, video.mp4, filmstrip.png, figures/*.png|svg and
@@ -18,10 +19,12 @@
 #include "colloco/mujoco/video.hpp"
 #include "colloco/report/figures.hpp"
 #include "colloco/report/html.hpp"
+#include "colloco/run/robustness.hpp"
 #include "colloco/scenario/builder.hpp"
 #include "colloco/scenario/scenario.hpp"
 #include "colloco/scenario/solution_paths.hpp"
 #include "commands.hpp"
+#include "robustness_cli.hpp"
 #include "run_scenario.hpp"
 #include "validation.hpp"
 
@@ -34,7 +37,7 @@ namespace fs = std::filesystem;
 struct RunArgs {
   std::string scenario, out;
   int grid = 0;
-  bool noRender = false, quiet = false, verbose = false;
+  bool noRender = false, noRobustness = false, quiet = false, verbose = false;
 };
 
 /// One live line per stage on a terminal, plain log lines otherwise.
@@ -311,6 +314,27 @@ int replayValidateRender(const RunArgs& args, Progress& progress, const RunScena
   }
   mj::writeReplayOutputs(outDir.string(), replay);
 
+  // the robustness sweep, when the scenario asks for one
+  nlohmann::json robustness;
+  bool robust = true;
+  if (!args.noRobustness && sc.robustness && !sc.robustness.IsNull()) {
+    const run::RobustnessSpec spec = run::robustnessSpec(sc.robustness, sc.file);
+    run::SweepOptions so;
+    so.progress = robustnessProgress(args.quiet, sc.name);
+    const nlohmann::json partial = run::robustnessSweep(sc, solutionPath.string(), spec, so);
+    robustness = finishRobustness(partial, outDir, spec.minPassRate);
+    robust = robustness["passed"].get<bool>();
+    progress.done(sc.name + ": " + robustnessLine(robustness) +
+                  (robust ? "" : " — BELOW min_pass_rate"));
+    replay.report["robustness"] = {{"file", "robustness.json"},
+                                   {"samples", robustness["samples"]},
+                                   {"pass_rate", robustness["pass_rate"]},
+                                   {"wilson_95", robustness["wilson_95"]},
+                                   {"min_pass_rate", robustness["min_pass_rate"]},
+                                   {"passed", robust}};
+    scenario::writeJsonAtomically(replay.report, (outDir / "report.json").string());
+  }
+
   // 4. render
   if (!args.noRender && render.enabled) {
     auto m = mj::loadXmlString(replay.mjcf, "model.xml");
@@ -347,6 +371,42 @@ int replayValidateRender(const RunArgs& args, Progress& progress, const RunScena
     page.video = "video.mp4";
     page.filmstrip = "filmstrip.png";
     page.figures = figures;
+    if (robustness.is_object()) {
+      report::ReportSection sec;
+      sec.title = "Robustness";
+      sec.facts = {
+          {"samples", std::to_string(robustness["samples"].get<int>())},
+          {"pass rate",
+           fmt("%.1f %%", 100 * robustness["pass_rate"].get<double>()) +
+               fmt(" (Wilson 95 %%: %.1f", 100 * robustness["wilson_95"][0].get<double>()) +
+               fmt("–%.1f %%)", 100 * robustness["wilson_95"][1].get<double>())},
+          {"breaks first", robustness["breaks_first"].is_null()
+                               ? std::string("no factor within the searched range")
+                               : robustness["breaks_first"].get<std::string>()}};
+      if (robustness["min_pass_rate"].is_number())
+        sec.facts.push_back(
+            {"required pass rate", fmt("%.1f %%", 100 * robustness["min_pass_rate"].get<double>()) +
+                                       (robust ? " (met)" : " (NOT met)")});
+      for (const auto& m : robustness["margins"]) {
+        if (!m.contains("limit")) continue;
+        sec.facts.push_back(
+            {"margin " + m["factor"].get<std::string>() + " " + m["direction"].get<std::string>(),
+             (m["bracketed"].get<bool>() ? "holds to " : "holds at least to ") +
+                 fmt("%.4g", m["limit"].get<double>()) +
+                 fmt(" (nominal %.4g)", m["nominal"].get<double>())});
+      }
+      if (robustness["long_horizon"].is_object()) {
+        const auto& lh = robustness["long_horizon"];
+        sec.facts.push_back(
+            {"long horizon",
+             fmt("%.0f cycles held", lh["cycles"].get<double>()) +
+                 fmt(" of %.0f", lh["cycles_requested"].get<double>()) +
+                 fmt(", base drift %.3g m at the end", lh["base_drift_final_m"].get<double>())});
+      }
+      for (const auto& f : robustness["figures"])
+        sec.figures.push_back({f.get<std::string>(), f.get<std::string>()});
+      page.sections.push_back(sec);
+    }
     report::writeReportHtml((outDir / "report.html").string(), page);
     replay.report["render"] = {{"video", "video.mp4"},    {"frames", n},
                                {"fps", render.fps},       {"width", render.width},
@@ -359,7 +419,7 @@ int replayValidateRender(const RunArgs& args, Progress& progress, const RunScena
   }
   progress.done(sc.name + (passed ? ": validation passed" : ": VALIDATION FAILED") + " (" +
                 outDir.string() + fmt(", %.1f s)", progress.elapsed()));
-  return passed ? kOk : kValidationFailed;
+  return passed && robust ? kOk : kValidationFailed;
 }
 
 }  // namespace
@@ -396,6 +456,7 @@ int renderDir(const RenderArgs& args) {
   run.out = args.dir;
   run.quiet = args.quiet;
   run.verbose = args.verbose;
+  run.noRobustness = true;  // rendering again does not repeat the sweep
   Progress progress(args.quiet, args.verbose);
   return replayValidateRender(run, progress, sc, dir, solution, r);
 }
@@ -425,6 +486,7 @@ void addRunCommand(CLI::App& app, int& exitCode) {
   sub->add_option("--grid", args->grid, "grid points (overrides the scenario)")
       ->check(CLI::Range(2, 100000));
   sub->add_flag("--no-render", args->noRender, "skip the video, filmstrip, figures and page");
+  sub->add_flag("--no-robustness", args->noRobustness, "skip the scenario's robustness sweep");
   sub->add_flag("--quiet", args->quiet, "no progress output");
   sub->add_flag("--verbose", args->verbose, "progress lines also when not on a terminal");
   sub->callback([args, &exitCode] {

@@ -1,5 +1,7 @@
 #include "colloco/run/run.hpp"
 
+#include "colloco/run/robustness.hpp"
+
 namespace colloco::run {
 
 RenderSettings renderSettings(const YAML::Node& render, const std::string& file) {
@@ -49,8 +51,10 @@ mj::ReplayVideoOptions videoOptions(const RenderSettings& render) {
 }
 
 RunScenario runScenarioOf(const scenario::Scenario& s) {
-  RunScenario sc{s.name, s.file, s.description, s.replay, s.validation, s.render};
-  renderSettings(sc.render, sc.file);  // a bad render map is bad input before any work
+  RunScenario sc{s.name, s.file, s.description, s.replay, s.validation, s.render, s.robustness};
+  // bad render or robustness maps are bad input before any work
+  renderSettings(sc.render, sc.file);
+  if (sc.robustness && !sc.robustness.IsNull()) robustnessSpec(sc.robustness, sc.file);
   return sc;
 }
 

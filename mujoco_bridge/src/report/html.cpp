@@ -135,6 +135,21 @@ std::string renderReportHtml(const ReportPage& page) {
       o << "</figure>\n";
     }
   }
+  for (const ReportSection& sec : page.sections) {
+    o << "<h2>" << escapeHtml(sec.title) << "</h2>\n";
+    if (!sec.facts.empty()) {
+      o << "<dl class=\"facts\">\n";
+      for (const auto& [k, v] : sec.facts)
+        o << "<dt>" << escapeHtml(k) << "</dt><dd>" << escapeHtml(v) << "</dd>\n";
+      o << "</dl>\n";
+    }
+    for (const FigureRef& f : sec.figures) {
+      o << "<figure><img src=\"" << attrPath(f.path) << "\" alt=\"" << escapeHtml(f.caption)
+        << "\">";
+      if (!f.caption.empty()) o << "<figcaption>" << escapeHtml(f.caption) << "</figcaption>";
+      o << "</figure>\n";
+    }
+  }
   o << "</body>\n</html>\n";
   return o.str();
 }

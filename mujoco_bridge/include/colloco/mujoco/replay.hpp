@@ -59,6 +59,14 @@ using ContactSchedule = std::function<bool(double t, int foot)>;
 /// stride length on base_x); v and u_ff are not shifted. Times before startTime use cycle 0.
 Reference periodicReference(Reference oneCycle, double startTime, double period, VecX shift);
 
+/// A push: a constant world-frame force on a body's centre of mass over [time, time + duration).
+struct Push {
+  std::string body;           ///< MuJoCo body name (exportMjcf names bodies after the URDF links)
+  double time = 0.0;          ///< start [s], plan time
+  double duration = 0.1;      ///< [s]
+  Vec3 force = Vec3::Zero();  ///< world axes [N]
+};
+
 struct ReplayOptions {
   double startTime = 0.0;     ///< plan time at which the replay starts (MuJoCo starts there)
   double duration = 1.0;      ///< simulated time [s]
@@ -88,6 +96,10 @@ struct ReplayOptions {
   ActuatorModel* actuatorModel = nullptr;
   /// Planned stance per foot geom (may be empty): contact-schedule agreement and foot slip.
   ContactSchedule plannedStance;
+  /// Added to the plan's start state, dim nv each (empty: none): an initial-state error.
+  VecX initialPositionOffset, initialVelocityOffset;
+  /// External pushes on bodies (e.g. the base), applied through xfrc_applied.
+  std::vector<Push> pushes;
 };
 
 /// One control instant: plan and simulation, dim nv each (native order).

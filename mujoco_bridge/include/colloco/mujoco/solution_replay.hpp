@@ -50,6 +50,7 @@
 
 #include <yaml-cpp/yaml.h>
 
+#include <functional>
 #include <map>
 #include <memory>
 #include <nlohmann/json.hpp>
@@ -185,6 +186,15 @@ struct SolutionReplayOptions {
   int cycles = 0;         ///< > 0 overrides replay.cycles (periodic plans)
   bool openLoop = false;  ///< feedforward only (and muscles, for the kick)
   bool recordTimeseries = true;
+  /// false: no open-loop comparison replay, whatever replay.compare_open_loop says
+  bool compareOpenLoop = true;
+  /// Changes the plant, the controller or the start before the run (e.g. one sample of a
+  /// robustness sweep). Called once on the compiled MuJoCo model, which belongs to this replay
+  /// alone, and on the replay options set up from the scenario; mj_setConst then recomputes the
+  /// model's derived constants (subtree masses, constraint weights). Null: none. Reported
+  /// metrics that compare against the plan's model (plant_mass_kg) still describe the unperturbed
+  /// plant.
+  std::function<void(mjModel& m, ReplayOptions& ro)> perturb;
 };
 
 /// The result of replaySolution.

@@ -27,6 +27,14 @@ struct FigureRef {
   std::string caption;
 };
 
+/// A further section after the figures (e.g. a robustness sweep): a heading, facts and figures.
+struct ReportSection {
+  std::string title;
+  std::vector<std::pair<std::string, std::string>> facts;
+  std::vector<FigureRef> figures;
+  std::vector<ReportSection> sections;
+};
+
 struct ReportPage {
   std::string title = "colloco report";
   std::string subtitle;  ///< e.g. the scenario file and the date
@@ -37,6 +45,7 @@ struct ReportPage {
   std::string video;      ///< relative path of video.mp4; empty: no video section
   std::string filmstrip;  ///< relative path of filmstrip.png; empty: none
   std::vector<FigureRef> figures;
+  std::vector<ReportSection> sections;
 };
 
 /// The page as an HTML5 document; every text is HTML-escaped.

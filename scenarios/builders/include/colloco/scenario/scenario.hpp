@@ -176,7 +176,7 @@ struct Scenario {
   Solver solver;
   Guess guess;
   /// Sections owned by later stages, stored as read (null node when absent).
-  YAML::Node replay, validation, render;
+  YAML::Node replay, validation, render, robustness;
 
   int nv() const { return model->nv; }
   int nm() const { return muscleModel ? muscleModel->size() : 0; }

@@ -16,17 +16,18 @@
 namespace colloco::run {
 
 /// The parts of a scenario file that the stages after the solve read (replay, validation,
-/// render).
+/// render, robustness).
 struct RunScenario {
   std::string name, file, description;
-  YAML::Node replay, validation, render;
+  YAML::Node replay, validation, render, robustness;
 };
 
 /// Reads and checks the scenario file (InputFileError naming file, line and key on bad input),
-/// including its `render` map.
+/// including its `render` and `robustness` maps.
 RunScenario loadRunScenario(const std::string& path);
 
-/// The same parts of a scenario already loaded; checks its `render` map (InputFileError).
+/// The same parts of a scenario already loaded; checks its `render` and `robustness` maps
+/// (InputFileError).
 RunScenario runScenarioOf(const scenario::Scenario& scenario);
 
 /// The scenario's `render` map (all keys optional).
