@@ -112,6 +112,8 @@ ReplayResult Replayer::run(const Reference& reference, const ReplayOptions& opt)
     throw std::invalid_argument("replay: the latency " + std::to_string(opt.latency) +
                                 " s is not a whole number >= 0 of MuJoCo steps of " +
                                 std::to_string(dt) + " s");
+  if (!(opt.commandLatency >= 0.0) || !std::isfinite(opt.commandLatency))
+    throw std::invalid_argument("replay: the command latency must be finite and >= 0");
   if (!(opt.positionNoise >= 0.0) || !(opt.velocityNoise >= 0.0))
     throw std::invalid_argument("replay: sensor noise must be >= 0");
   const auto bound = [&](const VecX& b, int i, double fallback) {
@@ -153,6 +155,8 @@ ReplayResult Replayer::run(const Reference& reference, const ReplayOptions& opt)
   mjData* d = data.get();
   mj_resetData(m_, d);
   VecX qPlan(nv), vPlan(nv), uff(nv), q(nv), v(nv), tau(nv), ff(nv);
+  // the command the drives act on: the plan at t − commandLatency (the plan itself without one)
+  VecX qCmd(nv), vCmd(nv), uCmd(nv);
   VecX qs(nv), vs(nv), qm(nv), vm(nv), qHeld(nv), tauAct = VecX::Zero(nv);
   reference(opt.startTime, qPlan, vPlan, uff);
   if (qPlan.size() != nv || vPlan.size() != nv)
@@ -194,7 +198,7 @@ ReplayResult Replayer::run(const Reference& reference, const ReplayOptions& opt)
   const auto control = [&](const VecX& vTrue) {
     for (int i = 0; i < nv; ++i) {
       if (actuatorOf_[i] < 0) continue;
-      double u = uff[i] + kpv[i] * (qPlan[i] - qm[i]) + kdv[i] * (vPlan[i] - vm[i]);
+      double u = uCmd[i] + kpv[i] * (qCmd[i] - qm[i]) + kdv[i] * (vCmd[i] - vm[i]);
       if (opt.saturate) {
         double lo, hi;
         torqueSpeedBounds(model_, i, vTrue[i], lo, hi);
@@ -203,13 +207,13 @@ ReplayResult Replayer::run(const Reference& reference, const ReplayOptions& opt)
         // the plan's own torque is outside what the drive gives at the plan's own speed
         // (round-off aside)
         double planLo, planHi;
-        torqueSpeedBounds(model_, i, vPlan[i], planLo, planHi);
+        torqueSpeedBounds(model_, i, vCmd[i], planLo, planHi);
         planLo = std::max(planLo, tauLo[i]);
         planHi = std::min(planHi, tauHi[i]);
         // 0.1 % of the drive's range: the solver's constraint tolerance, not an excess
-        const double range = std::isfinite(planHi - planLo) ? planHi - planLo : std::abs(uff[i]);
+        const double range = std::isfinite(planHi - planLo) ? planHi - planLo : std::abs(uCmd[i]);
         const double slack = 1e-3 * range + 1e-12;
-        if (uff[i] > planHi + slack || uff[i] < planLo - slack) ++feedforwardOutside;
+        if (uCmd[i] > planHi + slack || uCmd[i] < planLo - slack) ++feedforwardOutside;
         if (u > hi || u < lo) {
           u = std::clamp(u, lo, std::max(lo, hi));
           ++saturated;
@@ -247,6 +251,13 @@ ReplayResult Replayer::run(const Reference& reference, const ReplayOptions& opt)
     reference(t, qPlan, vPlan, uff);
     if (qPlan.size() != nv || vPlan.size() != nv || uff.size() != nv)
       throw std::invalid_argument("replay: the reference returned vectors of wrong dimension");
+    if (opt.commandLatency > 0.0) {
+      reference(std::max(opt.startTime, t - opt.commandLatency), qCmd, vCmd, uCmd);
+    } else {
+      qCmd = qPlan;
+      vCmd = vPlan;
+      uCmd = uff;
+    }
 
     // the controller at the control instant (the held command without a servo)
     if (k == 0) record(q, v);
@@ -254,7 +265,7 @@ ReplayResult Replayer::run(const Reference& reference, const ReplayOptions& opt)
     ff.setZero();
     tau.setZero();
     for (int i = 0; i < nv; ++i)
-      if (actuatorOf_[i] >= 0) ff[i] = uff[i];
+      if (actuatorOf_[i] >= 0) ff[i] = uCmd[i];
     control(v);
     for (int i = 0; i < nv; ++i) {
       if (actuatorOf_[i] < 0) continue;
@@ -345,14 +356,14 @@ ReplayResult Replayer::run(const Reference& reference, const ReplayOptions& opt)
     ++met.samples;
     if (k == controls) break;
 
-    qHeld = qPlan;
+    qHeld = qCmd;
     // MuJoCo integrates over the period with the reference held; the servo closes the loop and
     // the actuator model runs at every MuJoCo step on MuJoCo's own state
     for (long s = 0; s < stepsPerControl; ++s) {
       if (s > 0) {  // qs, vs: the state after the previous step
         if (opt.servo) {
           // the held position reference moves on with its own velocity between updates
-          for (int i = 0; i < nv; ++i) qPlan[i] = qHeld[i] + vPlan[i] * (s * dt);
+          for (int i = 0; i < nv; ++i) qCmd[i] = qHeld[i] + vCmd[i] * (s * dt);
           measure();
           control(vs);
         }

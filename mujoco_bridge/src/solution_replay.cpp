@@ -410,14 +410,20 @@ ReplaySetup replaySetup(const SolutionReplayInput& input, const SolutionReplayOp
 
   if (input.replay && !input.replay.IsNull()) {
     const YamlNode r(input.replay, input.configFile, "replay");
-    r.expectKeys({"timestep", "integrator", "control_rate", "gains", "saturate", "muscles",
-                  "cycles", "periodic", "feet", "foot_radius", "foot_boxes", "fall_height",
-                  "contact", "compare_open_loop", "servo", "latency", "sensor_noise", "model",
-                  "muscle_strength"});
+    r.expectKeys({"timestep",    "integrator",        "control_rate",
+                  "gains",       "saturate",          "muscles",
+                  "cycles",      "periodic",          "feet",
+                  "foot_radius", "foot_boxes",        "fall_height",
+                  "contact",     "compare_open_loop", "servo",
+                  "latency",     "command_latency",   "sensor_noise",
+                  "model",       "muscle_strength"});
     s.replay.servo = r.boolean("servo", true);
     s.replay.latency = r.number("latency", 0.0);
     if (!(s.replay.latency >= 0.0) || !std::isfinite(s.replay.latency))
       r.at("latency").fail("expected a finite number >= 0 [s]");
+    s.replay.commandLatency = r.number("command_latency", 0.0);
+    if (!(s.replay.commandLatency >= 0.0) || !std::isfinite(s.replay.commandLatency))
+      r.at("command_latency").fail("expected a finite number >= 0 [s]");
     if (r.has("sensor_noise")) {
       const YamlNode n = r.at("sensor_noise");
       n.expectKeys({"position", "velocity", "seed"});
@@ -883,6 +889,7 @@ SolutionReplay replaySolution(const SolutionReplayInput& input,
   r["control_rate_hz"] = ro.controlRate;
   r["servo"] = ro.servo;
   r["latency_s"] = ro.latency;
+  r["command_latency_s"] = ro.commandLatency;
   r["sensor_noise"] = {
       {"position", ro.positionNoise}, {"velocity", ro.velocityNoise}, {"seed", ro.seed}};
   r["plant_model"] = setup.plantUrdf.empty() ? json(nullptr) : json(setup.plantUrdf);

@@ -44,10 +44,12 @@ const std::vector<FactorInfo>& factorTable() {
       {"kp", FactorKind::Kp, 1.0, 0.0, HUGE_VAL, false},
       {"kd", FactorKind::Kd, 1.0, 0.0, HUGE_VAL, false},
       {"latency", FactorKind::Latency, 0.0, 0.0, HUGE_VAL, false},
+      {"command_latency", FactorKind::CommandLatency, 0.0, 0.0, HUGE_VAL, false},
       {"position_noise", FactorKind::PositionNoise, 0.0, 0.0, HUGE_VAL, false},
       {"velocity_noise", FactorKind::VelocityNoise, 0.0, 0.0, HUGE_VAL, false},
       {"initial_position", FactorKind::InitialPosition, 0.0, -HUGE_VAL, HUGE_VAL, false},
       {"initial_angle", FactorKind::InitialAngle, 0.0, -HUGE_VAL, HUGE_VAL, false},
+      {"initial_base_angle", FactorKind::InitialBaseAngle, 0.0, -HUGE_VAL, HUGE_VAL, false},
       {"initial_velocity", FactorKind::InitialVelocity, 0.0, -HUGE_VAL, HUGE_VAL, false},
       {"push", FactorKind::Push, 0.0, 0.0, HUGE_VAL, false},
   };
@@ -130,8 +132,10 @@ struct SweepContext {
   const Model* model = nullptr;
   std::vector<int> massBodies;  ///< mjModel bodies with mass (filled from the nominal replay)
   int nbody = 0;
-  std::vector<int> positionCoords, angleCoords;  ///< native coordinates of each initial error
-  std::string baseBody;                          ///< MuJoCo body pushed (floating base)
+  /// native coordinates of each initial error: base translations (and prismatic joints),
+  /// revolute joints, base yaw, pitch and roll
+  std::vector<int> positionCoords, angleCoords, baseAngleCoords;
+  std::string baseBody;  ///< MuJoCo body pushed (floating base)
   int baseBodyId = -1;
   double timestep = 0.001;
 };
@@ -144,13 +148,14 @@ int elementCount(const SweepContext& c, FactorKind k) {
   if (perLink(k)) return static_cast<int>(c.massBodies.size());
   if (k == FactorKind::InitialPosition) return static_cast<int>(c.positionCoords.size());
   if (k == FactorKind::InitialAngle) return static_cast<int>(c.angleCoords.size());
+  if (k == FactorKind::InitialBaseAngle) return static_cast<int>(c.baseAngleCoords.size());
   if (k == FactorKind::InitialVelocity) return c.model->nv;
   return 1;
 }
 
 bool signedCoordinates(FactorKind k) {
   return k == FactorKind::InitialPosition || k == FactorKind::InitialAngle ||
-         k == FactorKind::InitialVelocity;
+         k == FactorKind::InitialBaseAngle || k == FactorKind::InitialVelocity;
 }
 
 double scalarOf(FactorKind k, const std::vector<double>& v) {
@@ -257,6 +262,9 @@ void applyValues(const RobustnessSpec& spec, const SweepContext& c, const Factor
       case FactorKind::Latency:
         ro.latency = std::round(v[0] / c.timestep) * c.timestep;
         break;
+      case FactorKind::CommandLatency:
+        ro.commandLatency = v[0];
+        break;
       case FactorKind::PositionNoise:
         ro.positionNoise = v[0];
         break;
@@ -265,6 +273,7 @@ void applyValues(const RobustnessSpec& spec, const SweepContext& c, const Factor
         break;
       case FactorKind::InitialPosition:
       case FactorKind::InitialAngle:
+      case FactorKind::InitialBaseAngle:
       case FactorKind::InitialVelocity: {
         VecX& o = f.kind == FactorKind::InitialVelocity ? ro.initialVelocityOffset
                                                         : ro.initialPositionOffset;
@@ -272,8 +281,9 @@ void applyValues(const RobustnessSpec& spec, const SweepContext& c, const Factor
         if (f.kind == FactorKind::InitialVelocity) {
           for (int i = 0; i < nv; ++i) o[i] += v[static_cast<size_t>(i)];
         } else {
-          const auto& coords =
-              f.kind == FactorKind::InitialPosition ? c.positionCoords : c.angleCoords;
+          const auto& coords = f.kind == FactorKind::InitialPosition ? c.positionCoords
+                               : f.kind == FactorKind::InitialAngle  ? c.angleCoords
+                                                                     : c.baseAngleCoords;
           for (size_t i = 0; i < coords.size(); ++i) o[coords[i]] += v[i];
         }
         break;
@@ -295,11 +305,10 @@ void applyValues(const RobustnessSpec& spec, const SweepContext& c, const Factor
 }
 
 // The validation that judges samples: `checks` of the scenario's (or the recommended) map.
-YAML::Node judgedValidation(const RunScenario& sc, const RobustnessSpec& spec,
+YAML::Node judgedValidation(const YAML::Node& validation, const RobustnessSpec& spec,
                             const json& replayReport) {
-  const YAML::Node full = sc.validation && !sc.validation.IsNull()
-                              ? sc.validation
-                              : recommendedValidation(replayReport);
+  const YAML::Node full =
+      validation && !validation.IsNull() ? validation : recommendedValidation(replayReport);
   YAML::Node out;
   for (const auto& kv : full) {
     const std::string name = kv.first.as<std::string>();
@@ -330,6 +339,14 @@ struct Sweep {
   int cycles = 0;  ///< the replay's cycles
 };
 
+// What one thread owns: copies of a yaml-cpp node share one node and its memory, which reads
+// through YamlNode and map lookups modify, so every thread works on its own clones of the replay
+// and validation maps.
+struct Worker {
+  mj::SolutionReplayInput input;
+  YAML::Node validation;
+};
+
 // One replay with the given values; returns the replay object and the verdict of the judged
 // checks (or of all checks, `allChecks`).
 struct Outcome {
@@ -339,16 +356,15 @@ struct Outcome {
   std::vector<std::string> failed;
 };
 
-Outcome judge(const Sweep& s, const json& replay, double fellAt, bool allChecks) {
+Outcome judge(const Sweep& s, const Worker& w, const json& replay, double fellAt, bool allChecks) {
   Outcome out;
   out.replay = replay;
   out.fellAt = fellAt;
-  const RunScenario& sc = *s.scenario;
   const YAML::Node checks =
-      allChecks ? (sc.validation && !sc.validation.IsNull() ? sc.validation
-                                                            : recommendedValidation(replay))
-                : judgedValidation(sc, s.spec, replay);
-  out.validation = validateReplay(replay, YamlNode(checks, sc.file, "validation"));
+      allChecks
+          ? (w.validation && !w.validation.IsNull() ? w.validation : recommendedValidation(replay))
+          : judgedValidation(w.validation, s.spec, replay);
+  out.validation = validateReplay(replay, YamlNode(checks, s.scenario->file, "validation"));
   out.passed = out.validation["passed"].get<bool>();
   for (const auto& c : out.validation["checks"])
     if (!c["passed"].get<bool>()) out.failed.push_back(c["name"].get<std::string>());
@@ -368,10 +384,10 @@ mj::SolutionReplay replayOnce(const Sweep& s, const mj::SolutionReplayInput& inp
   return mj::replaySolution(input, o);
 }
 
-Outcome replayWith(const Sweep& s, const mj::SolutionReplayInput& input, const FactorValues* fv,
-                   bool allChecks, int cycles) {
-  const mj::SolutionReplay r = replayOnce(s, input, fv, cycles);
-  return judge(s, r.report["replay"], r.result.metrics.fellAt, allChecks);
+Outcome replayWith(const Sweep& s, const Worker& w, const FactorValues* fv, bool allChecks,
+                   int cycles) {
+  const mj::SolutionReplay r = replayOnce(s, w.input, fv, cycles);
+  return judge(s, w, r.report["replay"], r.result.metrics.fellAt, allChecks);
 }
 
 json checkValues(const Outcome& o) {
@@ -387,15 +403,15 @@ json firstFailure(const Outcome& o) {
   return {{"check", o.failed.empty() ? "" : o.failed.front()}, {"time_s", nullptr}};
 }
 
-json runJob(const Sweep& s, const mj::SolutionReplayInput& input, int j) {
+json runJob(const Sweep& s, const Worker& w, int j) {
   const Job& job = s.jobs[static_cast<size_t>(j)];
   json r;
   r["job"] = j;
   switch (job.kind) {
     case Job::Kind::Nominal: {
-      const mj::SolutionReplay rep = replayOnce(s, input, nullptr, 0);
-      const Outcome o = judge(s, rep.report["replay"], rep.result.metrics.fellAt, true);
-      const Outcome judged = judge(s, rep.report["replay"], rep.result.metrics.fellAt, false);
+      const mj::SolutionReplay rep = replayOnce(s, w.input, nullptr, 0);
+      const Outcome o = judge(s, w, rep.report["replay"], rep.result.metrics.fellAt, true);
+      const Outcome judged = judge(s, w, rep.report["replay"], rep.result.metrics.fellAt, false);
       r["kind"] = "nominal";
       r["passed"] = o.passed;
       r["failed_checks"] = o.failed;
@@ -406,7 +422,7 @@ json runJob(const Sweep& s, const mj::SolutionReplayInput& input, int j) {
     }
     case Job::Kind::Sample: {
       const FactorValues fv = sampleValues(s.spec, s.context, j);
-      const Outcome o = replayWith(s, input, &fv, false, 0);
+      const Outcome o = replayWith(s, w, &fv, false, 0);
       r["kind"] = "sample";
       r["index"] = job.index;
       json factors = json::object();
@@ -423,7 +439,7 @@ json runJob(const Sweep& s, const mj::SolutionReplayInput& input, int j) {
       const FactorSpec& f = s.spec.factors[static_cast<size_t>(job.factor)];
       const auto passes = [&](double x, std::string& failedCheck) {
         const FactorValues fv = oneFactorValues(s.spec, s.context, j, job.factor, x);
-        const Outcome o = replayWith(s, input, &fv, false, 0);
+        const Outcome o = replayWith(s, w, &fv, false, 0);
         if (!o.passed) failedCheck = firstFailure(o)["check"].get<std::string>();
         return o.passed;
       };
@@ -456,8 +472,8 @@ json runJob(const Sweep& s, const mj::SolutionReplayInput& input, int j) {
     }
     case Job::Kind::LongHorizon: {
       const int cycles = s.spec.longHorizonCycles;
-      const mj::SolutionReplay keep = replayOnce(s, input, nullptr, cycles);
-      const Outcome o = judge(s, keep.report["replay"], keep.result.metrics.fellAt, false);
+      const mj::SolutionReplay keep = replayOnce(s, w.input, nullptr, cycles);
+      const Outcome o = judge(s, w, keep.report["replay"], keep.result.metrics.fellAt, false);
       const auto& samples = keep.result.samples;
       double finalDrift = 0, maxDrift = 0;
       for (const auto& smp : samples) {
@@ -625,9 +641,11 @@ json robustnessSweep(const RunScenario& scenario, const std::string& solutionPat
   c.model = &model;
   c.timestep = setup.mjcf.timestep;
   for (int i = 0; i < model.nv; ++i) {
-    const bool translation = model.jointType[i] == JointType::Prismatic;
-    if (translation)
+    const bool base = model.floatingBase && i < 6;
+    if (model.jointType[i] == JointType::Prismatic)
       c.positionCoords.push_back(i);
+    else if (base)
+      c.baseAngleCoords.push_back(i);
     else
       c.angleCoords.push_back(i);
   }
@@ -650,10 +668,13 @@ json robustnessSweep(const RunScenario& scenario, const std::string& solutionPat
   const YamlNode spec(s.spec.source, scenario.file, "robustness");
   for (FactorSpec& f : s.spec.factors) {
     const YamlNode n = spec.at("factors").at(f.name);
-    if ((f.kind == FactorKind::Push || f.kind == FactorKind::Payload) && c.baseBody.empty())
+    if ((f.kind == FactorKind::Push || f.kind == FactorKind::Payload ||
+         f.kind == FactorKind::InitialBaseAngle) &&
+        c.baseBody.empty())
       n.fail("'" + f.name + "' needs a floating base to act on");
     if (f.kind == FactorKind::Friction) f.nominal = setup.mjcf.friction[0];
     if (f.kind == FactorKind::Latency) f.nominal = setup.replay.latency;
+    if (f.kind == FactorKind::CommandLatency) f.nominal = setup.replay.commandLatency;
     if (f.kind == FactorKind::PositionNoise) f.nominal = setup.replay.positionNoise;
     if (f.kind == FactorKind::VelocityNoise) f.nominal = setup.replay.velocityNoise;
   }
@@ -671,7 +692,7 @@ json robustnessSweep(const RunScenario& scenario, const std::string& solutionPat
       if (!full[s.spec.checks[i]])
         spec.at("checks").elements()[i].fail("'" + s.spec.checks[i] +
                                              "' is not a check of the scenario's validation");
-    if (judgedValidation(scenario, s.spec, probe).size() == 0)
+    if (judgedValidation(scenario.validation, s.spec, probe).size() == 0)
       spec.fail("no validation check is left to judge the samples");
   }
   if (s.spec.longHorizonCycles > 0 && !(setup.period > 0))
@@ -725,14 +746,14 @@ json robustnessSweep(const RunScenario& scenario, const std::string& solutionPat
   std::mutex mutex;
   int done = 0, failed = 0;
   std::exception_ptr error;
-  const auto worker = [&](mj::SolutionReplayInput input) {
+  const auto worker = [&](const Worker& w) {
     for (;;) {
       const size_t n = next.fetch_add(1);
       if (n >= mine.size()) return;
       const int j = mine[n];
       json r;
       try {
-        r = runJob(s, input, j);
+        r = runJob(s, w, j);
       } catch (const InputFileError&) {
         const std::lock_guard<std::mutex> lock(mutex);
         if (!error) error = std::current_exception();
@@ -771,16 +792,18 @@ json robustnessSweep(const RunScenario& scenario, const std::string& solutionPat
     }
   };
   {
-    // each thread gets its own copy of the replay map: yaml-cpp nodes share state on copy
-    std::vector<mj::SolutionReplayInput> inputs;
+    // each thread gets its own copies of the replay and validation maps
+    std::vector<Worker> workers;
     for (int t = 0; t < threads; ++t) {
-      mj::SolutionReplayInput in = s.input;
-      in.replay = YAML::Clone(s.input.replay);
-      inputs.push_back(std::move(in));
+      Worker w{s.input, YAML::Clone(scenario.validation)};
+      // reset, not assignment: assigning to a yaml-cpp node rewrites the node it shares
+      w.input.replay.reset(YAML::Clone(s.input.replay));
+      workers.push_back(std::move(w));
     }
     std::vector<std::thread> pool;
-    for (int t = 1; t < threads; ++t) pool.emplace_back(worker, inputs[static_cast<size_t>(t)]);
-    worker(inputs[0]);
+    for (int t = 1; t < threads; ++t)
+      pool.emplace_back(worker, std::cref(workers[static_cast<size_t>(t)]));
+    worker(workers[0]);
     for (auto& th : pool) th.join();
   }
   if (error) std::rethrow_exception(error);

@@ -8,6 +8,7 @@
 // (MuJoCo's q, v, native order, mapped by joint name; optionally delayed by `latency` and with
 // seeded Gaussian sensor noise):
 //     τ = sat( u_ff(t_k) + Kp (q*(t_k) + v*(t_k)(t − t_k) − q̃) + Kd (v*(t_k) − ṽ) ),
+// (with a command latency L, the plan at t_k − L in place of the plan at t_k),
 // where sat clamps to the drive's torque interval at the current joint speed (the plan's torque
 // bounds, the effort limit and the torque–speed line of colloco/model/actuators.hpp). With
 // `servo` off the whole τ is computed at the control instants and held (zero-order hold), as a
@@ -81,8 +82,13 @@ struct ReplayOptions {
   /// The plan's torque bounds per joint, dim nv (empty: ±effort limit); τ is clamped to their
   /// intersection with the drive's limits.
   VecX torqueLower, torqueUpper;
-  double latency =
-      0.0;  ///< the controller sees the state this long ago [s], a whole number of steps
+  /// The servo loop sees the state this long ago [s], a whole number of MuJoCo steps: a
+  /// feedback loop closed through a bus or a central controller.
+  double latency = 0.0;
+  /// The drives receive each command (reference and feedforward) this long after the plan's
+  /// time [s]: the command at t is the plan at t − commandLatency (clamped at the start), while
+  /// the servo loop reads its own encoders without delay. Metrics compare with the plan at t.
+  double commandLatency = 0.0;
   double positionNoise = 0.0;          ///< std of the Gaussian noise on each measured q [rad or m]
   double velocityNoise = 0.0;          ///< std of the noise on each measured v [rad/s or m/s]
   unsigned seed = 1;                   ///< of the sensor noise

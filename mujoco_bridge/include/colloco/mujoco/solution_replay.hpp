@@ -37,7 +37,8 @@
 //     compare_open_loop: true  # also replay feedforward only and report its joint errors
 //     servo: true              # PD at every MuJoCo step on the held reference (false: the
 //                              # whole torque held over the control period)
-//     latency: 0.002           # the controller sees the state this long ago [s]
+//     latency: 0.002           # the servo loop sees the state this long ago [s]
+//     command_latency: 0.004   # references and feedforward reach the drives this late [s]
 //     sensor_noise: {position: 0.001, velocity: 0.01, seed: 1}   # Gaussian std [rad, rad/s]
 //     model: heavier.urdf      # the robot MuJoCo simulates, if not the plan's: a URDF with the
 //                              # same joints (relative to the scenario), loaded like the plan's

@@ -26,17 +26,20 @@
 //       contact_damping: {uniform: [0.5, 2]}    # scale of solref's damping ratio
 //       kp: {uniform: [0.8, 1.25]}         # scale of every proportional gain
 //       kd: {uniform: [0.8, 1.25]}         # scale of every derivative gain
-//       latency: {uniform: [0, 0.004]}     # [s] rounded to whole MuJoCo steps
+//       latency: {uniform: [0, 0.004]}     # [s] delay of the state the servo loop reads,
+//                                          # rounded to whole MuJoCo steps
+//       command_latency: {uniform: [0, 0.004]}  # [s] delay of the references and feedforward
+//                                          # on their way to the drives
 //       position_noise: {uniform: [0, 0.001]}   # [rad or m] std of the sensor noise
 //       velocity_noise: {uniform: [0, 0.01]}    # [rad/s or m/s]
 //       initial_position: {uniform: [-0.005, 0.005]}  # [m] error of each base translation
-//       initial_angle: {uniform: [-0.02, 0.02]}       # [rad] error of each angular coordinate
-//                                          # (base yaw, pitch, roll and the joints)
+//       initial_angle: {uniform: [-0.02, 0.02]}       # [rad] error of each revolute joint
+//       initial_base_angle: {uniform: [-0.02, 0.02]}  # [rad] error of base yaw, pitch, roll
 //       initial_velocity: {uniform: [-0.05, 0.05]}    # [rad/s or m/s] error of each speed
 //       push: {uniform: [0, 5]}            # [N] horizontal force on the base at a random time
 //                                          # and heading, for push_duration
 // Factors left out stay at their nominal values: scales 1, offsets and pushes 0, and friction,
-// latency and sensor noise as the scenario's `replay` sets them.
+// latencies and sensor noise as the scenario's `replay` sets them.
 //
 // Judging. A sample passes when the checks named in `checks` pass. By default these are the
 // scenario's validation checks (or the recommended ones) without support_force_ratio and
@@ -73,10 +76,12 @@ enum class FactorKind {
   Kp,
   Kd,
   Latency,
+  CommandLatency,
   PositionNoise,
   VelocityNoise,
   InitialPosition,
   InitialAngle,
+  InitialBaseAngle,
   InitialVelocity,
   Push
 };
