@@ -75,3 +75,17 @@ render:
   snapshots: 6
   ghost: true
   camera: {azimuth: 60, elevation: -10, distance: 0.7}
+robustness:                  # colloco robustness SOLUTION.json, and colloco run after the replay
+  samples: 200
+  seed: 1
+  min_pass_rate: 0.9
+  long_horizon_cycles: 50
+  push_duration: 0.1
+  factors:
+    mass: {uniform: [0.9, 1.1]}                    # per link, mass and inertia together
+    friction: {uniform: [0.5, 1.0]}                # floor and soles
+    command_latency: {uniform: [0, 0.004]}         # [s] bus delay of references to the servos
+    initial_position: {uniform: [-0.005, 0.005]}   # [m] base x, y, z
+    initial_angle: {uniform: [-0.02, 0.02]}        # [rad] each joint
+    initial_base_angle: {uniform: [-0.02, 0.02]}   # [rad] base yaw, pitch, roll
+    push: {uniform: [0, 3]}                        # [N] on the 3.1 kg robot: up to 0.1 g

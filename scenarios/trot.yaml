@@ -24,7 +24,8 @@ bounds:
     base_pitch: {min: -0.5, max: 0.5}
     base_roll: {min: -0.5, max: 0.5}
 constraints:
-  friction: 0.5                      # linearized pyramid, below the floor's mu = 1
+  friction: 0.3                      # linearized pyramid; a margin below the lowest floor
+                                     # friction the robustness sweep samples (0.5)
   min_normal_force: 0.5
   clearance: {height: 0.015, margin: 0.001}
   touchdown: zero_velocity
@@ -77,3 +78,17 @@ render:
   snapshots: 6
   ghost: true
   camera: {azimuth: 60, elevation: -15, distance: 0.55}
+robustness:                  # colloco robustness SOLUTION.json, and colloco run after the replay
+  samples: 200
+  seed: 1
+  min_pass_rate: 0.9
+  long_horizon_cycles: 50
+  push_duration: 0.1
+  factors:
+    mass: {uniform: [0.9, 1.1]}                    # per link, mass and inertia together
+    friction: {uniform: [0.5, 1.0]}                # floor and feet
+    command_latency: {uniform: [0, 0.004]}         # [s] bus delay of references to the servos
+    initial_position: {uniform: [-0.005, 0.005]}   # [m] base x, y, z
+    initial_angle: {uniform: [-0.02, 0.02]}        # [rad] each joint
+    initial_base_angle: {uniform: [-0.02, 0.02]}   # [rad] base yaw, pitch, roll
+    push: {uniform: [0, 1.5]}                      # [N] on the 1.5 kg trunk: up to 0.1 g

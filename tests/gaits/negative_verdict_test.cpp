@@ -2,7 +2,8 @@
 // its drives cannot follow, fail validation, each on the check that measures the mismatch.
 //   - the trot and the walk on their robot with every link mass and inertia ×1.5:
 //     support_force_ratio (MuJoCo's floor carries 1.5× the weight the plan's forces carry);
-//   - the trot and the walk on a floor with friction 0.2: friction_ratio (the plan assumed 0.5);
+//   - the trot and the walk on a floor with friction 0.2: friction_ratio (the plans assumed 0.3
+//     and 0.5);
 //   - the kick with muscles 20 % weaker: reserve_to_muscle_ratio;
 //   - the Bryson-Denham example, whose planned force exceeds the slider's 1 N effort limit:
 //     feedforward_beyond_drive_fraction (of the recommended checks; the file has none).
