@@ -1,6 +1,8 @@
 #include "colloco/dynamics/contact.hpp"
 
 #include <Eigen/Cholesky>
+#include <cmath>
+#include <string>
 
 #include "colloco/dynamics/crba.hpp"
 #include "colloco/dynamics/kinematics.hpp"
@@ -8,9 +10,17 @@
 
 namespace colloco {
 
-ContactData::ContactData(const Model& model, std::vector<int> contactFrames)
-    : frames(std::move(contactFrames)) {
+ContactData::ContactData(const Model& model, std::vector<int> contactFrames,
+                         std::vector<double> rollingRadii)
+    : frames(std::move(contactFrames)), rolling(std::move(rollingRadii)) {
   const int k = static_cast<int>(frames.size());
+  if (rolling.empty()) rolling.assign(frames.size(), 0.0);
+  if (rolling.size() != frames.size())
+    throw ContactError("rolling radii: " + std::to_string(rolling.size()) + " for " +
+                       std::to_string(frames.size()) + " contact frames");
+  for (double r : rolling)
+    if (!(r >= 0.0) || !std::isfinite(r))
+      throw ContactError("a rolling radius must be finite and >= 0");
   for (int f : frames) {
     if (f < 0 || f >= static_cast<int>(model.frames.size())) {
       throw ContactError("contact frame index " + std::to_string(f) + " is out of range");
@@ -20,6 +30,7 @@ ContactData::ContactData(const Model& model, std::vector<int> contactFrames)
                          "' is fixed to the world and cannot be a contact");
     }
   }
+  J6 = MatX::Zero(6, model.nv);
   J = MatX::Zero(3 * k, model.nv);
   gamma = VecX::Zero(3 * k);
   MinvJt = MatX::Zero(model.nv, 3 * k);
@@ -44,8 +55,16 @@ void contactDynamics(const Model& model, Data& data, ContactData& cdata,
   // contact Jacobian and J̇ v
   for (int c = 0; c < k; ++c) {
     const int frame = cdata.frames[c];
-    framePointJacobian(model, data, frame, cdata.J.middleRows(3 * c, 3));
-    cdata.gamma.segment<3>(3 * c) = frameClassicalAcceleration(model, data, frame).tail<3>();
+    const double r = cdata.rolling[c];
+    const Vec6 a0 = frameClassicalAcceleration(model, data, frame);
+    if (r == 0.0) {
+      framePointJacobian(model, data, frame, cdata.J.middleRows(3 * c, 3));
+      cdata.gamma.segment<3>(3 * c) = a0.tail<3>();
+    } else {
+      frameJacobian(model, data, frame, cdata.J6);
+      rollingRows(cdata.J6, r, cdata.J.middleRows(3 * c, 3));
+      cdata.gamma.segment<3>(3 * c) = a0.tail<3>() + r * Vec3::UnitZ().cross(a0.head<3>());
+    }
   }
   // A = J M⁻¹ Jᵀ, f = −A⁻¹ (J q̈₀ + J̇ v), q̈ = q̈₀ + M⁻¹ Jᵀ f
   cdata.MinvJt = cdata.J.transpose();

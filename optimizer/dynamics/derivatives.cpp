@@ -572,27 +572,44 @@ void contactDynamicsDerivatives(const Model& model, Data& data, ContactData& cda
   for (auto& f : cd.fext) f.setZero();
   for (int c = 0; c < k; ++c) {
     const int frame = cdata.frames[c];
-    cd.fext[model.frames[frame].body] +=
-        pointForceOnBody(model, data, frame, cdata.force.segment<3>(3 * c));
+    const int body = model.frames[frame].body;
+    const Vec3 f = cdata.force.segment<3>(3 * c);
+    cd.fext[body] += pointForceOnBody(model, data, frame, f);
+    // a rolling sphere's force acts at its bottom point, r below the frame: the same force at
+    // the frame plus the moment (−r e_z) × f (world axes)
+    const double r = cdata.rolling[c];
+    if (r != 0.0)
+      cd.fext[body].head<3>() +=
+          data.oMi[body].R.transpose() * (-r * Vec3::UnitZ()).cross(f);
   }
   velocityPasses(model, data, ddata, q, v, &cd.fext, false);
   accelerationPasses(model, data, ddata, data.qdd);
   // the contact forces keep their world direction, not their body-frame one: −J_cᵀ f_c changes
   // by J_cᵀ (ω_j × f_c) more than rneaDerivatives assumes, for every joint j above the contact
+  // (and a rolling contact's moment m = (−r e_z) × f keeps its world direction likewise)
   for (int c = 0; c < k; ++c) {
     const int body = model.frames[cdata.frames[c]].body;
     const Vec3 f = cdata.force.segment<3>(3 * c);
+    const double r = cdata.rolling[c];
+    const Vec3 m = (-r * Vec3::UnitZ()).cross(f);
+    frameAccelerationDerivatives(model, data, ddata, cdata.frames[c], cd.frameDq, cd.frameDv,
+                                 cd.frameDa);  // frameDa: the frame's Jacobian [J_ω; J_p]
     for (int j = body; j >= 0; j = model.parent[j]) {
       if (model.jointType[j] != JointType::Revolute) continue;
-      const Vec3 wf = ddata.oS[j].head<3>().cross(f);
+      const Vec3 wj = ddata.oS[j].head<3>();
+      const Vec3 wf = wj.cross(f), wm = wj.cross(m);
       for (int i = body; i >= 0; i = model.parent[i]) {
-        ddata.dtau_dq(i, j) += cdata.J.block<3, 1>(3 * c, i).dot(wf);
+        ddata.dtau_dq(i, j) += cd.frameDa.block<3, 1>(3, i).dot(wf);
+        if (r != 0.0) ddata.dtau_dq(i, j) += cd.frameDa.block<3, 1>(0, i).dot(wm);
       }
     }
-    frameAccelerationDerivatives(model, data, ddata, cdata.frames[c], cd.frameDq, cd.frameDv,
-                                 cd.frameDa);
-    cd.dacc_dq.middleRows<3>(3 * c) = cd.frameDq.bottomRows<3>();
-    cd.dacc_dv.middleRows<3>(3 * c) = cd.frameDv.bottomRows<3>();
+    if (r == 0.0) {
+      cd.dacc_dq.middleRows<3>(3 * c) = cd.frameDq.bottomRows<3>();
+      cd.dacc_dv.middleRows<3>(3 * c) = cd.frameDv.bottomRows<3>();
+    } else {
+      rollingRows(cd.frameDq, r, cd.dacc_dq.middleRows<3>(3 * c));
+      rollingRows(cd.frameDv, r, cd.dacc_dv.middleRows<3>(3 * c));
+    }
   }
   // Y = M⁻¹ [−∂τ/∂q, −∂τ/∂v, I]
   solveForwardDynamicsRows(model, data, ddata);

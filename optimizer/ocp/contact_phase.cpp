@@ -2,6 +2,7 @@
 
 #include <cmath>
 #include <limits>
+#include <stdexcept>
 
 #include "colloco/dynamics/kinematics.hpp"
 #include "colloco/dynamics/passive.hpp"
@@ -46,9 +47,10 @@ void ContactEliminatedDynamics::jacobian(double, const CVecRef& x, const CVecRef
 
 // ---------------------------------------------------------------------------------------------
 PointContactDynamics::PointContactDynamics(std::shared_ptr<const Model> model,
-                                           std::vector<int> contactFrames)
+                                           std::vector<int> contactFrames,
+                                           std::vector<double> rollingRadii)
     : ContactEliminatedDynamics(std::move(model)),
-      cdata_(*model_, std::move(contactFrames)),
+      cdata_(*model_, std::move(contactFrames), std::move(rollingRadii)),
       cddata_(*model_, cdata_) {}
 
 ContactEliminatedDynamics::Accelerations PointContactDynamics::accelerations(const CVecRef& q,
@@ -66,7 +68,8 @@ ContactEliminatedDynamics::Accelerations PointContactDynamics::accelerations(con
 // ---------------------------------------------------------------------------------------------
 PointContactForceConstraint::PointContactForceConstraint(std::shared_ptr<const Model> model,
                                                          std::vector<int> contactFrames,
-                                                         double friction, double minNormalForce)
+                                                         double friction, double minNormalForce,
+                                                         std::vector<double> rollingRadii)
     : model_(std::move(model)),
       frames_(contactFrames),
       actuated_(actuatedJoints(*model_)),
@@ -74,7 +77,7 @@ PointContactForceConstraint::PointContactForceConstraint(std::shared_ptr<const M
       fmin_(minNormalForce),
       data_(*model_),
       ddata_(*model_),
-      cdata_(*model_, std::move(contactFrames)),
+      cdata_(*model_, std::move(contactFrames), std::move(rollingRadii)),
       cddata_(*model_, cdata_),
       tau_(VecX::Zero(model_->nv)) {
   lower = Eigen::VectorXd::Zero(size());
@@ -177,14 +180,19 @@ void FrameHeightConstraint::jacobian(double t, const CVecRef& x, const CVecRef&,
 
 // ---------------------------------------------------------------------------------------------
 FrameVelocityConstraint::FrameVelocityConstraint(std::shared_ptr<const Model> model,
-                                                 std::vector<int> frames)
+                                                 std::vector<int> frames,
+                                                 std::vector<double> rollingRadii)
     : model_(std::move(model)),
       frames_(std::move(frames)),
+      rolling_(std::move(rollingRadii)),
       data_(*model_),
       ddata_(*model_),
       dvdq_(MatX::Zero(6, model_->nv)),
       dvdv_(MatX::Zero(6, model_->nv)),
       zero_(VecX::Zero(model_->nv)) {
+  if (rolling_.empty()) rolling_.assign(frames_.size(), 0.0);
+  if (rolling_.size() != frames_.size())
+    throw std::invalid_argument("frame velocity: one rolling radius per frame expected");
   lower = Eigen::VectorXd::Zero(size());
   upper = Eigen::VectorXd::Zero(size());
 }
@@ -193,8 +201,10 @@ void FrameVelocityConstraint::eval(double, const CVecRef& x, const CVecRef&, con
                                    VecRef g) {
   const int nv = model_->nv;
   forwardKinematics(*model_, data_, x.head(nv), x.segment(nv, nv));
-  for (size_t k = 0; k < frames_.size(); ++k)
-    g.segment<3>(3 * k) = frameVelocity(*model_, data_, frames_[k]).tail<3>();
+  for (size_t k = 0; k < frames_.size(); ++k) {
+    const Vec6 w = frameVelocity(*model_, data_, frames_[k]);
+    g.segment<3>(3 * k) = w.tail<3>() + rolling_[k] * Vec3::UnitZ().cross(w.head<3>());
+  }
 }
 
 void FrameVelocityConstraint::jacobian(double, const CVecRef& x, const CVecRef&, const CVecRef&,
@@ -205,8 +215,13 @@ void FrameVelocityConstraint::jacobian(double, const CVecRef& x, const CVecRef&,
   Gp.setZero();
   for (size_t k = 0; k < frames_.size(); ++k) {
     frameVelocityDerivatives(*model_, data_, ddata_, frames_[k], dvdq_, dvdv_);
-    Gx.block(3 * k, 0, 3, nv) = dvdq_.bottomRows(3);
-    Gx.block(3 * k, nv, 3, nv) = dvdv_.bottomRows(3);
+    if (rolling_[k] == 0.0) {
+      Gx.block(3 * k, 0, 3, nv) = dvdq_.bottomRows(3);
+      Gx.block(3 * k, nv, 3, nv) = dvdv_.bottomRows(3);
+    } else {
+      rollingRows(dvdq_, rolling_[k], Gx.block(3 * k, 0, 3, nv));
+      rollingRows(dvdv_, rolling_[k], Gx.block(3 * k, nv, 3, nv));
+    }
   }
 }
 

@@ -127,6 +127,16 @@ std::vector<int> framesOf(const Model& model, const std::vector<std::string>& na
   return out;
 }
 
+/// Per point contact of `names`: its sphere radius where the sphere rolls, else 0.
+std::vector<double> rollingOf(const Scenario& sc, const std::vector<std::string>& names) {
+  std::vector<double> out;
+  for (const auto& n : names) {
+    const ContactSpec* c = sc.contact(n);
+    out.push_back(c && c->rolling ? c->radius : 0.0);
+  }
+  return out;
+}
+
 /// The corner frames of a flat contact, added to `model` once: "<frame>_corner_<k>", k = 0..3
 /// at (±length/2, ±width/2, 0) in the contact frame.
 std::vector<std::string> soleCorners(Model& model, const ContactSpec& c) {
@@ -182,7 +192,8 @@ BuiltProblem buildProblem(const Scenario& sc, int gridOverride) {
              "': flat and point contacts in one phase are not supported (use one kind)");
       try {
         if (!points.empty())
-          dyn = std::make_shared<PointContactDynamics>(modelPtr, framesOf(model, points));
+          dyn = std::make_shared<PointContactDynamics>(modelPtr, framesOf(model, points),
+                                                       rollingOf(sc, points));
         else if (!flats.empty())
           dyn = std::make_shared<FlatContactDynamics>(modelPtr, framesOf(model, flats));
       } catch (const ModelError& e) {
@@ -271,7 +282,8 @@ BuiltProblem buildProblem(const Scenario& sc, int gridOverride) {
       if (!cs.friction)
         fail("phase '" + ps.name + "' has contacts: constraints.friction is needed");
       phase.pathConstraints.push_back(std::make_shared<PointContactForceConstraint>(
-          modelPtr, framesOf(model, points), *cs.friction, cs.minNormalForce.value_or(0.0)));
+          modelPtr, framesOf(model, points), *cs.friction, cs.minNormalForce.value_or(0.0),
+          rollingOf(sc, points)));
     }
     if (!flats.empty()) {
       if (!cs.friction || !cs.torsionalFriction)
@@ -326,7 +338,8 @@ BuiltProblem buildProblem(const Scenario& sc, int gridOverride) {
       onGround->upper = onGround->lower;
       phase.initialConstraints.push_back(onGround);
       phase.initialConstraints.push_back(
-          std::make_shared<FrameVelocityConstraint>(modelPtr, framesOf(model, landingPoints)));
+          std::make_shared<FrameVelocityConstraint>(modelPtr, framesOf(model, landingPoints),
+                                                    rollingOf(sc, landingPoints)));
     }
     if (cs.clearanceHeight) {
       if (!ps.duration.fixed())
@@ -721,7 +734,8 @@ nlohmann::json solutionJson(const Scenario& sc, const ScenarioSolution& sol) {
       std::shared_ptr<PointContactDynamics> pd;
       std::shared_ptr<FlatContactDynamics> fd;
       if (!points.empty() && flats.empty())
-        pd = std::make_shared<PointContactDynamics>(sc.model, framesOf(*sc.model, points));
+        pd = std::make_shared<PointContactDynamics>(sc.model, framesOf(*sc.model, points),
+                                                    rollingOf(sc, points));
       else if (!flats.empty() && points.empty())
         fd = std::make_shared<FlatContactDynamics>(sc.model, framesOf(*sc.model, flats));
       std::vector<std::string> names = pd ? points : flats;

@@ -474,7 +474,8 @@ ScenarioPhase parsePhase(const YamlNode& n, const ModelNames& names, const Model
   return phase;
 }
 
-// model.contacts: {frame: {type: point, radius: r} | {type: flat, size: [length, width]}}.
+// model.contacts: {frame: {type: point, radius: r, rolling: false} |
+//                  {type: flat, size: [length, width]}}.
 std::vector<ContactSpec> parseContacts(const YamlNode& n, const Model& model) {
   if (!n.isMap()) n.fail("expected a map of contact frames to {type: point|flat, ...}");
   std::vector<ContactSpec> out;
@@ -492,11 +493,14 @@ std::vector<ContactSpec> parseContacts(const YamlNode& n, const Model& model) {
     if (!c.isMap()) c.fail("expected {type: point, radius: r} or {type: flat, size: [l, w]}");
     const std::string type = c.has("type") ? c.string("type") : "";
     if (type == "point") {
-      c.expectKeys({"type", "radius"});
+      c.expectKeys({"type", "radius", "rolling"});
       s.type = ContactSpec::Type::Point;
       s.radius = c.number("radius", 0.0);
       if (!(std::isfinite(s.radius) && s.radius >= 0))
         c.at("radius").fail("expected a sphere radius >= 0 [m]");
+      s.rolling = c.boolean("rolling", false);
+      if (s.rolling && !(s.radius > 0))
+        c.at("rolling").fail("a rolling contact needs a sphere radius > 0");
     } else if (type == "flat") {
       c.expectKeys({"type", "size"});
       s.type = ContactSpec::Type::Flat;

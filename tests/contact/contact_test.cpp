@@ -86,6 +86,53 @@ TEST(PointContactDynamics, JacobianMatchesCentralDifferences) {
   }
 }
 
+// Rolling spheres: the dynamics' Jacobian against central differences, with radii large enough
+// that the rolling terms (r [e_z]× J_ω, the moment of the force at the bottom point) matter.
+TEST(RollingContactDynamics, JacobianMatchesCentralDifferences) {
+  const auto model = loadModel(quadrupedUrdf());
+  std::mt19937 rng(11);
+  for (const std::vector<double>& radii :
+       {std::vector<double>{0.014, 0.014}, std::vector<double>{0.08, 0.0}}) {
+    PointContactDynamics dyn(model, frameIndices(*model, {"fl_foot", "hr_foot"}), radii);
+    for (int trial = 0; trial < 3; ++trial) {
+      const Eigen::VectorXd x = randomState(*model, rng);
+      const Eigen::VectorXd u = randomControls(dyn.nu(), rng);
+      EXPECT_LT(test::dynamicsJacobianError(dyn, x, u), kJacobianTolerance)
+          << "radii " << radii[0] << ", " << radii[1] << ", trial " << trial;
+    }
+  }
+}
+
+// A rolling sphere's bottom point is at rest to second order (p̈ + r e_z × ω̇ = 0) while its
+// centre accelerates; a held point's centre does not. Each model fails the other's condition.
+TEST(RollingContactDynamics, BottomPointIsAtRestAndTheCentreMoves) {
+  const auto model = loadModel(quadrupedUrdf());
+  const int nv = model->nv;
+  const std::vector<int> feet = frameIndices(*model, {"fl_foot", "hr_foot"});
+  const double r = 0.05;
+  PointContactDynamics rolling(model, feet, {r, r}), held(model, feet);
+  std::mt19937 rng(3);
+  const Eigen::VectorXd x = randomState(*model, rng);
+  const Eigen::VectorXd u = randomControls(rolling.nu(), rng);
+  Eigen::VectorXd p(0), xdRolling(2 * nv), xdHeld(2 * nv);
+  rolling.eval(0, x, u, p, xdRolling);
+  held.eval(0, x, u, p, xdHeld);
+  Data data(*model);
+  for (int f : feet) {
+    forwardKinematics(*model, data, x.head(nv), x.tail(nv), xdRolling.tail(nv));
+    const Vec6 a = frameClassicalAcceleration(*model, data, f);
+    const Vec3 bottom = a.tail<3>() + r * Vec3::UnitZ().cross(a.head<3>());
+    EXPECT_LT(bottom.norm(), 1e-9) << model->frames[f].name;
+    EXPECT_GT(a.tail<3>().norm(), 1e-3) << model->frames[f].name << ": the centre is held";
+    forwardKinematics(*model, data, x.head(nv), x.tail(nv), xdHeld.tail(nv));
+    const Vec6 ah = frameClassicalAcceleration(*model, data, f);
+    EXPECT_LT(ah.tail<3>().norm(), 1e-9);
+    EXPECT_GT((ah.tail<3>() + r * Vec3::UnitZ().cross(ah.head<3>())).norm(), 1e-3);
+  }
+  EXPECT_THROW(PointContactDynamics(model, feet, {r}), ContactError);
+  EXPECT_THROW(PointContactDynamics(model, feet, {r, -0.01}), ContactError);
+}
+
 // The flat contact holds the frame: its spatial acceleration is zero under q̈.
 TEST(FlatContactDynamics, FrameAccelerationIsZero) {
   const auto model = loadModel(humanoidUrdf());
@@ -136,6 +183,11 @@ Constraints pointConstraints() {
   c.all.push_back(
       std::make_shared<FrameHeightConstraint>(c.model, swing, 0.01, 0.015, 0.001, 0.25));
   c.all.push_back(std::make_shared<FrameVelocityConstraint>(c.model, stance));
+  // rolling spheres
+  c.all.push_back(std::make_shared<PointContactForceConstraint>(c.model, stance, 0.5, 0.5,
+                                                                std::vector<double>{0.05, 0.02}));
+  c.all.push_back(
+      std::make_shared<FrameVelocityConstraint>(c.model, stance, std::vector<double>{0.05, 0.02}));
   return c;
 }
 

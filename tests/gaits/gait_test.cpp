@@ -84,8 +84,9 @@ TEST_P(Gait, PlanMeetsItsConstraintsAndClosesItsCycle) {
 TEST_P(Gait, RunFromAnotherDirectoryPassesInMujoco) {
   const std::string cwd = test::makeTempDir("colloco-gait-cwd");
   const std::string out = test::makeTempDir("colloco-gait-out");
+  // the nominal verdict; the scenario's robustness sweep is tested in tests/robustness
   const auto r = test::runCommand("cd " + cwd + " && " + test::collocoBinary() + " run " + path() +
-                                  " --out " + out + " --no-render --quiet");
+                                  " --out " + out + " --no-render --no-robustness --quiet");
   EXPECT_EQ(r.exitCode, 0) << r.err;
   ASSERT_TRUE(fs::is_regular_file(fs::path(out) / "report.json")) << r.err;
   const auto report = readJson(fs::path(out) / "report.json");
@@ -152,7 +153,7 @@ TEST(GaitVerdict, RunFailsWhenAThresholdIsMissed) {
   const std::string file = dir + "/strict.yaml";
   test::writeFile(file, text);
   const auto r = test::runCommand(test::collocoBinary() + " run " + file + " --out " + dir +
-                                  "/out --no-render");
+                                  "/out --no-render --no-robustness");
   EXPECT_EQ(r.exitCode, 1) << r.err;
   EXPECT_NE(r.err.find("FAIL  joint_rms_rad"), std::string::npos) << r.err;
   const auto report = readJson(fs::path(dir) / "out" / "report.json");

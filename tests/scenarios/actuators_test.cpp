@@ -38,8 +38,11 @@ TEST(Actuators, ApplyAddsArmaturePassiveTermsAndLimits) {
   EXPECT_DOUBLE_EQ(model.damping[j], bare.damping[j] + 0.1);
   EXPECT_DOUBLE_EQ(model.coulombFriction[j], bare.coulombFriction[j] + 0.02);
   EXPECT_DOUBLE_EQ(model.effortLimit[j], std::min(bare.effortLimit[j], 2.0));
-  for (int i = 0; i < model.nv; ++i)
-    if (i != j) EXPECT_EQ(model.armature[i], 0.0) << model.jointName[i];
+  for (int i = 0; i < model.nv; ++i) {
+    if (i != j) {
+      EXPECT_EQ(model.armature[i], 0.0) << model.jointName[i];
+    }
+  }
   // the armature is on M's diagonal and nowhere else
   Data d0(bare), d1(model);
   const VecX q = VecX::Zero(model.nv);

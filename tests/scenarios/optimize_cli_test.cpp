@@ -215,6 +215,8 @@ INSTANTIATE_TEST_SUITE_P(
                 {":15:", "phases[0].contacts[1]", "unknown contact 'hind_right_foot'"}},
         BadCase{"contact_not_in_model.yaml",
                 {":7:", "model.contacts.fl_toe", "not a frame of the model"}},
+        BadCase{"rolling_without_radius.yaml",
+                {":6:", "model.contacts.fl_foot.rolling", "sphere radius > 0"}},
         BadCase{"mirror_partner_missing.yaml",
                 {":14:", "linkages[0].type", "'hr_foot', which model.contacts"}},
         BadCase{"mirror_joint_missing.yaml",

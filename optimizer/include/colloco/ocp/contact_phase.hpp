@@ -63,10 +63,12 @@ class ContactEliminatedDynamics : public Dynamics {
 };
 
 /// ẋ = [v; q̈] under holonomic point contacts at the origins of the frames `contactFrames` (may
-/// be empty: no contact, the free-floating dynamics).
+/// be empty: no contact, the free-floating dynamics), or, where rollingRadii[k] > 0, spheres of
+/// that radius centred at the origins rolling on the ground (colloco/dynamics/contact.hpp).
 class PointContactDynamics : public ContactEliminatedDynamics {
  public:
-  PointContactDynamics(std::shared_ptr<const Model> model, std::vector<int> contactFrames);
+  PointContactDynamics(std::shared_ptr<const Model> model, std::vector<int> contactFrames,
+                       std::vector<double> rollingRadii = {});
 
   /// Contact forces of the last eval()/jacobian() call, 3 per contact frame (in the order of
   /// `contactFrames`), world axes [N].
@@ -85,8 +87,10 @@ class PointContactDynamics : public ContactEliminatedDynamics {
 /// with f_c = f_c(q, v, S u) the eliminated contact forces (world axes; z is the ground normal).
 class PointContactForceConstraint : public PointConstraint {
  public:
+  /// rollingRadii as for PointContactDynamics (the same contact model as the phase's dynamics).
   PointContactForceConstraint(std::shared_ptr<const Model> model, std::vector<int> contactFrames,
-                              double friction, double minNormalForce);
+                              double friction, double minNormalForce,
+                              std::vector<double> rollingRadii = {});
   int size() const override { return 5 * static_cast<int>(frames_.size()); }
   void eval(double t, const CVecRef& x, const CVecRef& u, const CVecRef& p, VecRef g) override;
   void jacobian(double t, const CVecRef& x, const CVecRef& u, const CVecRef& p, MatRef Gx,
@@ -135,11 +139,13 @@ class FrameHeightConstraint : public PointConstraint {
 };
 
 /// World linear velocity of frame origins, 3 rows per frame k of `frames`: g = J_p,k(q) v [m/s]
-/// (J_p,k: 3 × nv point Jacobian, world axes). Bounds default to 0 (a frame at rest, e.g. a
-/// contact at touchdown).
+/// (J_p,k: 3 × nv point Jacobian, world axes); where rollingRadii[k] > 0 the velocity of the
+/// bottom point of a sphere of that radius centred at the origin, ṗ + r e_z × ω. Bounds default
+/// to 0 (a frame at rest, e.g. a contact at touchdown).
 class FrameVelocityConstraint : public PointConstraint {
  public:
-  FrameVelocityConstraint(std::shared_ptr<const Model> model, std::vector<int> frames);
+  FrameVelocityConstraint(std::shared_ptr<const Model> model, std::vector<int> frames,
+                          std::vector<double> rollingRadii = {});
   int size() const override { return 3 * static_cast<int>(frames_.size()); }
   void eval(double t, const CVecRef& x, const CVecRef& u, const CVecRef& p, VecRef g) override;
   void jacobian(double t, const CVecRef& x, const CVecRef& u, const CVecRef& p, MatRef Gx,
@@ -149,6 +155,7 @@ class FrameVelocityConstraint : public PointConstraint {
  private:
   std::shared_ptr<const Model> model_;
   std::vector<int> frames_;
+  std::vector<double> rolling_;
   Data data_;
   DerivativeData ddata_;
   MatX dvdq_, dvdv_;  ///< 6 × nv

@@ -77,6 +77,9 @@ struct ContactSpec {
   std::string frame;  ///< a frame of the model (a URDF link)
   Type type = Type::Point;
   double radius = 0.0;               ///< point: sphere radius [m]; the frame is the sphere's centre
+  /// point: the sphere rolls on the ground (its bottom point at rest) instead of its centre being
+  /// held (colloco/dynamics/contact.hpp)
+  bool rolling = false;
   double length = 0.0, width = 0.0;  ///< flat: sole extent along the frame's x and y axes [m]
   SourceMark mark;
 };
