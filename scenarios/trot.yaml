@@ -90,5 +90,4 @@ robustness:                  # colloco robustness SOLUTION.json, and colloco run
     command_latency: {uniform: [0, 0.004]}         # [s] bus delay of references to the servos
     initial_position: {uniform: [-0.005, 0.005]}   # [m] base x, y, z
     initial_angle: {uniform: [-0.02, 0.02]}        # [rad] each joint
-    initial_base_angle: {uniform: [-0.02, 0.02]}   # [rad] base yaw, pitch, roll
     push: {uniform: [0, 1.5]}                      # [N] on the 1.5 kg trunk: up to 0.1 g
