@@ -152,12 +152,23 @@ class Writer {
       << "    <texture name=\"grid\" type=\"2d\" builtin=\"checker\" rgb1=\"0.2 0.3 0.4\" "
          "rgb2=\"0.1 0.15 0.2\" width=\"512\" height=\"512\"/>\n"
       << "    <material name=\"grid\" texture=\"grid\" texrepeat=\"8 8\" texuniform=\"true\" "
-         "reflectance=\"0.1\"/>\n"
-      << "  </asset>\n";
+         "reflectance=\"0.1\"/>\n";
+    if (opt_.floor && opt_.terrainCells > 0)
+      o << "    <hfield name=\"terrain\" nrow=\"" << opt_.terrainCells << "\" ncol=\""
+        << opt_.terrainCells << "\" size=\"" << num(opt_.terrainHalfSize) << " "
+        << num(opt_.terrainHalfSize) << " " << num(opt_.terrainMaxHeight) << " "
+        << num(opt_.terrainMaxHeight) << "\"/>\n";
+    o << "  </asset>\n";
     o << "  <worldbody>\n";
     o << "    <light name=\"sun\" directional=\"true\" pos=\"0 0 " << num(center_.z() + 4 * extent_)
       << "\" dir=\"0 0 -1\"/>\n";
-    if (opt_.floor) {
+    if (opt_.floor && opt_.terrainCells > 0) {
+      // data 1/2 everywhere is the flat floor: the surface is at pos_z + d · elevation
+      o << "    <geom name=\"" << escape(opt_.floorName) << "\" type=\"hfield\" hfield=\"terrain\""
+        << " pos=\"0 0 " << num(floorHeight_ - 0.5 * opt_.terrainMaxHeight) << "\""
+        << " material=\"grid\" contype=\"1\" conaffinity=\"0\" condim=\"3\"" << contactAttributes()
+        << "/>\n";
+    } else if (opt_.floor) {
       o << "    <geom name=\"" << escape(opt_.floorName) << "\" type=\"plane\"";
       if (floorHeight_ != 0.0) o << " pos=\"0 0 " << num(floorHeight_) << "\"";
       o << " size=\"0 0 0.05\" material=\"grid\" contype=\"1\" "

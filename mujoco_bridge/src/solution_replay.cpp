@@ -804,8 +804,15 @@ SolutionReplay replaySolution(const SolutionReplayInput& input,
   setup.mjcf.ctrlUpper.assign(ro.torqueUpper.data(), ro.torqueUpper.data() + model.nv);
 
   SolutionReplay out;
+  if (options.terrainCells > 0) {
+    setup.mjcf.terrainCells = options.terrainCells;
+    setup.mjcf.terrainHalfSize = options.terrainHalfSize;
+    setup.mjcf.terrainMaxHeight = options.terrainMaxHeight;
+  }
   out.mjcf = exportMjcf(*plant, setup.mjcf);
   const ModelPtr m = loadXmlString(out.mjcf, "model.xml");
+  // a height-field floor starts flat at the floor's height (MjcfOptions::terrainCells)
+  for (int i = 0; i < m->nhfielddata; ++i) m->hfield_data[i] = 0.5f;
   const Replayer replayer(*plant, m.get());
 
   // the plan: one pass, or `cycles` cycles of a periodic plan

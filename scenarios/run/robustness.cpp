@@ -52,6 +52,7 @@ const std::vector<FactorInfo>& factorTable() {
       {"initial_base_angle", FactorKind::InitialBaseAngle, 0.0, -HUGE_VAL, HUGE_VAL, false},
       {"initial_velocity", FactorKind::InitialVelocity, 0.0, -HUGE_VAL, HUGE_VAL, false},
       {"push", FactorKind::Push, 0.0, 0.0, HUGE_VAL, false},
+      {"terrain", FactorKind::Terrain, 0.0, 0.0, HUGE_VAL, false},
   };
   return table;
 }
@@ -113,7 +114,8 @@ struct FactorValues {
   std::vector<std::vector<double>> values;    ///< per spec factor
   std::vector<std::vector<Vec3>> directions;  ///< per factor (com offsets: per link)
   double pushHeading = 0.0, pushTimeFraction = 0.5;
-  unsigned noiseSeed = 1;  ///< of the sensor noise
+  unsigned noiseSeed = 1;    ///< of the sensor noise
+  uint64_t terrainSeed = 1;  ///< of the floor's heights
   /// The factor's value as one number (sensitivity, figures): the mean of per-link scales and
   /// offsets, the RMS of per-coordinate errors, the value of the others.
   std::vector<double> scalar;
@@ -138,6 +140,8 @@ struct SweepContext {
   std::string baseBody;  ///< MuJoCo body pushed (floating base)
   int baseBodyId = -1;
   double timestep = 0.001;
+  int terrainCells = 0;  ///< > 0: the floor is a height field (a terrain factor)
+  double terrainHalfSize = 0.0, terrainMaxHeight = 0.0;  ///< [m]
 };
 
 bool perLink(FactorKind k) {
@@ -173,6 +177,7 @@ FactorValues sampleValues(const RobustnessSpec& spec, const SweepContext& c, lon
   std::mt19937_64 g = jobGenerator(spec.seed, job);
   FactorValues fv;
   fv.noiseSeed = static_cast<unsigned>(g() >> 33);
+  fv.terrainSeed = g();
   for (const FactorSpec& f : spec.factors) {
     std::vector<double> v(static_cast<size_t>(elementCount(c, f.kind)));
     for (double& x : v) x = std::clamp(draw(f.distribution, g), f.domainLower, f.domainUpper);
@@ -197,6 +202,7 @@ FactorValues oneFactorValues(const RobustnessSpec& spec, const SweepContext& c, 
   std::mt19937_64 g = jobGenerator(spec.seed, job);
   FactorValues fv;
   fv.noiseSeed = static_cast<unsigned>(g() >> 33);
+  fv.terrainSeed = g();
   for (size_t k = 0; k < spec.factors.size(); ++k) {
     const FactorSpec& f = spec.factors[k];
     const double x = static_cast<int>(k) == which ? value : f.nominal;
@@ -288,6 +294,15 @@ void applyValues(const RobustnessSpec& spec, const SweepContext& c, const Factor
         }
         break;
       }
+      case FactorKind::Terrain:
+        if (m.nhfielddata > 0 && v[0] > 0.0) {
+          // each point's height: seeded Gaussian noise of std v[0], within the data's range
+          std::mt19937_64 g(fv.terrainSeed);
+          for (int i = 0; i < m.nhfielddata; ++i)
+            m.hfield_data[i] = static_cast<float>(
+                std::clamp(0.5 + v[0] * gaussian(g) / c.terrainMaxHeight, 0.0, 1.0));
+        }
+        break;
       case FactorKind::Push:
         if (v[0] > 0.0) {
           mj::Push p;
@@ -377,6 +392,9 @@ mj::SolutionReplay replayOnce(const Sweep& s, const mj::SolutionReplayInput& inp
   o.compareOpenLoop = false;
   o.recordTimeseries = false;
   o.cycles = cycles;
+  o.terrainCells = s.context.terrainCells;
+  o.terrainHalfSize = s.context.terrainHalfSize;
+  o.terrainMaxHeight = s.context.terrainMaxHeight;
   if (fv)
     o.perturb = [&](mjModel& m, mj::ReplayOptions& ro) {
       applyValues(s.spec, s.context, *fv, m, ro);
@@ -527,6 +545,7 @@ json sweepHeader(const Sweep& s, const std::string& solutionText, const SweepOpt
   }
   h["factors"] = factors;
   h["push_duration_s"] = s.spec.pushDuration;
+  h["terrain_cell_m"] = s.spec.terrainCell;
   h["long_horizon_cycles"] = s.spec.longHorizonCycles;
   h["min_pass_rate"] = s.spec.minPassRate;
   h["replay_cycles"] = s.cycles;
@@ -539,8 +558,8 @@ RobustnessSpec robustnessSpec(const YAML::Node& section, const std::string& file
   RobustnessSpec spec;
   const YamlNode r(section, file, "robustness");
   if (!r.isMap()) r.fail("expected a map");
-  r.expectKeys({"samples", "seed", "push_duration", "margins", "bisections", "long_horizon_cycles",
-                "checks", "min_pass_rate", "factors"});
+  r.expectKeys({"samples", "seed", "push_duration", "terrain_cell", "margins", "bisections",
+                "long_horizon_cycles", "checks", "min_pass_rate", "factors"});
   spec.source = YAML::Clone(section);
   spec.samples = r.integer("samples", spec.samples);
   if (spec.samples < 1 || spec.samples > 1000000)
@@ -551,6 +570,9 @@ RobustnessSpec robustnessSpec(const YAML::Node& section, const std::string& file
   spec.pushDuration = r.number("push_duration", spec.pushDuration);
   if (!(spec.pushDuration > 0.0) || !std::isfinite(spec.pushDuration))
     r.at("push_duration").fail("expected a duration > 0 [s]");
+  spec.terrainCell = r.number("terrain_cell", spec.terrainCell);
+  if (!(spec.terrainCell >= 0.002) || !std::isfinite(spec.terrainCell))
+    r.at("terrain_cell").fail("expected a cell size >= 0.002 [m]");
   spec.margins = r.boolean("margins", true);
   spec.bisections = r.integer("bisections", spec.bisections);
   if (spec.bisections < 1 || spec.bisections > 30)
@@ -694,6 +716,20 @@ json robustnessSweep(const RunScenario& scenario, const std::string& solutionPat
                                              "' is not a check of the scenario's validation");
     if (judgedValidation(scenario.validation, s.spec, probe).size() == 0)
       spec.fail("no validation check is left to judge the samples");
+  }
+  // a terrain factor: the floor is a height field over the whole path, with room for the noise
+  for (const FactorSpec& f : s.spec.factors) {
+    if (f.kind != FactorKind::Terrain) continue;
+    const double travel = setup.period > 0 && model.floatingBase
+                              ? std::max(std::abs(setup.shift[0]), std::abs(setup.shift[1])) *
+                                    std::max(setup.cycles, s.spec.longHorizonCycles)
+                              : 0.0;
+    c.terrainHalfSize = travel + 1.0;
+    c.terrainCells = std::min(
+        1001, static_cast<int>(std::ceil(2.0 * c.terrainHalfSize / s.spec.terrainCell)) + 1);
+    // ±4 standard deviations of the largest sampled noise, or of four times it (margins)
+    c.terrainMaxHeight =
+        std::max(0.01, 8.0 * std::max(f.distribution.upper(), 0.0) * (s.spec.margins ? 4.0 : 1.0));
   }
   if (s.spec.longHorizonCycles > 0 && !(setup.period > 0))
     spec.at("long_horizon_cycles").fail("the plan is not periodic (replay.periodic)");

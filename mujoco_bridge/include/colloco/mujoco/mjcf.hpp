@@ -61,6 +61,15 @@ struct MjcfOptions {
   /// Height of the floor plane [m]; NaN: 0 with a floating base, and with a fixed base just below
   /// the model's lowest point at q = 0 (or 0 if that is higher).
   double floorHeight = std::numeric_limits<double>::quiet_NaN();
+  /// > 0: the floor is a height field "terrain" of terrainCells × terrainCells points over
+  /// [−terrainHalfSize, terrainHalfSize]² (x, y) instead of a plane, its surface at
+  /// floorHeight + terrainMaxHeight (d − 1/2) for the data d ∈ [0, 1] of mjModel::hfield_data.
+  /// MuJoCo compiles the data as 0; set them to 1/2 for a flat floor at floorHeight
+  /// (replaySolution does), or to seeded noise for uneven terrain.
+  int terrainCells = 0;
+  double terrainHalfSize = 2.0;   ///< [m]
+  double terrainMaxHeight = 0.1;  ///< [m] the elevation range of the data
+
   Vec3 friction = Vec3(1.0, 0.005, 0.0001);  ///< sliding, torsional, rolling (floor and feet)
   Eigen::Vector2d solref = Eigen::Vector2d(0.02, 1.0);  ///< MuJoCo contact solref
   Eigen::Matrix<double, 5, 1> solimp =

@@ -196,6 +196,10 @@ struct SolutionReplayOptions {
   /// metrics that compare against the plan's model (plant_mass_kg) still describe the unperturbed
   /// plant.
   std::function<void(mjModel& m, ReplayOptions& ro)> perturb;
+  /// > 0: the floor is a height field of this many points per side (MjcfOptions::terrainCells),
+  /// flat at the floor's height unless `perturb` sets its data (mjModel::hfield_data)
+  int terrainCells = 0;
+  double terrainHalfSize = 2.0, terrainMaxHeight = 0.1;  ///< [m], MjcfOptions
 };
 
 /// The result of replaySolution.

@@ -7,6 +7,7 @@
 //     samples: 200            # Monte-Carlo samples (each a full MuJoCo replay)
 //     seed: 1                 # the sweep is a function of the seed alone
 //     push_duration: 0.1      # [s] of each push
+//     terrain_cell: 0.02      # [m] cell size of the height field (with a terrain factor)
 //     margins: true           # one-at-a-time margins by bisection (default true)
 //     bisections: 6           # bisection steps per margin
 //     long_horizon_cycles: 50 # periodic plans: one unperturbed replay this long (0: none)
@@ -38,6 +39,9 @@
 //       initial_velocity: {uniform: [-0.05, 0.05]}    # [rad/s or m/s] error of each speed
 //       push: {uniform: [0, 5]}            # [N] horizontal force on the base at a random time
 //                                          # and heading, for push_duration
+//       terrain: {uniform: [0, 0.005]}     # [m] standard deviation of the floor's height: a
+//                                          # MuJoCo height field of terrain_cell cells, each
+//                                          # cell's height seeded Gaussian noise
 // Factors left out stay at their nominal values: scales 1, offsets and pushes 0, and friction,
 // latencies and sensor noise as the scenario's `replay` sets them.
 //
@@ -83,7 +87,8 @@ enum class FactorKind {
   InitialAngle,
   InitialBaseAngle,
   InitialVelocity,
-  Push
+  Push,
+  Terrain
 };
 
 /// A factor's distribution: uniform on [a, b], or normal with mean a and standard deviation b.
@@ -107,6 +112,7 @@ struct RobustnessSpec {
   int samples = 100;
   unsigned seed = 1;
   double pushDuration = 0.1;  ///< [s]
+  double terrainCell = 0.02;  ///< [m]
   bool margins = true;
   int bisections = 6;
   int longHorizonCycles = 0;
