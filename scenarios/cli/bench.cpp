@@ -1,10 +1,16 @@
 // `colloco bench`: speed measured as ratios against references measured in the same run.
+#include <stdlib.h>
+
 #include <algorithm>
+#include <cerrno>
 #include <chrono>
+#include <cstring>
+#include <filesystem>
 #include <functional>
 #include <iostream>
 #include <nlohmann/json.hpp>
 #include <random>
+#include <thread>
 
 #include "colloco/dynamics/aba.hpp"
 #include "colloco/dynamics/crba.hpp"
@@ -14,8 +20,10 @@
 #include "colloco/mujoco/handle.hpp"
 #include "colloco/mujoco/mjcf.hpp"
 #include "colloco/ocp/finite_difference_dynamics.hpp"
+#include "colloco/run/robustness.hpp"
 #include "colloco/scenario/builder.hpp"
 #include "colloco/scenario/scenario.hpp"
+#include "colloco/scenario/solution_paths.hpp"
 #include "colloco/shooting/direct_shooting.hpp"
 #include "commands.hpp"
 
@@ -231,6 +239,90 @@ nlohmann::json benchKick(const std::string& scenarioFile, int repeats, bool shoo
   return out;
 }
 
+// The factors of a robustness bench on a scenario without a `robustness` map: one of each kind
+// of perturbation (plant, floor, controller, start, push), each of modest range.
+constexpr const char* kBenchFactors = R"(
+factors:
+  mass: {uniform: [0.95, 1.05]}
+  friction: {uniform: [0.7, 1.0]}
+  latency: {uniform: [0, 0.001]}
+  initial_angle: {uniform: [-0.005, 0.005]}
+  push: {uniform: [0, 1]}
+)";
+
+/// A temporary folder, removed with everything in it when the object goes.
+class TemporaryFolder {
+ public:
+  explicit TemporaryFolder(const std::string& prefix) {
+    std::string templ = (std::filesystem::temp_directory_path() / (prefix + "-XXXXXX")).string();
+    if (!mkdtemp(templ.data()))
+      throw OutputError("cannot create a temporary folder " + templ + ": " + std::strerror(errno));
+    path_ = templ;
+  }
+  ~TemporaryFolder() {
+    std::error_code ec;
+    std::filesystem::remove_all(path_, ec);
+  }
+  TemporaryFolder(const TemporaryFolder&) = delete;
+  TemporaryFolder& operator=(const TemporaryFolder&) = delete;
+  const std::filesystem::path& path() const { return path_; }
+
+ private:
+  std::filesystem::path path_;
+};
+
+/// Solves the scenario, then runs its robustness sweep (the scenario's map, or kBenchFactors)
+/// without margins and the long-horizon replay, once on one thread and once on every core.
+nlohmann::json benchRobustness(const std::string& scenarioFile, int samples) {
+  using clock = std::chrono::steady_clock;
+  const run::RunScenario sc = run::loadRunScenario(scenarioFile);  // bad input before the solve
+  const bool ownMap = sc.robustness && !sc.robustness.IsNull();
+  const run::RobustnessSpec spec =
+      ownMap ? run::robustnessSpec(sc.robustness, sc.file)
+             : run::robustnessSpec(YAML::Load(kBenchFactors), "colloco bench robustness factors");
+  const scenario::Scenario file = scenario::loadScenario(scenarioFile);
+  const scenario::ScenarioSolution sol = scenario::optimizeScenario(file);
+  if (!sol.result.report.converged)
+    throw NumericalError(scenarioFile + ": the solver did not converge (Ipopt status " +
+                         sol.result.report.status + "); nothing to sweep");
+  const TemporaryFolder dir("colloco-bench-robustness");
+  const std::string solutionPath = (dir.path() / "solution.json").string();
+  scenario::writeJsonAtomically(
+      scenario::relativeSolutionPaths(scenario::solutionJson(file, sol), solutionPath),
+      solutionPath);
+
+  nlohmann::json out;
+  out["scenario"] = scenarioFile;
+  out["factors"] = ownMap ? "the scenario's robustness map" : "colloco bench robustness factors";
+  out["samples"] = samples;
+  out["solve_wall_s"] = sol.totalWallSeconds;
+  const int cores = std::max(1, static_cast<int>(std::thread::hardware_concurrency()));
+  nlohmann::json results[2];
+  for (int k = 0; k < 2; ++k) {
+    run::SweepOptions opt;
+    opt.samples = samples;
+    opt.threads = k == 0 ? 1 : cores;
+    opt.noMargins = true;
+    opt.longHorizonCycles = 0;
+    // each sweep gets a scenario of its own: robustnessSweep's per-thread copies of the replay
+    // map are YAML::Node assignments, which rebind the given scenario's map to them, so a second
+    // sweep of the same RunScenario reads nodes the first one left behind
+    const run::RunScenario fresh = run::loadRunScenario(scenarioFile);
+    const auto t0 = clock::now();
+    results[k] = run::robustnessSweep(fresh, solutionPath, spec, opt);
+    const double wall = std::chrono::duration<double>(clock::now() - t0).count();
+    out[k == 0 ? "threads_1" : "threads_all"] = {
+        {"threads", opt.threads}, {"wall_s", wall}, {"samples_per_s", samples / wall}};
+  }
+  out["jobs"] = results[0]["sweep"]["jobs"];
+  out["speedup"] =
+      out["threads_1"]["wall_s"].get<double>() / out["threads_all"]["wall_s"].get<double>();
+  // a sweep is a function of its seed alone: both runs give the same results
+  out["results_identical"] = results[0] == results[1];
+  out["pass_rate"] = run::summarizeRobustness(results[0])["pass_rate"];
+  return out;
+}
+
 bool refuseDebug(int& exitCode) {
   const std::string buildType = COLLOCO_BUILD_TYPE;
   if (buildType == "Debug" || buildType.empty()) {
@@ -324,6 +416,41 @@ void addBenchCommand(CLI::App& app, int& exitCode) {
                   << "\n";
     }
     exitCode = kOk;
+  });
+
+  auto* robust = bench->add_subcommand(
+      "robustness",
+      "a robustness sweep (no margins, no long horizon) on one thread and on every core");
+  static std::string robustScenario = "scenarios/trot.yaml";
+  static int robustSamples = 16;
+  static bool robustJson = false;
+  robust->add_option("--scenario", robustScenario,
+                     "the scenario to solve and sweep (its robustness map, or built-in factors)");
+  robust->add_option("--samples", robustSamples, "Monte-Carlo samples per sweep")
+      ->check(CLI::Range(1, 100000));
+  robust->add_flag("--json", robustJson, "print JSON");
+  robust->callback([&exitCode] {
+    if (refuseDebug(exitCode)) return;
+    exitCode = withContext(robustScenario, [] {
+      nlohmann::json out = benchRobustness(robustScenario, robustSamples);
+      out["build_type"] = COLLOCO_BUILD_TYPE;
+      if (robustJson) {
+        std::cout << out.dump(2) << "\n";
+      } else {
+        std::cout << "build " << out["build_type"].get<std::string>() << ", "
+                  << out["scenario"].get<std::string>() << ", " << robustSamples << " samples ("
+                  << out["factors"].get<std::string>() << ")\n";
+        for (const char* k : {"threads_1", "threads_all"}) {
+          const auto& r = out[k];
+          std::cout << r["threads"] << " thread" << (r["threads"] == 1 ? "" : "s") << ": "
+                    << r["wall_s"].get<double>() << " s, " << r["samples_per_s"].get<double>()
+                    << " samples/s\n";
+        }
+        std::cout << "speedup " << out["speedup"].get<double>() << ", results "
+                  << (out["results_identical"].get<bool>() ? "identical" : "DIFFER") << "\n";
+      }
+      return kOk;
+    });
   });
 }
 
