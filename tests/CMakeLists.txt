@@ -17,7 +17,7 @@ target_link_libraries(colloco_test_support PUBLIC colloco::optimizer colloco::mu
 target_compile_definitions(colloco_test_support PRIVATE ${COLLOCO_TEST_DEFS})
 
 # Test folders whose tests run the `colloco` binary (the others need only the libraries).
-set(COLLOCO_CLI_TEST_FOLDERS cli mujoco scenarios render gaits hardening)
+set(COLLOCO_CLI_TEST_FOLDERS cli mujoco scenarios render gaits hardening robustness)
 
 function(colloco_test_folder folder)
   file(GLOB sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${folder}/*_test.cpp)
@@ -37,9 +37,14 @@ function(colloco_test_folder folder)
 endfunction()
 
 foreach(folder model dynamics muscle collocation mirror contact cli mujoco scenarios render gaits
-    hardening)
+    hardening robustness)
   colloco_test_folder(${folder})
 endforeach()
+
+# The robustness tests also summarize hand-made sweep documents (colloco::run), and the bench
+# test expects `colloco bench` to refuse Debug builds.
+target_link_libraries(robustness_tests PRIVATE colloco::run)
+target_compile_definitions(robustness_tests PRIVATE COLLOCO_BUILD_TYPE="${CMAKE_BUILD_TYPE}")
 
 # `cmake --install` into a scratch prefix, then an out-of-tree consumer built against it (and
 # the installed Python package imported).

@@ -1,0 +1,49 @@
+// `colloco bench robustness --samples 4 --json`: the trot solved and swept on one thread and on
+// every core, both sweeps timed. The test checks what the report holds (build type, samples,
+// positive wall times and rates, their ratio, equal results), not how fast this machine is. A
+// Debug build is refused, as by the other benchmarks.
+#include <gtest/gtest.h>
+
+#include <nlohmann/json.hpp>
+#include <string>
+
+#include "support/run_command.hpp"
+
+namespace colloco {
+namespace {
+
+TEST(BenchRobustness, ReportsRatesOfOneThreadAndEveryCore) {
+  const std::string buildType = COLLOCO_BUILD_TYPE;
+  const auto r = test::runCommand(std::string("cd ") + COLLOCO_SOURCE_DIR + " && " +
+                                  test::collocoBinary() + " bench robustness --samples 4 --json");
+  if (buildType == "Debug" || buildType.empty()) {
+    EXPECT_EQ(r.exitCode, 2) << r.out << r.err;
+    EXPECT_NE(r.err.find("refusing to benchmark"), std::string::npos) << r.err;
+    return;
+  }
+  ASSERT_EQ(r.exitCode, 0) << r.out << r.err;
+  const nlohmann::json j = nlohmann::json::parse(r.out);
+  EXPECT_EQ(j["build_type"], buildType);
+  EXPECT_EQ(j["scenario"], "scenarios/trot.yaml");
+  EXPECT_EQ(j["samples"], 4);
+  EXPECT_EQ(j["jobs"], 5);  // the unperturbed replay and the samples: no margins, no long horizon
+  ASSERT_TRUE(j.contains("threads_1") && j.contains("threads_all")) << j.dump(2);
+  EXPECT_EQ(j["threads_1"]["threads"], 1);
+  EXPECT_GE(j["threads_all"]["threads"].get<int>(), 1);
+  for (const char* k : {"threads_1", "threads_all"}) {
+    const double wall = j[k]["wall_s"].get<double>();
+    EXPECT_GT(wall, 0.0) << k;
+    EXPECT_GT(j[k]["samples_per_s"].get<double>(), 0.0) << k;
+    EXPECT_NEAR(j[k]["samples_per_s"].get<double>(), 4 / wall, 1e-9 * (4 / wall)) << k;
+  }
+  EXPECT_GT(j["speedup"].get<double>(), 0.0);
+  EXPECT_NEAR(j["speedup"].get<double>(),
+              j["threads_1"]["wall_s"].get<double>() / j["threads_all"]["wall_s"].get<double>(),
+              1e-9 * j["speedup"].get<double>());
+  EXPECT_EQ(j["results_identical"], true);
+  EXPECT_GE(j["pass_rate"].get<double>(), 0.0);
+  EXPECT_LE(j["pass_rate"].get<double>(), 1.0);
+}
+
+}  // namespace
+}  // namespace colloco
