@@ -32,6 +32,7 @@
 #include "colloco/mujoco/solution_replay.hpp"
 #include "colloco/mujoco/video.hpp"
 #include "colloco/nlp/ipopt_solver.hpp"
+#include "colloco/run/robustness.hpp"
 #include "colloco/run/run.hpp"
 #include "colloco/scenario/builder.hpp"
 #include "colloco/scenario/scenario.hpp"
@@ -883,6 +884,36 @@ Replays a solution in MuJoCo with the scenario's `replay` settings and validates
 model.xml (out_dir defaults to renders/<scenario name>). Releases the GIL (release_gil=False
 keeps it, only to measure the difference). Raises SolverError
 when the solution did not converge (report.json then holds the solve only).)doc");
+  m.def(
+      "robustness",
+      [](const std::shared_ptr<PyScenario>& sc, const std::string& solution, int samples,
+         long long seed, int threads, bool margins, int longHorizon) {
+        if (!sc->run.robustness || sc->run.robustness.IsNull())
+          throw py::value_error(sc->run.file + ": the scenario has no `robustness` map");
+        const run::RobustnessSpec spec = run::robustnessSpec(sc->run.robustness, sc->run.file);
+        run::SweepOptions o;
+        o.samples = samples;
+        o.seed = seed;
+        o.threads = threads;
+        o.noMargins = !margins;
+        o.longHorizonCycles = longHorizon;
+        nlohmann::json summary;
+        {
+          py::gil_scoped_release release;
+          summary = run::summarizeRobustness(run::robustnessSweep(sc->run, solution, spec, o));
+        }
+        return toPython(summary);
+      },
+      py::arg("scenario"), py::arg("solution"), py::kw_only(), py::arg("samples") = -1,
+      py::arg("seed") = -1, py::arg("threads") = 0, py::arg("margins") = true,
+      py::arg("long_horizon") = -1, R"doc(
+The scenario's robustness sweep of a saved solution (a solution.json path), as
+`colloco robustness`: seeded perturbed MuJoCo replays judged by the scenario's checks. samples,
+seed and long_horizon (cycles; 0: none) override the scenario's when >= 0; threads = 0 uses
+every core (the result is the same for any thread count); margins=False skips the one-at-a-time
+margins. Returns robustness.json's content as a dict (pass_rate, wilson_95, metrics, failures,
+sensitivity, margins, breaks_first, long_horizon, sample_results) and writes nothing. Releases
+the GIL.)doc");
   m.def(
       "run",
       [](const std::string& path, const std::string& outDir, int grid, bool render) {

@@ -304,12 +304,8 @@ nlohmann::json benchRobustness(const std::string& scenarioFile, int samples) {
     opt.threads = k == 0 ? 1 : cores;
     opt.noMargins = true;
     opt.longHorizonCycles = 0;
-    // each sweep gets a scenario of its own: robustnessSweep's per-thread copies of the replay
-    // map are YAML::Node assignments, which rebind the given scenario's map to them, so a second
-    // sweep of the same RunScenario reads nodes the first one left behind
-    const run::RunScenario fresh = run::loadRunScenario(scenarioFile);
     const auto t0 = clock::now();
-    results[k] = run::robustnessSweep(fresh, solutionPath, spec, opt);
+    results[k] = run::robustnessSweep(sc, solutionPath, spec, opt);
     const double wall = std::chrono::duration<double>(clock::now() - t0).count();
     out[k == 0 ? "threads_1" : "threads_all"] = {
         {"threads", opt.threads}, {"wall_s", wall}, {"samples_per_s", samples / wall}};

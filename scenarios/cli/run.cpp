@@ -13,6 +13,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <iostream>
+#include <map>
 
 #include "colloco/mujoco/filmstrip.hpp"
 #include "colloco/mujoco/solution_replay.hpp"
@@ -401,10 +402,20 @@ int replayValidateRender(const RunArgs& args, Progress& progress, const RunScena
             {"long horizon",
              fmt("%.0f cycles held", lh["cycles"].get<double>()) +
                  fmt(" of %.0f", lh["cycles_requested"].get<double>()) +
-                 fmt(", base drift %.3g m at the end", lh["base_drift_final_m"].get<double>())});
+                 (lh["base_drift_final_m"].is_number() ? fmt(", base drift %.3g m at the end",
+                                                             lh["base_drift_final_m"].get<double>())
+                                                       : std::string())});
       }
-      for (const auto& f : robustness["figures"])
-        sec.figures.push_back({f.get<std::string>(), f.get<std::string>()});
+      const std::map<std::string, std::string> captions = {
+          {"figures/robustness_pass_rate.png", "Pass rate against each factor's sampled value"},
+          {"figures/robustness_metrics.png", "Checked metrics over the samples, with their limits"},
+          {"figures/robustness_margins.png",
+           "One-at-a-time margins as multiples of the sampled range"}};
+      for (const auto& f : robustness["figures"]) {
+        const auto c = captions.find(f.get<std::string>());
+        sec.figures.push_back(
+            {f.get<std::string>(), c != captions.end() ? c->second : f.get<std::string>()});
+      }
       page.sections.push_back(sec);
     }
     report::writeReportHtml((outDir / "report.html").string(), page);

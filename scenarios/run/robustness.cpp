@@ -492,13 +492,15 @@ json runJob(const Sweep& s, const Worker& w, int j) {
       const int cycles = s.spec.longHorizonCycles;
       const mj::SolutionReplay keep = replayOnce(s, w.input, nullptr, cycles);
       const Outcome o = judge(s, w, keep.report["replay"], keep.result.metrics.fellAt, false);
-      const auto& samples = keep.result.samples;
+      // the base's distance from the plan (floating base: q[0..2] are base x, y, z)
+      const bool base = s.context.model->floatingBase;
       double finalDrift = 0, maxDrift = 0;
-      for (const auto& smp : samples) {
-        const double dpos = (smp.qPlan.head<3>() - smp.q.head<3>()).norm();
-        maxDrift = std::max(maxDrift, dpos);
-        finalDrift = dpos;
-      }
+      if (base)
+        for (const auto& smp : keep.result.samples) {
+          const double dpos = (smp.qPlan.head<3>() - smp.q.head<3>()).norm();
+          maxDrift = std::max(maxDrift, dpos);
+          finalDrift = dpos;
+        }
       const double held = keep.result.metrics.cycles;
       r["kind"] = "long_horizon";
       r["cycles_requested"] = cycles;
@@ -507,9 +509,9 @@ json runJob(const Sweep& s, const Worker& w, int j) {
       r["fell_at_s"] = keep.result.metrics.fell ? json(keep.result.metrics.fellAt) : json(nullptr);
       r["passed"] = o.passed;
       r["failed_checks"] = o.failed;
-      r["base_drift_final_m"] = finalDrift;
-      r["base_drift_max_m"] = maxDrift;
-      r["base_drift_per_cycle_m"] = held > 0 ? json(finalDrift / held) : json(nullptr);
+      r["base_drift_final_m"] = base ? json(finalDrift) : json(nullptr);
+      r["base_drift_max_m"] = base ? json(maxDrift) : json(nullptr);
+      r["base_drift_per_cycle_m"] = base && held > 0 ? json(finalDrift / held) : json(nullptr);
       r["forward_speed_error_relative"] = o.replay.value("forward_speed_error_relative", json());
       r["base_orientation_rms_rad"] = o.replay.value("base_orientation_rms_rad", json());
       break;
@@ -700,21 +702,22 @@ json robustnessSweep(const RunScenario& scenario, const std::string& solutionPat
     if (f.kind == FactorKind::PositionNoise) f.nominal = setup.replay.positionNoise;
     if (f.kind == FactorKind::VelocityNoise) f.nominal = setup.replay.velocityNoise;
   }
-  // the checks named in `checks` exist in the validation that judges the samples
+  // the checks named in `checks` exist in the validation that judges the samples (on a clone:
+  // building a map from another's nodes writes to the other's memory, which callers may share)
+  const YAML::Node validation = YAML::Clone(scenario.validation);
   {
     json probe = json::object();
     for (const char* k : {"base_orientation_rms_rad", "contact_agreement", "support_force_ratio",
                           "friction_ratio", "reserve_to_muscle_ratio", "cycles_requested"})
       probe[k] = 0.0;
     probe["periodic"] = true;
-    const YAML::Node full = scenario.validation && !scenario.validation.IsNull()
-                                ? scenario.validation
-                                : recommendedValidation(probe);
+    const YAML::Node full =
+        validation && !validation.IsNull() ? validation : recommendedValidation(probe);
     for (size_t i = 0; i < s.spec.checks.size(); ++i)
       if (!full[s.spec.checks[i]])
         spec.at("checks").elements()[i].fail("'" + s.spec.checks[i] +
                                              "' is not a check of the scenario's validation");
-    if (judgedValidation(scenario.validation, s.spec, probe).size() == 0)
+    if (judgedValidation(validation, s.spec, probe).size() == 0)
       spec.fail("no validation check is left to judge the samples");
   }
   // a terrain factor: the floor is a height field over the whole path, with room for the noise
@@ -831,7 +834,7 @@ json robustnessSweep(const RunScenario& scenario, const std::string& solutionPat
     // each thread gets its own copies of the replay and validation maps
     std::vector<Worker> workers;
     for (int t = 0; t < threads; ++t) {
-      Worker w{s.input, YAML::Clone(scenario.validation)};
+      Worker w{s.input, YAML::Clone(validation)};
       // reset, not assignment: assigning to a yaml-cpp node rewrites the node it shares
       w.input.replay.reset(YAML::Clone(s.input.replay));
       workers.push_back(std::move(w));
@@ -1123,6 +1126,36 @@ json summarizeRobustness(const json& complete) {
   return out;
 }
 
+namespace {
+
+// What a sample's value of the factor is, with its unit (the scalar of FactorValues).
+std::string factorAxisLabel(const std::string& name) {
+  static const std::map<std::string, std::string> labels = {
+      {"mass", "mass scale, mean over the links"},
+      {"inertia", "inertia scale, mean over the links"},
+      {"com_offset", "centre-of-mass offset, mean over the links [m]"},
+      {"payload", "payload [kg]"},
+      {"friction", "friction coefficient"},
+      {"contact_stiffness", "contact stiffness scale"},
+      {"contact_damping", "contact damping scale"},
+      {"kp", "kp scale"},
+      {"kd", "kd scale"},
+      {"latency", "servo-loop latency [s]"},
+      {"command_latency", "command latency [s]"},
+      {"position_noise", "position noise std [rad or m]"},
+      {"velocity_noise", "velocity noise std [rad/s or m/s]"},
+      {"initial_position", "initial base position error, RMS [m]"},
+      {"initial_angle", "initial joint angle error, RMS [rad]"},
+      {"initial_base_angle", "initial base angle error, RMS [rad]"},
+      {"initial_velocity", "initial velocity error, RMS"},
+      {"push", "push [N]"},
+      {"terrain", "terrain height std [m]"}};
+  const auto it = labels.find(name);
+  return it != labels.end() ? it->second : name;
+}
+
+}  // namespace
+
 std::vector<std::string> writeRobustnessFigures(const std::string& dir, const json& summary) {
   using report::Figure;
   using report::Panel;
@@ -1159,7 +1192,7 @@ std::vector<std::string> writeRobustnessFigures(const std::string& dir, const js
     }
     Panel p;
     p.title = name;
-    p.xLabel = name + " (sample value)";
+    p.xLabel = factorAxisLabel(name);
     p.yLabel = "pass rate";
     p.yMin = 0.0;
     p.yMax = 1.05;

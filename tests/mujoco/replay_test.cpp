@@ -194,6 +194,79 @@ TEST(Replay, NativeInverseDynamicsPlanTracks) {
   EXPECT_EQ(closed.metrics.joints[0].joint, model.jointName[0]);
 }
 
+// A command latency L delays what the drives receive: the feedforward recorded at t is the
+// plan's at t − L (the plan's start value before L), while the tracking error is measured
+// against the plan at t; without it, the feedforward is the plan's at t.
+TEST(Replay, CommandLatencyDelaysTheCommands) {
+  std::mt19937 rng(8);
+  const Model model = loadUrdfString(randomChainUrdf(rng, 3, "chain"));
+  const mj::ModelPtr m = mj::loadXmlString(mj::exportMjcf(model), "chain.xml");
+  mj::Replayer replayer(model, m.get());
+  const double w = 5.0;
+  const mj::Reference plan = [&](double t, VecX& q, VecX& v, VecX& u) {
+    q = VecX::Constant(model.nv, 0.2 * std::sin(w * t));
+    v = VecX::Constant(model.nv, 0.2 * w * std::cos(w * t));
+    u = VecX::Constant(model.nv, 0.3 * std::sin(w * t));
+  };
+  mj::ReplayOptions opt;
+  opt.duration = 0.5;
+  opt.controlRate = 1000;
+  opt.kpDefault = 20.0;
+  opt.kdDefault = 0.5;
+  const mj::ReplayResult prompt = replayer.run(plan, opt);
+  opt.commandLatency = 0.02;
+  const mj::ReplayResult late = replayer.run(plan, opt);
+  ASSERT_EQ(prompt.samples.size(), late.samples.size());
+  for (const auto& s : late.samples) {
+    const double expected = 0.3 * std::sin(w * std::max(0.0, s.t - 0.02));
+    EXPECT_NEAR(s.tauFeedforward[0], expected, 1e-12) << "t = " << s.t;
+    EXPECT_NEAR(s.qPlan[0], 0.2 * std::sin(w * s.t), 1e-12) << "t = " << s.t;
+  }
+  for (const auto& s : prompt.samples)
+    EXPECT_NEAR(s.tauFeedforward[0], 0.3 * std::sin(w * s.t), 1e-12) << "t = " << s.t;
+  EXPECT_GT(late.metrics.jointRms, prompt.metrics.jointRms);
+  opt.commandLatency = -0.01;
+  EXPECT_THROW(replayer.run(plan, opt), std::invalid_argument);
+}
+
+// The start's offsets and a push reach the simulation: the first sample is the plan's state plus
+// the offsets; a push changes nothing before it starts and the motion after it.
+TEST(Replay, InitialOffsetsAndPushesReachTheSimulation) {
+  std::mt19937 rng(9);
+  const Model model = loadUrdfString(randomChainUrdf(rng, 3, "chain"));
+  const mj::ModelPtr m = mj::loadXmlString(mj::exportMjcf(model), "chain.xml");
+  mj::Replayer replayer(model, m.get());
+  const mj::Reference still = [&](double, VecX& q, VecX& v, VecX& u) {
+    q = VecX::Constant(model.nv, 0.1);
+    v = u = VecX::Zero(model.nv);
+  };
+  mj::ReplayOptions opt;
+  opt.duration = 0.3;
+  opt.kpDefault = 5.0;
+  opt.kdDefault = 0.1;
+  const mj::ReplayResult calm = replayer.run(still, opt);
+  mj::ReplayOptions offset = opt;
+  offset.initialPositionOffset = test::randomVector(rng, model.nv, -0.05, 0.05);
+  offset.initialVelocityOffset = test::randomVector(rng, model.nv, -0.5, 0.5);
+  const mj::ReplayResult started = replayer.run(still, offset);
+  for (int i = 0; i < model.nv; ++i) {
+    EXPECT_DOUBLE_EQ(started.samples[0].q[i], 0.1 + offset.initialPositionOffset[i]);
+    EXPECT_DOUBLE_EQ(started.samples[0].v[i], offset.initialVelocityOffset[i]);
+  }
+  mj::ReplayOptions pushed = opt;
+  pushed.pushes.push_back({model.bodyName.back(), 0.1, 0.05, Vec3(0.0, 20.0, 20.0)});
+  const mj::ReplayResult hit = replayer.run(still, pushed);
+  double before = 0.0, after = 0.0;
+  for (size_t k = 0; k < hit.samples.size(); ++k) {
+    const double d = (hit.samples[k].q - calm.samples[k].q).norm();
+    (hit.samples[k].t <= 0.1 ? before : after) += d;
+  }
+  EXPECT_EQ(before, 0.0);
+  EXPECT_GT(after, 1e-3);
+  pushed.pushes[0].body = "no_such_body";
+  EXPECT_THROW(replayer.run(still, pushed), std::invalid_argument);
+}
+
 TEST(Replay, SaturatesAtEffortLimits) {
   std::mt19937 rng(12);
   const Model model = loadUrdfString(randomChainUrdf(rng, 2, "chain"));

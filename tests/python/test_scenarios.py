@@ -178,3 +178,30 @@ def test_saved_solution_is_the_cli_file(bryson, cli, tmp_path):
         assert ours["solve"][key] == theirs["solve"][key]
     ours.pop("solve"), theirs.pop("solve")  # the rest of "solve" is timing
     assert ours == theirs  # the same document, paths relative to each file's folder
+
+
+def test_robustness_equals_cli(source_dir, cli, tmp_path):
+    """colloco.robustness gives robustness.json's content, whatever the thread count."""
+    scenario = with_validation(
+        source_dir, tmp_path,
+        "  joint_rms_rad: {max: 0.02}\n"
+        "robustness:\n  samples: 4\n  bisections: 2\n"
+        "  factors:\n    kp: {uniform: [0.2, 2.0]}\n    initial_position: {uniform: [-0.05, 0.05]}\n")
+    cli("optimize", scenario, "--grid", GRID, "--out", tmp_path / "plan", "--quiet")
+    solution = str(tmp_path / "plan/solution.json")
+    sc = colloco.load_scenario(scenario)
+    one = colloco.robustness(sc, solution, threads=1)
+    two = colloco.robustness(sc, solution, threads=2)
+    assert one == two
+    assert one["samples"] == 4 and len(one["sample_results"]) == 4
+    assert one["wilson_95"][0] <= one["pass_rate"] <= one["wilson_95"][1]
+    cli("robustness", solution, "--scenario", scenario, "--out", tmp_path / "cli", "--quiet",
+        check=False)
+    stored = json.loads((tmp_path / "cli/robustness.json").read_text())
+    for key in ("pass_rate", "wilson_95", "sample_results", "margins", "metrics", "nominal"):
+        assert one[key] == stored[key], key
+    plain = tmp_path / "plain"
+    plain.mkdir()
+    without = with_validation(source_dir, plain, "  fell: {equals: false}\n")
+    with pytest.raises(Exception, match="no `robustness` map"):
+        colloco.robustness(colloco.load_scenario(without), solution)

@@ -63,6 +63,25 @@ TEST(ReportHtml, ContentIsEscapedAndComplete) {
   EXPECT_THROW(report::writeReportHtml(dir + "/no/such/report.html", page), std::runtime_error);
 }
 
+// Further sections (the robustness sweep) follow the figures, escaped like the rest.
+TEST(ReportHtml, SectionsFollowTheFigures) {
+  report::ReportPage page = samplePage();
+  page.figures = {{"figures/joints.png", "Joints"}};
+  page.sections = {{"Robustness <sweep>",
+                    {{"pass rate", "92.0 % (Wilson 95 %: 87.4–95.0 %)"}},
+                    {{"figures/robustness_margins.png", "Margins & limits"}}}};
+  const std::string html = report::renderReportHtml(page);
+  const size_t figures = html.find("<h2>Figures</h2>");
+  const size_t section = html.find("<h2>Robustness &lt;sweep&gt;</h2>");
+  ASSERT_NE(figures, std::string::npos);
+  ASSERT_NE(section, std::string::npos);
+  EXPECT_LT(figures, section);
+  EXPECT_NE(html.find("<dt>pass rate</dt><dd>92.0 % (Wilson 95 %: 87.4–95.0 %)</dd>", section),
+            std::string::npos);
+  EXPECT_NE(html.find("src=\"figures/robustness_margins.png\"", section), std::string::npos);
+  EXPECT_NE(html.find("Margins &amp; limits", section), std::string::npos);
+}
+
 std::string chromium(const std::string& args) {
   return "timeout 60 chromium --headless --no-sandbox --disable-gpu --disable-quic --no-first-run "
          "--disable-background-networking --disable-component-update --disable-sync "

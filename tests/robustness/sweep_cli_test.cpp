@@ -428,5 +428,31 @@ TEST_F(RobustnessCli, UnknownCheckIsBadInput) {
                  {"'no_such_check' is not a check", file + ":", "robustness.checks[0]"});
 }
 
+// Uneven terrain: the floor becomes a height field, flat for the unperturbed replay (which then
+// matches the plane's verdict) and seeded noise for the samples, which changes what MuJoCo does;
+// the same seed gives the same floor.
+TEST_F(RobustnessCli, TerrainIsSeededNoiseOnAHeightField) {
+  const std::string file =
+      writeScenario("terrain", sweepMap("", "    terrain: {uniform: [0.002, 0.004]}\n"));
+  json runs[2];
+  for (int k = 0; k < 2; ++k) {
+    const std::string out = dir_ + "/terrain" + std::to_string(k);
+    const auto r = robustness("--scenario " + file + " --samples 3 --no-margins --out " + out);
+    ASSERT_TRUE(r.exitCode == 0 || r.exitCode == 1) << r.err;
+    runs[k] = readJson(out + "/robustness.json");
+  }
+  EXPECT_EQ(runs[0].dump(), runs[1].dump());
+  const json& s = runs[0];
+  ASSERT_EQ(s["sample_results"].size(), 3u);
+  EXPECT_TRUE(s["nominal"]["passed"].get<bool>()) << s["nominal"].dump();
+  const double flat = s["nominal"]["metrics"]["joint_rms_rad"].get<double>();
+  for (const auto& smp : s["sample_results"]) {
+    const double h = smp["factors"]["terrain"].get<double>();
+    EXPECT_GE(h, 0.002);
+    EXPECT_LE(h, 0.004);
+    EXPECT_NE(smp["metrics"]["joint_rms_rad"].get<double>(), flat) << smp.dump();
+  }
+}
+
 }  // namespace
 }  // namespace colloco

@@ -82,6 +82,17 @@ std::string escapeHtml(const std::string& s) {
 
 std::string renderReportHtml(const ReportPage& page) {
   std::ostringstream o;
+  const auto facts = [&](const std::vector<std::pair<std::string, std::string>>& list) {
+    o << "<dl class=\"facts\">\n";
+    for (const auto& [k, v] : list)
+      o << "<dt>" << escapeHtml(k) << "</dt><dd>" << escapeHtml(v) << "</dd>\n";
+    o << "</dl>\n";
+  };
+  const auto figure = [&](const FigureRef& f) {
+    o << "<figure><img src=\"" << attrPath(f.path) << "\" alt=\"" << escapeHtml(f.caption) << "\">";
+    if (!f.caption.empty()) o << "<figcaption>" << escapeHtml(f.caption) << "</figcaption>";
+    o << "</figure>\n";
+  };
   o << "<!DOCTYPE html>\n<html lang=\"en\">\n<head>\n<meta charset=\"utf-8\">\n"
     << "<title>" << escapeHtml(page.title) << "</title>\n<style>" << kStyle << "</style>\n"
     << "</head>\n<body>\n";
@@ -109,10 +120,8 @@ std::string renderReportHtml(const ReportPage& page) {
   }
 
   if (!page.facts.empty()) {
-    o << "<h2>Run</h2>\n<dl class=\"facts\">\n";
-    for (const auto& [k, v] : page.facts)
-      o << "<dt>" << escapeHtml(k) << "</dt><dd>" << escapeHtml(v) << "</dd>\n";
-    o << "</dl>\n";
+    o << "<h2>Run</h2>\n";
+    facts(page.facts);
   }
 
   if (!page.video.empty())
@@ -128,27 +137,12 @@ std::string renderReportHtml(const ReportPage& page) {
 
   if (!page.figures.empty()) {
     o << "<h2>Figures</h2>\n";
-    for (const FigureRef& f : page.figures) {
-      o << "<figure><img src=\"" << attrPath(f.path) << "\" alt=\"" << escapeHtml(f.caption)
-        << "\">";
-      if (!f.caption.empty()) o << "<figcaption>" << escapeHtml(f.caption) << "</figcaption>";
-      o << "</figure>\n";
-    }
+    for (const FigureRef& f : page.figures) figure(f);
   }
   for (const ReportSection& sec : page.sections) {
     o << "<h2>" << escapeHtml(sec.title) << "</h2>\n";
-    if (!sec.facts.empty()) {
-      o << "<dl class=\"facts\">\n";
-      for (const auto& [k, v] : sec.facts)
-        o << "<dt>" << escapeHtml(k) << "</dt><dd>" << escapeHtml(v) << "</dd>\n";
-      o << "</dl>\n";
-    }
-    for (const FigureRef& f : sec.figures) {
-      o << "<figure><img src=\"" << attrPath(f.path) << "\" alt=\"" << escapeHtml(f.caption)
-        << "\">";
-      if (!f.caption.empty()) o << "<figcaption>" << escapeHtml(f.caption) << "</figcaption>";
-      o << "</figure>\n";
-    }
+    if (!sec.facts.empty()) facts(sec.facts);
+    for (const FigureRef& f : sec.figures) figure(f);
   }
   o << "</body>\n</html>\n";
   return o.str();

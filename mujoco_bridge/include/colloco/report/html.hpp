@@ -32,7 +32,6 @@ struct ReportSection {
   std::string title;
   std::vector<std::pair<std::string, std::string>> facts;
   std::vector<FigureRef> figures;
-  std::vector<ReportSection> sections;
 };
 
 struct ReportPage {
