@@ -87,7 +87,7 @@ TEST(ScenarioSchema, ErrorsNameFileLineAndKey) {
       message(base + "phase: {duration: 1.0, grid: {points: 5}}\nobjective: effort\nextra: 1\n"),
       "bad.yaml:4: key 'extra': unknown key (expected one of: name, description, model, "
       "phase, phases, bounds, constraints, linkages, objective, tracking, solver, guess, "
-      "replay, validation, render)");
+      "replay, validation, render, robustness)");
   EXPECT_NE(message(base + "phase: {duration: 1.0, initial: {calcium: 0.1}}\nobjective: effort\n")
                 .find("need a muscle model"),
             std::string::npos);
