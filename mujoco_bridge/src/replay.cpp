@@ -27,6 +27,10 @@ double rotationAngle(const Mat3& A, const Mat3& B) {
 
 }  // namespace
 
+double baseOrientationError(const VecX& qPlan, const VecX& q) {
+  return rotationAngle(baseRotation(qPlan), baseRotation(q));
+}
+
 Reference periodicReference(Reference oneCycle, double startTime, double period, VecX shift) {
   if (!(period > 0.0)) throw std::invalid_argument("replay: a cycle period must be > 0");
   return [oneCycle = std::move(oneCycle), startTime, period, shift = std::move(shift)](
@@ -278,7 +282,7 @@ ReplayResult Replayer::run(const Reference& reference, const ReplayOptions& opt)
     // base tracking and the fall verdict
     if (met.hasBase) {
       const double pe = (qPlan.head<3>() - q.head<3>()).norm();
-      const double re = rotationAngle(baseRotation(qPlan), baseRotation(q));
+      const double re = baseOrientationError(qPlan, q);
       basePosSq += pe * pe;
       baseRotSq += re * re;
       met.basePositionMax = std::max(met.basePositionMax, pe);

@@ -414,11 +414,67 @@ json checkValues(const Outcome& o) {
   return m;
 }
 
-json firstFailure(const Outcome& o) {
+// From when on a failed check's running value stays beyond its limit [s] (NaN: not a check
+// whose value builds up over the samples): the running RMS or maximum of the joint, base
+// position, base height and base orientation errors, over the samples up to each time.
+double failingFrom(const Model& model, const mj::ReplayResult& result, const json& check) {
+  const std::string name = check["name"].get<std::string>();
+  const json& limit = check["limit"];
+  if (!limit.contains("max")) return std::nan("");
+  const double max = limit["max"].get<double>();
+  const bool rms = name == "joint_rms_rad" || name == "base_orientation_rms_rad" ||
+                   name == "base_height_rms_m" || name == "base_position_rms_m";
+  if (!rms && name != "joint_max_rad") return std::nan("");
+  const bool base = name != "joint_rms_rad" && name != "joint_max_rad";
+  if (base && !model.floatingBase) return std::nan("");
+  double sum = 0.0, worst = 0.0, from = std::nan("");
+  long count = 0;
+  for (const auto& smp : result.samples) {
+    if (name == "joint_rms_rad" || name == "joint_max_rad") {
+      for (int i = 0; i < model.nv; ++i) {
+        if (!model.actuated[i]) continue;
+        const double e = smp.qPlan[i] - smp.q[i];
+        sum += e * e;
+        worst = std::max(worst, std::abs(e));
+        ++count;
+      }
+    } else {
+      const double e =
+          name == "base_orientation_rms_rad" ? mj::baseOrientationError(smp.qPlan, smp.q)
+          : name == "base_height_rms_m"      ? smp.qPlan[2] - smp.q[2]
+                                             : (smp.qPlan.head<3>() - smp.q.head<3>()).norm();
+      sum += e * e;
+      ++count;
+    }
+    const double value = name == "joint_max_rad" ? worst : std::sqrt(sum / std::max(count, 1L));
+    if (value > max) {
+      if (std::isnan(from)) from = smp.t;
+    } else {
+      from = std::nan("");
+    }
+  }
+  return from;
+}
+
+// The check that failed first and when: a fall at its time, else the failed check whose running
+// value left its limit for good earliest (failingFrom), else the first failed check in the
+// validation's order, without a time.
+json firstFailure(const Outcome& o, const Model& model, const mj::ReplayResult* result) {
   if (o.passed) return nullptr;
   if (o.replay.value("fell", false) && o.fellAt >= 0)
     return {{"check", "fell"}, {"time_s", o.fellAt}};
-  return {{"check", o.failed.empty() ? "" : o.failed.front()}, {"time_s", nullptr}};
+  std::string first = o.failed.empty() ? "" : o.failed.front();
+  double when = HUGE_VAL;
+  if (result)
+    for (const auto& c : o.validation["checks"]) {
+      if (c["passed"].get<bool>()) continue;
+      const double t = failingFrom(model, *result, c);
+      if (!std::isnan(t) && t < when) {
+        when = t;
+        first = c["name"].get<std::string>();
+      }
+    }
+  return {{"check", first}, {"time_s", std::isfinite(when) ? json(when) : json(nullptr)}};
 }
 
 json runJob(const Sweep& s, const Worker& w, int j) {
@@ -440,7 +496,8 @@ json runJob(const Sweep& s, const Worker& w, int j) {
     }
     case Job::Kind::Sample: {
       const FactorValues fv = sampleValues(s.spec, s.context, j);
-      const Outcome o = replayWith(s, w, &fv, false, 0);
+      const mj::SolutionReplay rep = replayOnce(s, w.input, &fv, 0);
+      const Outcome o = judge(s, w, rep.report["replay"], rep.result.metrics.fellAt, false);
       r["kind"] = "sample";
       r["index"] = job.index;
       json factors = json::object();
@@ -449,7 +506,7 @@ json runJob(const Sweep& s, const Worker& w, int j) {
       r["factors"] = factors;
       r["passed"] = o.passed;
       r["failed_checks"] = o.failed;
-      r["first_failure"] = firstFailure(o);
+      r["first_failure"] = firstFailure(o, *s.context.model, &rep.result);
       r["metrics"] = checkValues(o);
       break;
     }
@@ -458,7 +515,8 @@ json runJob(const Sweep& s, const Worker& w, int j) {
       const auto passes = [&](double x, std::string& failedCheck) {
         const FactorValues fv = oneFactorValues(s.spec, s.context, j, job.factor, x);
         const Outcome o = replayWith(s, w, &fv, false, 0);
-        if (!o.passed) failedCheck = firstFailure(o)["check"].get<std::string>();
+        if (!o.passed)
+          failedCheck = firstFailure(o, *s.context.model, nullptr)["check"].get<std::string>();
         return o.passed;
       };
       std::string failedCheck, check;

@@ -328,6 +328,16 @@ TEST_F(RobustnessCli, IcyFloorFailsTheVerdict) {
     ASSERT_TRUE(first.is_string()) << f.dump();
     EXPECT_TRUE(contains(judged, first)) << f.dump();
     EXPECT_TRUE(first == "fell" || contains(f["failed_checks"], first)) << f.dump();
+    // a fall, or an error measure that builds up over the run, comes with the time from which
+    // it failed, inside the replay
+    const json& when = f["first_failure"]["time_s"];
+    const bool timed = first == "fell" || first == "joint_rms_rad" ||
+                       first == "base_orientation_rms_rad" || first == "base_height_rms_m";
+    EXPECT_EQ(when.is_number(), timed) << f.dump();
+    if (when.is_number()) {
+      EXPECT_GE(when.get<double>(), 0.0) << f.dump();
+      EXPECT_LE(when.get<double>(), 1.0 + 1e-9) << f.dump();  // two cycles of 0.5 s
+    }
   }
   // the nominal friction is above the sampled range: the only margin is downwards, and it breaks
   expectMarginsCoverFactors(s);

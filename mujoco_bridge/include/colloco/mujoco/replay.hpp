@@ -55,6 +55,10 @@ class ActuatorModel {
 /// when the plan has that foot in stance.
 using ContactSchedule = std::function<bool(double t, int foot)>;
 
+/// The angle [rad] of the rotation between the planned and the simulated floating-base
+/// orientations (q[3..5] = yaw, pitch, roll of each; dims nv).
+double baseOrientationError(const VecX& qPlan, const VecX& q);
+
 /// A periodic plan repeated: at time t in cycle c = floor((t − startTime) / period), the plan is
 /// oneCycle(startTime + (t − startTime − c·period)) with q shifted by c·shift (dim nv, e.g. the
 /// stride length on base_x); v and u_ff are not shifted. Times before startTime use cycle 0.

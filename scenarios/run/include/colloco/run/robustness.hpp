@@ -160,8 +160,11 @@ nlohmann::json mergeRobustnessParts(const std::vector<nlohmann::json>& parts,
 ///   pass_rate, wilson_95 [lo, hi], samples, samples_passed, samples_failed;
 ///   nominal: the unperturbed verdict and its metrics;
 ///   metrics: per judged metric, median, p95 and worst over the samples;
-///   failures: per failed sample, its index, factor values, the checks that failed, the first
-///     (a fall, with its time, else the first failing check in validation order);
+///   failures: per failed sample, its index, factor values, the checks that failed, and the
+///     first with its time: a fall when it happened; else, of the checks whose value builds up
+///     over the run (joint_rms_rad, joint_max_rad, base_orientation_rms_rad, base_height_rms_m,
+///     base_position_rms_m), the one whose running value left its limit for good earliest, and
+///     from when; else the first failed check in validation order, without a time;
 ///   sensitivity: factors ranked by |point-biserial correlation| between the factor's value and
 ///     failure, with the pass rate in the lower and upper half of its samples;
 ///   margins: per factor and direction, the last passing value found by bisection, whether a
