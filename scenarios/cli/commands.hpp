@@ -5,6 +5,7 @@
 
 #include <CLI/CLI.hpp>
 #include <functional>
+#include <nlohmann/json.hpp>
 #include <stdexcept>
 #include <string>
 
@@ -50,5 +51,12 @@ void addRobustnessCommand(CLI::App& app, int& exitCode);
 
 /// Reads a whole file; InputError naming the path and the reason if it cannot.
 std::string readFile(const std::string& path);
+
+/// Reads and parses a JSON file; InputError naming the path if it cannot be read or parsed.
+nlohmann::json readJsonFile(const std::string& path);
+
+/// The scenario file a solution document names ("scenario.file", stored relative to the
+/// solution's folder), resolved; InputError when it names none.
+std::string scenarioOfSolution(const nlohmann::json& solution, const std::string& solutionFile);
 
 }  // namespace colloco::cli

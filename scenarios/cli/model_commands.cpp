@@ -12,6 +12,7 @@
 #include "colloco/dynamics/crba.hpp"
 #include "colloco/dynamics/kinematics.hpp"
 #include "colloco/dynamics/rnea.hpp"
+#include "colloco/scenario/solution_paths.hpp"
 #include "commands.hpp"
 #include "json_util.hpp"
 
@@ -26,6 +27,21 @@ std::string readFile(const std::string& path) {
     throw InputError(path + ":" + std::to_string(lineAt(text, bad)) +
                      ": not valid UTF-8 (byte offset " + std::to_string(bad) + ")");
   return text;
+}
+
+nlohmann::json readJsonFile(const std::string& path) {
+  try {
+    return nlohmann::json::parse(readFile(path));
+  } catch (const nlohmann::json::exception& e) {
+    throw InputError(path + ": not valid JSON: " + e.what());
+  }
+}
+
+std::string scenarioOfSolution(const nlohmann::json& solution, const std::string& solutionFile) {
+  const nlohmann::json resolved = scenario::resolveSolutionPaths(solution, solutionFile);
+  const std::string file = resolved.value("scenario", nlohmann::json::object()).value("file", "");
+  if (file.empty()) throw InputError(solutionFile + ": names no scenario file; give --scenario");
+  return file;
 }
 
 namespace {

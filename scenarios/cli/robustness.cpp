@@ -43,21 +43,8 @@ std::pair<int, int> parseShard(const std::string& s) {
   return {i, n};
 }
 
-nlohmann::json readJsonFile(const std::string& path) {
-  try {
-    return nlohmann::json::parse(readFile(path));
-  } catch (const nlohmann::json::exception& e) {
-    throw InputError(path + ": not valid JSON: " + e.what());
-  }
-}
-
 std::string scenarioOf(const std::string& solutionFile, const std::string& given) {
-  if (!given.empty()) return given;
-  const nlohmann::json solution = readJsonFile(solutionFile);
-  const nlohmann::json resolved = scenario::resolveSolutionPaths(solution, solutionFile);
-  const std::string file = resolved.value("scenario", nlohmann::json::object()).value("file", "");
-  if (file.empty()) throw InputError(solutionFile + ": names no scenario file; give --scenario");
-  return file;
+  return given.empty() ? scenarioOfSolution(readJsonFile(solutionFile), solutionFile) : given;
 }
 
 bool robustnessPassed(const nlohmann::json& summary, double minPassRate) {

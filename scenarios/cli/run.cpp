@@ -445,21 +445,10 @@ struct RenderArgs {
 int renderDir(const RenderArgs& args) {
   const fs::path dir(args.dir);
   const std::string solutionFile = (dir / "solution.json").string();
-  nlohmann::json solution;
-  try {
-    solution = nlohmann::json::parse(readFile(solutionFile));
-  } catch (const nlohmann::json::exception& e) {
-    throw InputError(solutionFile + ": not valid JSON: " + e.what());
-  }
-  std::string scenarioFile = args.scenario;
-  if (scenarioFile.empty()) {
-    // stored relative to the solution's folder; `solution` itself is written back unchanged
-    const nlohmann::json resolved = scenario::resolveSolutionPaths(solution, solutionFile);
-    scenarioFile = resolved.value("scenario", nlohmann::json::object()).value("file", "");
-    if (scenarioFile.empty()) {
-      throw InputError(solutionFile + ": names no scenario file; give --scenario");
-    }
-  }
+  // `solution` itself is written back unchanged
+  const nlohmann::json solution = readJsonFile(solutionFile);
+  const std::string scenarioFile =
+      args.scenario.empty() ? scenarioOfSolution(solution, solutionFile) : args.scenario;
   const RunScenario sc = loadRunScenario(scenarioFile);
   const SolveReport r = reportFromSolution(solution, solutionFile);
   RunArgs run;

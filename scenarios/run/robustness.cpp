@@ -4,7 +4,6 @@
 #include <atomic>
 #include <cmath>
 #include <filesystem>
-#include <fstream>
 #include <map>
 #include <mutex>
 #include <numeric>
@@ -408,6 +407,13 @@ Outcome replayWith(const Sweep& s, const Worker& w, const FactorValues* fv, bool
   return judge(s, w, r.report["replay"], r.result.metrics.fellAt, allChecks);
 }
 
+// A sample's factor values by name (FactorValues::scalar).
+json factorsJson(const RobustnessSpec& spec, const FactorValues& fv) {
+  json factors = json::object();
+  for (size_t k = 0; k < spec.factors.size(); ++k) factors[spec.factors[k].name] = fv.scalar[k];
+  return factors;
+}
+
 json checkValues(const Outcome& o) {
   json m = json::object();
   for (const auto& c : o.validation["checks"]) m[c["name"].get<std::string>()] = c["value"];
@@ -500,10 +506,7 @@ json runJob(const Sweep& s, const Worker& w, int j) {
       const Outcome o = judge(s, w, rep.report["replay"], rep.result.metrics.fellAt, false);
       r["kind"] = "sample";
       r["index"] = job.index;
-      json factors = json::object();
-      for (size_t k = 0; k < s.spec.factors.size(); ++k)
-        factors[s.spec.factors[k].name] = fv.scalar[k];
-      r["factors"] = factors;
+      r["factors"] = factorsJson(s.spec, fv);
       r["passed"] = o.passed;
       r["failed_checks"] = o.failed;
       r["first_failure"] = firstFailure(o, *s.context.model, &rep.result);
@@ -812,13 +815,8 @@ json robustnessSweep(const RunScenario& scenario, const std::string& solutionPat
   }
   if (s.spec.longHorizonCycles > 0) s.jobs.push_back({Job::Kind::LongHorizon});
 
-  std::string solutionText;
-  {
-    std::ifstream in(solutionPath, std::ios::binary);
-    std::ostringstream ss;
-    ss << in.rdbuf();
-    solutionText = ss.str();
-  }
+  // the solution as stored (paths unresolved): the same file gives the same fingerprint
+  const std::string solutionText = doc.doc.dump();
   json out;
   out["kind"] = "colloco.robustness.partial";
   out["sweep"] = sweepHeader(s, solutionText, opt);
@@ -866,11 +864,7 @@ json robustnessSweep(const RunScenario& scenario, const std::string& solutionPat
                                                      : "long_horizon";
         if (job.kind == Job::Kind::Sample) {
           r["index"] = job.index;
-          const FactorValues fv = sampleValues(s.spec, s.context, j);
-          json factors = json::object();
-          for (size_t k = 0; k < s.spec.factors.size(); ++k)
-            factors[s.spec.factors[k].name] = fv.scalar[k];
-          r["factors"] = factors;
+          r["factors"] = factorsJson(s.spec, sampleValues(s.spec, s.context, j));
           r["failed_checks"] = json::array({"error"});
           r["first_failure"] = {{"check", "error"}, {"time_s", nullptr}};
           r["metrics"] = json::object();
