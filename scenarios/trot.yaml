@@ -1,9 +1,11 @@
-# Quadruped trot: whole body, 18-dof floating base, the diagonal pairs in stance in turn.
+# Quadruped trot: whole body, 18-dof floating base, the diagonal pairs in stance in turn, with a
+# short four-foot support between them (duty factor 0.6).
 #
-# One half cycle is optimized (fl_foot and hr_foot in stance); the mirror linkage makes the next
-# half its left/right mirror image, advanced by half the stride, so the whole 0.5 s cycle is
-# periodic. The mirror's joint pairs come from model.mirror and their signs from the kinematics.
-# Contact forces are eliminated (constrained forward dynamics); the stance feet land at rest; the
+# One half cycle is optimized: all four feet in stance for 0.05 s, then fl_foot and hr_foot for
+# 0.2 s. The mirror linkage makes the next half its left/right mirror image, advanced by half the
+# stride, so the whole 0.5 s cycle is periodic. The mirror's joint pairs come from model.mirror and
+# their signs from the kinematics. Contact forces are eliminated (constrained forward dynamics);
+# the foot spheres roll on the floor, as they do in MuJoCo; the stance feet land at rest; the
 # swing feet clear the floor by a sine profile. Speed: stride 0.05 m per 0.5 s = 0.1 m/s.
 name: trot
 description: "Whole-body quadruped trot at 0.1 m/s, 0.5 s cycle, mirror-periodic"
@@ -11,11 +13,11 @@ model:
   urdf: ../models/quadruped/quadruped.urdf
   actuators: ../models/quadruped/actuators.yaml   # geared DC drives: armature, torque-speed line
   floating_base: true
-  contacts:                          # foot-sphere centres
-    fl_foot: {type: point, radius: 0.01396}
-    fr_foot: {type: point, radius: 0.01396}
-    hl_foot: {type: point, radius: 0.01396}
-    hr_foot: {type: point, radius: 0.01396}
+  contacts:                          # foot spheres, rolling without slip on the floor
+    fl_foot: {type: point, radius: 0.01396, rolling: true}
+    fr_foot: {type: point, radius: 0.01396, rolling: true}
+    hl_foot: {type: point, radius: 0.01396, rolling: true}
+    hr_foot: {type: point, radius: 0.01396, rolling: true}
   mirror: {pairs: [[fl, fr], [hl, hr]]}
 bounds:
   positions:
@@ -30,13 +32,20 @@ constraints:
   clearance: {height: 0.015, margin: 0.001}
   touchdown: zero_velocity
 phases:
-  - name: trot_half
-    duration: 0.25
-    grid: {points: 12}
-    contacts: [fl_foot, hr_foot]
+  # The four-foot support carries the load from one diagonal pair to the other; with an
+  # instantaneous switch the replayed speed depends on how each touchdown lands and the
+  # robustness sweep spreads it over 0-14 %
+  - name: four_foot_support
+    duration: 0.05
+    grid: {points: 4}
+    contacts: [fl_foot, fr_foot, hl_foot, hr_foot]
     initial: {positions: {base_x: 0.0}}
+  - name: diagonal_stance
+    duration: 0.2
+    grid: {points: 11}
+    contacts: [fl_foot, hr_foot]
 linkages:
-  - {type: mirror, from: trot_half, to: trot_half, shift: {base_x: 0.025}}
+  - {type: mirror, from: diagonal_stance, to: four_foot_support, shift: {base_x: 0.025}}
 objective: {effort: 1.0}
 guess:
   base_height: 0.10
@@ -53,8 +62,7 @@ replay:
   timestep: 0.0005
   integrator: euler
   control_rate: 1000
-  gains: {kp: 3.0, kd: 0.03}   # stiffer gains track the joints but slow the base: the plan pins
-                               # the foot-sphere centre where MuJoCo rolls the sphere
+  gains: {kp: 24.0, kd: 0.12}  # x0.5 to x4 at 100 Hz to 1 kHz pass (tests/gaits/servo_sweep_test.cpp)
   fall_height: 0.05
   contact:
     friction: [1.0, 0.005, 0.0001]
