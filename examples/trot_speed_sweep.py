@@ -29,14 +29,32 @@ GRAVITY = 9.81
 def trot_at(speed, folder):
     """trot.yaml with the base_x shift of `speed`, written to `folder` (paths made absolute)."""
     text = TROT.read_text().replace("../models/", str(ROOT / "models") + "/")
-    duration = float(re.search(r"duration:\s*([0-9.eE+-]+)", text).group(1))
-    shift = speed * duration
+    shift = speed * half_cycle_duration(text)
     text, n = re.subn(r"shift: \{base_x: [0-9.eE+-]+\}", f"shift: {{base_x: {shift!r}}}", text)
     if n != 1:
         raise RuntimeError(f"{TROT}: expected one base_x shift in the mirror linkage")
     path = pathlib.Path(folder) / f"trot_{speed:g}.yaml"
     path.write_text(text.replace("name: trot\n", f"name: trot_{speed:g}\n"))
     return path, shift
+
+
+def half_cycle_duration(text):
+    """The sum of the durations of the `phases:` entries of a scenario's text [s]."""
+    block = re.search(r"^phases:\n(.*?)(?=^\S)", text, re.M | re.S)
+    if block is None:
+        raise RuntimeError(f"{TROT}: expected a phases list")
+    durations = re.findall(r"^\s+(?:- )?duration:\s*([0-9.eE+-]+)", block.group(1), re.M)
+    if not durations:
+        raise RuntimeError(f"{TROT}: expected a duration in each phase")
+    return sum(float(d) for d in durations)
+
+
+def planned_speed(solution):
+    """The plan's mean forward speed over its phases: base_x travelled over the time [m/s]."""
+    first, last = solution.trajectory.phases[0], solution.trajectory.phases[-1]
+    x0 = first.states_by_name["base_x"][0]
+    x1 = last.states_by_name["base_x"][-1]
+    return float((x1 - x0) / (last.times[-1] - first.times[0]))
 
 
 def positive_work(phase, model):
@@ -69,7 +87,8 @@ def main():
             passed = ""
             if solution.converged and not args.no_replay:
                 passed = colloco.replay(scenario, solution, out_dir=str(out / path.stem)).passed
-            rows.append({"speed_m_s": speed, "converged": solution.converged,
+            rows.append({"speed_m_s": speed, "planned_speed_m_s": planned_speed(solution),
+                         "converged": solution.converged,
                          "objective": solution.objective, "positive_work_J": work,
                          "cost_of_transport": cot, "replay_passed": passed})
             print(f"speed {speed:g} m/s: {solution.status}, CoT {cot:.4f}, replay passed {passed}")

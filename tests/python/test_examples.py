@@ -28,5 +28,9 @@ def test_trot_sweep_example_runs_one_speed(source_dir, tmp_path):
                           capture_output=True, text=True, env=os.environ.copy())
     assert proc.returncode == 0, proc.stderr
     rows = (tmp_path / "cot.csv").read_text().splitlines()
-    assert rows[0].startswith("speed_m_s,") and len(rows) == 2
-    assert rows[1].startswith("0.1,True,")
+    assert len(rows) == 2
+    assert rows[0].startswith("speed_m_s,planned_speed_m_s,converged,")
+    speed, planned, converged = rows[1].split(",")[:3]
+    assert speed == "0.1" and converged == "True"
+    # the plan's own base travel over its duration is the speed asked for
+    assert abs(float(planned) - 0.1) < 1e-3, planned
