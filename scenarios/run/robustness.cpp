@@ -421,22 +421,32 @@ json checkValues(const Outcome& o) {
 }
 
 // From when on a failed check's running value stays beyond its limit [s] (NaN: not a check
-// whose value builds up over the samples): the running RMS or maximum of the joint, base
-// position, base height and base orientation errors, over the samples up to each time.
+// whose value builds up over the samples). The running value at a sample is the check's value
+// over the samples up to it: the RMS or maximum of the joint, base position, base height and base
+// orientation errors; the relative error of the base's forward travel since the first sample
+// (the forward speed error, since both travels take the same time); the fraction of samples
+// whose contact state agrees with the plan's, averaged over the feet. At the last sample each
+// equals the value the check judged.
 double failingFrom(const Model& model, const mj::ReplayResult& result, const json& check) {
   const std::string name = check["name"].get<std::string>();
   const json& limit = check["limit"];
-  if (!limit.contains("max")) return std::nan("");
-  const double max = limit["max"].get<double>();
+  const bool isMin = limit.contains("min") && !limit.contains("max");
+  if (!limit.contains("max") && !isMin) return std::nan("");
+  const double bound = limit[isMin ? "min" : "max"].get<double>();
+  const bool joint = name == "joint_rms_rad" || name == "joint_max_rad";
   const bool rms = name == "joint_rms_rad" || name == "base_orientation_rms_rad" ||
                    name == "base_height_rms_m" || name == "base_position_rms_m";
-  if (!rms && name != "joint_max_rad") return std::nan("");
-  const bool base = name != "joint_rms_rad" && name != "joint_max_rad";
-  if (base && !model.floatingBase) return std::nan("");
+  const bool speed = name == "forward_speed_error_relative";
+  const bool agreement = name == "contact_agreement";
+  if (!(rms || joint || speed || agreement) || isMin != agreement) return std::nan("");
+  if (!joint && !agreement && !model.floatingBase) return std::nan("");
+  if (result.samples.empty()) return std::nan("");
+  const mj::ReplaySample& first = result.samples.front();
   double sum = 0.0, worst = 0.0, from = std::nan("");
   long count = 0;
   for (const auto& smp : result.samples) {
-    if (name == "joint_rms_rad" || name == "joint_max_rad") {
+    double value = 0.0;
+    if (joint) {
       for (int i = 0; i < model.nv; ++i) {
         if (!model.actuated[i]) continue;
         const double e = smp.qPlan[i] - smp.q[i];
@@ -444,6 +454,17 @@ double failingFrom(const Model& model, const mj::ReplayResult& result, const jso
         worst = std::max(worst, std::abs(e));
         ++count;
       }
+      value = name == "joint_max_rad" ? worst : std::sqrt(sum / std::max(count, 1L));
+    } else if (speed) {
+      const double planned = smp.qPlan[0] - first.qPlan[0];
+      if (planned == 0.0) continue;
+      value = std::abs(smp.q[0] - first.q[0] - planned) / std::abs(planned);
+    } else if (agreement) {
+      const size_t feet = smp.footContact.size();
+      if (feet == 0 || smp.footPlanned.size() != feet) return std::nan("");
+      for (size_t f = 0; f < feet; ++f) sum += smp.footContact[f] == smp.footPlanned[f];
+      ++count;
+      value = sum / (static_cast<double>(count) * static_cast<double>(feet));
     } else {
       const double e =
           name == "base_orientation_rms_rad" ? mj::baseOrientationError(smp.qPlan, smp.q)
@@ -451,9 +472,9 @@ double failingFrom(const Model& model, const mj::ReplayResult& result, const jso
                                              : (smp.qPlan.head<3>() - smp.q.head<3>()).norm();
       sum += e * e;
       ++count;
+      value = std::sqrt(sum / count);
     }
-    const double value = name == "joint_max_rad" ? worst : std::sqrt(sum / std::max(count, 1L));
-    if (value > max) {
+    if (isMin ? value < bound : value > bound) {
       if (std::isnan(from)) from = smp.t;
     } else {
       from = std::nan("");

@@ -17,6 +17,7 @@
 #include <set>
 #include <sstream>
 #include <string>
+#include <tuple>
 #include <vector>
 
 #include "support/run_command.hpp"
@@ -332,7 +333,8 @@ TEST_F(RobustnessCli, IcyFloorFailsTheVerdict) {
     // it failed, inside the replay
     const json& when = f["first_failure"]["time_s"];
     const bool timed = first == "fell" || first == "joint_rms_rad" ||
-                       first == "base_orientation_rms_rad" || first == "base_height_rms_m";
+                       first == "base_orientation_rms_rad" || first == "base_height_rms_m" ||
+                       first == "forward_speed_error_relative" || first == "contact_agreement";
     EXPECT_EQ(when.is_number(), timed) << f.dump();
     if (when.is_number()) {
       EXPECT_GE(when.get<double>(), 0.0) << f.dump();
@@ -345,6 +347,41 @@ TEST_F(RobustnessCli, IcyFloorFailsTheVerdict) {
   EXPECT_EQ(s["margins"][0]["direction"], "down");
   EXPECT_EQ(s["margins"][0]["bracketed"], true);
   EXPECT_EQ(s["breaks_first"], "friction (down)");
+}
+
+// A failed speed or contact-agreement check comes with the time from which its running value (the
+// base's forward travel against the plan's since the start; the fraction of samples whose
+// contact states agree) stayed beyond its limit. Each scenario judges by one check, whose limit
+// no replay meets.
+TEST_F(RobustnessCli, SpeedAndContactFailuresHaveTheirTimes) {
+  for (const auto& [check, bound, value] :
+       {std::tuple<std::string, std::string, double>{"forward_speed_error_relative", "max", 1e-9},
+        {"contact_agreement", "min", 0.999999}}) {
+    YAML::Node doc = YAML::Load(base_);
+    YAML::Node validation;
+    validation["cycles"]["min"] = 2;
+    validation[check][bound] = value;
+    doc["validation"] = validation;
+    YAML::Emitter e;
+    e << doc;
+    const std::string file = dir_ + "/strict_" + check + ".yaml";
+    test::writeFile(file,
+                    std::string(e.c_str()) +
+                        "\nrobustness:\n  samples: 3\n  margins: false\n  min_pass_rate: 0.9\n"
+                        "  long_horizon_cycles: 0\n"
+                        "  factors:\n    kp: {uniform: [0.95, 1.05]}\n");
+    const auto r = robustness("--scenario " + file + " --out " + dir_ + "/strict_" + check);
+    EXPECT_EQ(r.exitCode, 1) << r.err;
+    const json s = readJson(dir_ + "/strict_" + check + "/robustness.json");
+    ASSERT_EQ(s["failures"].size(), 3u) << check;
+    for (const auto& f : s["failures"]) {
+      EXPECT_EQ(f["first_failure"]["check"], check) << f.dump();
+      const json& when = f["first_failure"]["time_s"];
+      ASSERT_TRUE(when.is_number()) << f.dump();
+      EXPECT_GE(when.get<double>(), 0.0) << f.dump();
+      EXPECT_LE(when.get<double>(), 1.0 + 1e-9) << f.dump();  // two cycles of 0.5 s
+    }
+  }
 }
 
 TEST_F(RobustnessCli, NarrowGainRangePasses) {
