@@ -63,6 +63,7 @@ validation:
   fell: {equals: false}
   joint_rms_rad: {max: 0.05}
   forward_speed_error_relative: {max: 0.10}
+  forward_speed_error_cycle_mean_relative: {max: 0.10}   # and cycle by cycle, on average
   contact_agreement: {min: 0.90}
   base_orientation_rms_rad: {max: 0.05}
   support_force_ratio: {min: 0.9, max: 1.1}   # the floor carries the weight the plan carries

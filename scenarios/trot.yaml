@@ -73,6 +73,7 @@ validation:
   fell: {equals: false}
   joint_rms_rad: {max: 0.05}
   forward_speed_error_relative: {max: 0.10}
+  forward_speed_error_cycle_mean_relative: {max: 0.10}   # and cycle by cycle, on average
   contact_agreement: {min: 0.90}
   base_height_rms_m: {max: 0.01}
   base_orientation_rms_rad: {max: 0.05}

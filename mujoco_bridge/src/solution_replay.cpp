@@ -740,6 +740,127 @@ void contactForceMetrics(const SolutionReplayInput& input, const ReplayOptions& 
          {"peak_bw", number(footPeak[f] / weight)}});
 }
 
+// Touchdown and lift-off timing, MuJoCo against the plan, over the control samples. A planned
+// event of a foot (its planned stance starting or ending between two samples) owns the window
+// reaching halfway to the foot's previous and next planned events (by as much on the far side for
+// the first and last); it is matched with the MuJoCo event of the same kind (the foot's contact
+// starting or ending) nearest to it in that window, and counts as missed when there is none (a
+// foot that never lifted or never landed). Events whose window runs past the replay's end are not
+// judged.
+void gaitEventMetrics(const ReplayOptions& ro, const ReplayResult& res, json& r) {
+  const char* keys[] = {"touchdown_timing_error_rms_s", "touchdown_timing_error_max_s",
+                        "liftoff_timing_error_rms_s",   "liftoff_timing_error_max_s",
+                        "gait_events_planned",          "gait_events_missed"};
+  for (const char* k : keys) r[k] = nullptr;
+  const size_t nFeet = ro.footGeoms.size();
+  if (nFeet == 0 || !ro.plannedStance || res.samples.size() < 2) return;
+  struct Event {
+    double t;
+    bool touchdown;
+  };
+  // per foot, at the sample after each change
+  std::vector<std::vector<Event>> planned(nFeet), sim(nFeet);
+  for (size_t s = 1; s < res.samples.size(); ++s) {
+    const ReplaySample& a = res.samples[s - 1];
+    const ReplaySample& b = res.samples[s];
+    for (size_t f = 0; f < nFeet; ++f) {
+      if (a.footPlanned[f] != b.footPlanned[f])
+        planned[f].push_back({b.t, static_cast<bool>(b.footPlanned[f])});
+      if (a.footContact[f] != b.footContact[f])
+        sim[f].push_back({b.t, static_cast<bool>(b.footContact[f])});
+    }
+  }
+  const double end = res.samples.back().t;
+  double sq[2] = {0, 0}, worst[2] = {0, 0};
+  int matched[2] = {0, 0}, count = 0, missed = 0;
+  for (size_t f = 0; f < nFeet; ++f) {
+    const std::vector<Event>& ev = planned[f];
+    double footWorst[2] = {-1, -1};
+    for (size_t i = 0; i < ev.size(); ++i) {
+      const double before = i > 0 ? ev[i].t - ev[i - 1].t : HUGE_VAL;
+      const double after = i + 1 < ev.size() ? ev[i + 1].t - ev[i].t : HUGE_VAL;
+      const double lo = ev[i].t - 0.5 * (std::isfinite(before) ? before : after);
+      const double hi = ev[i].t + 0.5 * (std::isfinite(after) ? after : before);
+      if (!std::isfinite(lo) || hi > end) continue;
+      const int k = ev[i].touchdown ? 0 : 1;
+      ++count;
+      double e = HUGE_VAL;
+      for (const Event& s : sim[f])
+        if (s.touchdown == ev[i].touchdown && s.t >= lo && s.t <= hi &&
+            std::abs(s.t - ev[i].t) < std::abs(e))
+          e = s.t - ev[i].t;
+      if (!std::isfinite(e)) {
+        ++missed;
+        continue;
+      }
+      sq[k] += e * e;
+      worst[k] = std::max(worst[k], std::abs(e));
+      footWorst[k] = std::max(footWorst[k], std::abs(e));
+      ++matched[k];
+    }
+    if (f < r["feet"].size())
+      for (int k = 0; k < 2; ++k)
+        r["feet"][f][k == 0 ? "touchdown_timing_error_max_s" : "liftoff_timing_error_max_s"] =
+            footWorst[k] >= 0 ? json(footWorst[k]) : json(nullptr);
+  }
+  for (int k = 0; k < 2; ++k) {
+    const std::string kind = k == 0 ? "touchdown" : "liftoff";
+    r[kind + "_timing_error_rms_s"] =
+        matched[k] > 0 ? json(std::sqrt(sq[k] / matched[k])) : json(nullptr);
+    r[kind + "_timing_error_max_s"] = matched[k] > 0 ? json(worst[k]) : json(nullptr);
+  }
+  r["gait_events_planned"] = count;
+  r["gait_events_missed"] = count > 0 ? json(missed) : json(nullptr);
+}
+
+// Speed and drift cycle by cycle, for a periodic floating-base plan: per completed cycle, the
+// base's forward travel (base_x) in MuJoCo against the plan's, and the change over the cycle of
+// the horizontal base position error. The endpoint speed error can hide a base that surges and
+// swings from cycle to cycle; these do not.
+void cycleMetrics(const ReplayMetrics& met, const ReplayResult& res, double period,
+                  double controlPeriod, json& r) {
+  const char* keys[] = {"forward_speed_error_cycle_mean_relative",
+                        "forward_speed_error_cycle_max_relative", "base_drift_per_cycle_mean_m",
+                        "base_drift_per_cycle_max_m"};
+  for (const char* k : keys) r[k] = nullptr;
+  r["cycle_forward_speed_error_relative"] = json::array();
+  if (!met.hasBase || period <= 0 || controlPeriod <= 0 || res.samples.empty()) return;
+  const long perCycle = std::lround(period / controlPeriod);
+  const long cycles = static_cast<long>(met.cycles);
+  if (perCycle < 1 || cycles < 1) return;
+  const auto error = [&](long i) {
+    const ReplaySample& s = res.samples[static_cast<size_t>(i)];
+    return Eigen::Vector2d(s.q[0] - s.qPlan[0], s.q[1] - s.qPlan[1]);
+  };
+  double speedSum = 0.0, speedMax = 0.0, driftSum = 0.0, driftMax = 0.0;
+  long counted = 0;
+  for (long c = 0; c < cycles; ++c) {
+    const long i0 = c * perCycle, i1 = (c + 1) * perCycle;
+    if (i1 >= static_cast<long>(res.samples.size())) break;
+    const ReplaySample& a = res.samples[static_cast<size_t>(i0)];
+    const ReplaySample& b = res.samples[static_cast<size_t>(i1)];
+    const double planned = b.qPlan[0] - a.qPlan[0];
+    const double drift = (error(i1) - error(i0)).norm();
+    driftSum += drift;
+    driftMax = std::max(driftMax, drift);
+    if (planned != 0.0) {
+      const double e = std::abs(b.q[0] - a.q[0] - planned) / std::abs(planned);
+      speedSum += e;
+      speedMax = std::max(speedMax, e);
+      r["cycle_forward_speed_error_relative"].push_back(e);
+    }
+    ++counted;
+  }
+  if (counted == 0) return;
+  const size_t speeds = r["cycle_forward_speed_error_relative"].size();
+  if (speeds > 0) {
+    r["forward_speed_error_cycle_mean_relative"] = number(speedSum / static_cast<double>(speeds));
+    r["forward_speed_error_cycle_max_relative"] = number(speedMax);
+  }
+  r["base_drift_per_cycle_mean_m"] = number(driftSum / static_cast<double>(counted));
+  r["base_drift_per_cycle_max_m"] = number(driftMax);
+}
+
 }  // namespace
 
 SolutionReplay replaySolution(const SolutionReplayInput& input,
@@ -878,6 +999,8 @@ SolutionReplay replaySolution(const SolutionReplayInput& input,
     r["base_height_rms_m"] = nullptr;
   }
   contactForceMetrics(input, ro, out.result, periodic ? period : 0.0, setup.mjcf.friction[0], r);
+  gaitEventMetrics(ro, out.result, r);
+  cycleMetrics(met, out.result, periodic ? period : 0.0, controlPeriod, r);
   const json& pc = input.planChecks;
   const bool checked = pc.is_object();
   r["plan_state_bounds_violated_fraction"] =

@@ -425,9 +425,11 @@ json checkValues(const Outcome& o) {
 // over the samples up to it: the RMS or maximum of the joint, base position, base height and base
 // orientation errors; the relative error of the base's forward travel since the first sample
 // (the forward speed error, since both travels take the same time); the fraction of samples
-// whose contact state agrees with the plan's, averaged over the feet. At the last sample each
-// equals the value the check judged.
-double failingFrom(const Model& model, const mj::ReplayResult& result, const json& check) {
+// whose contact state agrees with the plan's, averaged over the feet; at the end of each cycle of
+// `period` (0: not periodic), the mean of the completed cycles' forward speed errors. At the last
+// sample each equals the value the check judged.
+double failingFrom(const Model& model, const mj::ReplayResult& result, const json& check,
+                   double period) {
   const std::string name = check["name"].get<std::string>();
   const json& limit = check["limit"];
   const bool isMin = limit.contains("min") && !limit.contains("max");
@@ -438,15 +440,28 @@ double failingFrom(const Model& model, const mj::ReplayResult& result, const jso
                    name == "base_height_rms_m" || name == "base_position_rms_m";
   const bool speed = name == "forward_speed_error_relative";
   const bool agreement = name == "contact_agreement";
-  if (!(rms || joint || speed || agreement) || isMin != agreement) return std::nan("");
+  const bool cycleSpeed = name == "forward_speed_error_cycle_mean_relative";
+  if (!(rms || joint || speed || agreement || cycleSpeed) || isMin != agreement)
+    return std::nan("");
+  if (cycleSpeed && !(period > 0)) return std::nan("");
   if (!joint && !agreement && !model.floatingBase) return std::nan("");
   if (result.samples.empty()) return std::nan("");
   const mj::ReplaySample& first = result.samples.front();
   double sum = 0.0, worst = 0.0, from = std::nan("");
   long count = 0;
+  const mj::ReplaySample* cycleStart = &first;
   for (const auto& smp : result.samples) {
     double value = 0.0;
-    if (joint) {
+    if (cycleSpeed) {
+      if (smp.t - cycleStart->t < period - 1e-9) continue;
+      const double planned = smp.qPlan[0] - cycleStart->qPlan[0];
+      const double travelled = smp.q[0] - cycleStart->q[0];
+      cycleStart = &smp;
+      if (planned == 0.0) continue;
+      sum += std::abs(travelled - planned) / std::abs(planned);
+      ++count;
+      value = sum / static_cast<double>(count);
+    } else if (joint) {
       for (int i = 0; i < model.nv; ++i) {
         if (!model.actuated[i]) continue;
         const double e = smp.qPlan[i] - smp.q[i];
@@ -495,7 +510,9 @@ json firstFailure(const Outcome& o, const Model& model, const mj::ReplayResult* 
   if (result)
     for (const auto& c : o.validation["checks"]) {
       if (c["passed"].get<bool>()) continue;
-      const double t = failingFrom(model, *result, c);
+      const double period =
+          o.replay.value("periodic", false) ? o.replay.value("period_s", 0.0) : 0.0;
+      const double t = failingFrom(model, *result, c, period);
       if (!std::isnan(t) && t < when) {
         when = t;
         first = c["name"].get<std::string>();

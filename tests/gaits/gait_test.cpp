@@ -102,6 +102,22 @@ TEST_P(Gait, RunFromAnotherDirectoryPassesInMujoco) {
   }
   EXPECT_EQ(checked, GetParam().checks);
   EXPECT_FALSE(rep["fell"].get<bool>());
+  // every planned touchdown and lift-off is found in MuJoCo, within a quarter of the cycle (the
+  // shipped gaits' events are 3-31 ms from the plan's; an event matched to the wrong cycle would
+  // be off by a whole cycle)
+  EXPECT_GT(rep["gait_events_planned"].get<int>(), 0);
+  EXPECT_EQ(rep["gait_events_missed"].get<int>(), 0);
+  const double period = rep["period_s"].get<double>();
+  for (const char* k : {"touchdown_timing_error_max_s", "liftoff_timing_error_max_s"}) {
+    ASSERT_TRUE(rep[k].is_number()) << k;
+    EXPECT_LT(rep[k].get<double>(), 0.25 * period) << k;
+  }
+  // the mean of the cycles' speed errors bounds the endpoint speed error from above (the cycles
+  // cover the replay and plan the same travel each)
+  EXPECT_GE(rep["forward_speed_error_cycle_mean_relative"].get<double>(),
+            rep["forward_speed_error_relative"].get<double>() - 1e-12);
+  EXPECT_EQ(rep["cycle_forward_speed_error_relative"].size(),
+            static_cast<size_t>(rep["cycles"].get<double>()));
   EXPECT_TRUE(fs::is_empty(cwd)) << "nothing is written to the working directory";
 }
 
@@ -122,14 +138,21 @@ std::set<std::string> withBaseHeight(std::set<std::string> checks) {
   return checks;
 }
 const std::set<std::string> kQuadrupedChecks = withBaseHeight(kContactChecks);
+// the trot and the walk also judge the speed cycle by cycle
+std::set<std::string> withCycleSpeed(std::set<std::string> checks) {
+  checks.insert("forward_speed_error_cycle_mean_relative");
+  return checks;
+}
+const std::set<std::string> kTrotChecks = withCycleSpeed(kQuadrupedChecks);
+const std::set<std::string> kWalkChecks = withCycleSpeed(kContactChecks);
 const std::set<std::string> kA1Checks = withBaseHeight(kContactChecks);
 const std::set<std::string> kBipedChecks = kContactChecks;
 
 INSTANTIATE_TEST_SUITE_P(
     Shipped, Gait,
-    ::testing::Values(Motion{"trot.yaml", kQuadrupedChecks}, Motion{"pace.yaml", kQuadrupedChecks},
+    ::testing::Values(Motion{"trot.yaml", kTrotChecks}, Motion{"pace.yaml", kQuadrupedChecks},
                       Motion{"bound.yaml", kQuadrupedChecks}, Motion{"a1_trot.yaml", kA1Checks},
-                      Motion{"a1_jump.yaml", kA1Checks}, Motion{"humanoid_walk.yaml", kBipedChecks},
+                      Motion{"a1_jump.yaml", kA1Checks}, Motion{"humanoid_walk.yaml", kWalkChecks},
                       Motion{"humanoid_walk_double_support.yaml", kBipedChecks},
                       Motion{"biped_walk.yaml", kBipedChecks}),
     [](const ::testing::TestParamInfo<Motion>& info) {

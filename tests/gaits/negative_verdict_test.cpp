@@ -5,6 +5,7 @@
 //   - the trot and the walk on a floor with friction 0.2: friction_ratio (the plans assumed 0.3
 //     and 0.5);
 //   - the kick with muscles 20 % weaker: reserve_to_muscle_ratio;
+//   - the trot and the walk with their commands 30 ms late: the touchdown and lift-off timing;
 //   - the Bryson-Denham example, whose planned force exceeds the slider's 1 N effort limit:
 //     feedforward_beyond_drive_fraction (of the recommended checks; the file has none).
 // Each mismatch is a copy of the shipped scenario with only its replay settings changed.
@@ -87,6 +88,24 @@ TEST_P(Mismatch, SlipperyFloorFails) {
   v["replay"]["contact"]["friction"] = friction;
   const auto failed = replay(v, "slippery");
   EXPECT_TRUE(contains(failed, "friction_ratio"));
+}
+
+// References that reach the drives 30 ms late move every touchdown and lift-off: the timing
+// checks pass the nominal replay (its events are within 10 ms of the plan's) and fail this one.
+TEST_P(Mismatch, LateCommandsFailTheGaitTiming) {
+  YAML::Node v = test::portableScenario(scenario_);
+  for (const char* k : {"touchdown_timing_error_max_s", "liftoff_timing_error_max_s"})
+    v["validation"][k]["max"] = 0.02;
+  const std::string file = dir_ + "/timed.yaml";
+  test::writeYaml(file, v);
+  const auto nominal = test::runCommand(test::collocoBinary() + " replay " + dir_ +
+                                        "/plan/solution.json --scenario " + file +
+                                        " --quiet --out " + dir_ + "/timed");
+  EXPECT_EQ(nominal.exitCode, 0) << nominal.err;
+  v["replay"]["command_latency"] = 0.03;
+  const auto failed = replay(v, "late");
+  EXPECT_TRUE(contains(failed, "touchdown_timing_error_max_s"));
+  EXPECT_TRUE(contains(failed, "liftoff_timing_error_max_s"));
 }
 
 INSTANTIATE_TEST_SUITE_P(Gaits, Mismatch, ::testing::Values("trot", "humanoid_walk"));

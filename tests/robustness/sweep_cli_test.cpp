@@ -334,7 +334,8 @@ TEST_F(RobustnessCli, IcyFloorFailsTheVerdict) {
     const json& when = f["first_failure"]["time_s"];
     const bool timed = first == "fell" || first == "joint_rms_rad" ||
                        first == "base_orientation_rms_rad" || first == "base_height_rms_m" ||
-                       first == "forward_speed_error_relative" || first == "contact_agreement";
+                       first == "forward_speed_error_relative" || first == "contact_agreement" ||
+                       first == "forward_speed_error_cycle_mean_relative";
     EXPECT_EQ(when.is_number(), timed) << f.dump();
     if (when.is_number()) {
       EXPECT_GE(when.get<double>(), 0.0) << f.dump();
@@ -349,14 +350,15 @@ TEST_F(RobustnessCli, IcyFloorFailsTheVerdict) {
   EXPECT_EQ(s["breaks_first"], "friction (down)");
 }
 
-// A failed speed or contact-agreement check comes with the time from which its running value (the
-// base's forward travel against the plan's since the start; the fraction of samples whose
-// contact states agree) stayed beyond its limit. Each scenario judges by one check, whose limit
-// no replay meets.
+// A failed speed, cycle-speed or contact-agreement check comes with the time from which its
+// running value (the base's forward travel against the plan's since the start; the mean of the
+// completed cycles' speed errors; the fraction of samples whose contact states agree) stayed
+// beyond its limit. Each scenario judges by one check, whose limit no replay meets.
 TEST_F(RobustnessCli, SpeedAndContactFailuresHaveTheirTimes) {
   for (const auto& [check, bound, value] :
        {std::tuple<std::string, std::string, double>{"forward_speed_error_relative", "max", 1e-9},
-        {"contact_agreement", "min", 0.999999}}) {
+        {"contact_agreement", "min", 0.999999},
+        {"forward_speed_error_cycle_mean_relative", "max", 1e-9}}) {
     YAML::Node doc = YAML::Load(base_);
     YAML::Node validation;
     validation["cycles"]["min"] = 2;

@@ -239,7 +239,15 @@ ReplaySetup replaySetup(const SolutionReplayInput& input, const SolutionReplayOp
 /// carries the weight the plan carries), impact_peak_bw, friction_use_max_sim and
 /// friction_use_max_plan (largest |f_t| / (μ_sim f_z) over loaded samples), plan_friction,
 /// sim_friction and friction_ratio (μ_sim / μ_plan), and per foot "contact_forces"; null without
-/// contacts. Saturation: saturated_fraction, feedforward_beyond_drive_fraction, and
+/// contacts. Gait events, per foot against the plan's schedule (null without one):
+/// touchdown_timing_error_rms_s / _max_s and liftoff_timing_error_rms_s / _max_s (MuJoCo's event
+/// of the same kind nearest to each planned one, within halfway to the foot's neighbouring planned
+/// events), gait_events_planned and gait_events_missed (planned events MuJoCo does not show).
+/// Cycle by cycle, for periodic floating-base plans: cycle_forward_speed_error_relative (per
+/// completed cycle, |Δx − Δx*| / |Δx*| of base_x), its mean
+/// forward_speed_error_cycle_mean_relative and max forward_speed_error_cycle_max_relative, and
+/// base_drift_per_cycle_mean_m / _max_m (the change over a cycle of the horizontal base position
+/// error). Saturation: saturated_fraction, feedforward_beyond_drive_fraction, and
 /// torque_bounds_beyond_drive (joints whose planned bounds exceed the simulated drive's). The
 /// plan's own checks (solution "plan_checks", colloco/scenario/plan_checks.hpp) as
 /// plan_state_bounds_violated_fraction, plan_path_violated_fraction and

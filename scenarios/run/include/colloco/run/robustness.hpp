@@ -164,7 +164,8 @@ nlohmann::json mergeRobustnessParts(const std::vector<nlohmann::json>& parts,
 ///     first with its time: a fall when it happened; else, of the checks whose value builds up
 ///     over the run (joint_rms_rad, joint_max_rad, base_orientation_rms_rad, base_height_rms_m,
 ///     base_position_rms_m, forward_speed_error_relative from the base's travel since the start,
-///     contact_agreement), the one whose running value left its limit for good earliest, and
+///     forward_speed_error_cycle_mean_relative over the completed cycles, contact_agreement),
+///     the one whose running value left its limit for good earliest, and
 ///     from when; else the first failed check in validation order, without a time;
 ///   sensitivity: factors ranked by |point-biserial correlation| between the factor's value and
 ///     failure, with the pass rate in the lower and upper half of its samples;
