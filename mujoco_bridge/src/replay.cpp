@@ -239,12 +239,15 @@ ReplayResult Replayer::run(const Reference& reference, const ReplayOptions& opt)
     result.samples.assign(
         static_cast<size_t>(controls + 1),
         ReplaySample{0.0, zero, zero, zero, zero, zero, zero, zero, std::vector<bool>(nFeet, false),
-                     std::vector<bool>(nFeet, false), std::vector<Vec3>(nFeet, Vec3::Zero())});
+                     std::vector<bool>(nFeet, false), std::vector<Vec3>(nFeet, Vec3::Zero()),
+                     std::vector<Vec3>(nFeet, Vec3::Zero())});
   }
   std::vector<bool> touching(nFeet, false), planned(nFeet, false), prevOk(nFeet, false);
   std::vector<long> agree(nFeet, 0), stance(nFeet, 0), plannedCount(nFeet, 0);
   std::vector<double> slip(nFeet, 0.0);
   std::vector<Vec3> prevPos(nFeet, Vec3::Zero()), footForce(nFeet, Vec3::Zero());
+  std::vector<Vec3> copMoment(nFeet, Vec3::Zero());  // Σ f_n p over a foot's contacts
+  std::vector<double> normalSum(nFeet, 0.0);         // Σ f_n
   VecX sumSq = VecX::Zero(nv), maxErr = VecX::Zero(nv);
   double basePosSq = 0, baseRotSq = 0, fbSq = 0, ffSq = 0, ctrlSq = 0, actSq = 0;
   long actuatedSamples = 0;
@@ -294,6 +297,8 @@ ReplayResult Replayer::run(const Reference& reference, const ReplayOptions& opt)
     }
     std::fill(touching.begin(), touching.end(), false);
     std::fill(footForce.begin(), footForce.end(), Vec3::Zero());
+    std::fill(copMoment.begin(), copMoment.end(), Vec3::Zero());
+    std::fill(normalSum.begin(), normalSum.end(), 0.0);
     for (int c = 0; c < d->ncon; ++c) {
       const int g1 = d->contact[c].geom1, g2 = d->contact[c].geom2;
       if (floor < 0 || (g1 != floor && g2 != floor)) continue;
@@ -308,6 +313,9 @@ ReplayResult Replayer::run(const Reference& reference, const ReplayOptions& opt)
         Vec3 fw(0, 0, 0);
         for (int r = 0; r < 3; ++r) fw += f6[r] * Vec3(R[3 * r], R[3 * r + 1], R[3 * r + 2]);
         footForce[it - feet.begin()] += other == g2 ? fw : Vec3(-fw);
+        const mjtNum* pos = d->contact[c].pos;
+        copMoment[it - feet.begin()] += f6[0] * Vec3(pos[0], pos[1], pos[2]);
+        normalSum[it - feet.begin()] += f6[0];
       } else if (!met.fell) {
         met.fell = true;
         met.fellAt = t;
@@ -356,6 +364,9 @@ ReplayResult Replayer::run(const Reference& reference, const ReplayOptions& opt)
       s.footContact = touching;
       s.footPlanned = planned;
       s.footForce = footForce;
+      for (size_t f = 0; f < nFeet; ++f)
+        s.footCop[f] =
+            normalSum[f] > 0.0 ? Vec3(copMoment[f] / normalSum[f]) : Vec3::Constant(std::nan(""));
     }
     ++met.samples;
     if (k == controls) break;

@@ -10,6 +10,7 @@
 
 #include "colloco/dynamics/crba.hpp"
 #include "colloco/dynamics/data.hpp"
+#include "colloco/dynamics/kinematics.hpp"
 #include "colloco/util/file_io.hpp"
 #include "colloco/util/yaml_reader.hpp"
 
@@ -326,23 +327,29 @@ SolutionDocument loadSolutionFile(const std::string& path) {
       if (!cf.is_array() || cf.size() != s.trajectory.phases.size())
         throw SolutionError(path + ": \"contact_forces\" must have one entry per trajectory phase");
       for (size_t p = 0; p < cf.size(); ++p) {
-        std::map<std::string, std::vector<Vec3>> phase;
+        std::map<std::string, std::vector<Vec3>> phase, cops;
         const size_t n = s.trajectory.phases[p].times.size();
-        for (const auto& [contact, entry] : cf[p].at("contacts").items()) {
-          std::vector<Vec3> forces;
-          for (const auto& f : entry.at("force")) {
+        // entry[key]: one finite 3-vector per grid point
+        const auto points = [&](const std::string& contact, const json& entry, const char* key) {
+          std::vector<Vec3> out;
+          for (const auto& f : entry.at(key)) {
             const auto a = f.get<std::vector<double>>();
             if (a.size() != 3 || !std::isfinite(a[0] + a[1] + a[2]))
-              throw SolutionError(path + ": contact_forces." + contact +
-                                  ": expected finite [fx, fy, fz]");
-            forces.emplace_back(a[0], a[1], a[2]);
+              throw SolutionError(path + ": contact_forces." + contact + "." + key +
+                                  ": expected finite [x, y, z]");
+            out.emplace_back(a[0], a[1], a[2]);
           }
-          if (forces.size() != n)
-            throw SolutionError(path + ": contact_forces." + contact +
-                                ": one force per grid point expected");
-          phase[contact] = std::move(forces);
+          if (out.size() != n)
+            throw SolutionError(path + ": contact_forces." + contact + "." + key +
+                                ": one entry per grid point expected");
+          return out;
+        };
+        for (const auto& [contact, entry] : cf[p].at("contacts").items()) {
+          phase[contact] = points(contact, entry, "force");
+          if (entry.contains("cop")) cops[contact] = points(contact, entry, "cop");
         }
         s.planForces.push_back(std::move(phase));
+        s.planCops.push_back(std::move(cops));
       }
     }
   } catch (const json::exception& e) {
@@ -377,6 +384,7 @@ SolutionReplayInput inputFromSolution(const SolutionDocument& sol) {
     in.actuators = sol.actuators;
     in.controlLimits = sol.controlLimits;
     in.planForces = sol.planForces;
+    in.planCops = sol.planCops;
     in.planFriction = sol.planFriction;
     in.planChecks = sol.planChecks;
     if (!sol.musclesFile.empty())
@@ -740,6 +748,85 @@ void contactForceMetrics(const SolutionReplayInput& input, const ReplayOptions& 
          {"peak_bw", number(footPeak[f] / weight)}});
 }
 
+// Centres of pressure of the soles, MuJoCo against the plan, in each sole's own frame (x, y):
+// the plan's from solution "contact_forces" (linear between grid points, in the frame at the
+// planned state of the grid point), MuJoCo's from its contacts' normal forces (in the frame at
+// the simulated state). Compared at the samples where both bear load, so that a sole the plan
+// has in stance but MuJoCo lifted (or the reverse) is the contact agreement's to judge.
+void copMetrics(const SolutionReplayInput& input, const ReplayOptions& ro, const ReplayResult& res,
+                double period, json& r) {
+  r["cop_error_rms_m"] = nullptr;
+  r["cop_error_max_m"] = nullptr;
+  const std::vector<std::string>& feet = ro.footGeoms;
+  const Model& model = *input.model;
+  const Trajectory& traj = input.trajectory;
+  bool any = false;
+  for (const auto& phase : input.planCops) any = any || !phase.empty();
+  if (!any || feet.empty() || res.samples.empty() || input.planCops.size() != traj.phases.size())
+    return;
+  std::vector<int> frame(feet.size(), -1);
+  for (size_t f = 0; f < feet.size(); ++f) frame[f] = model.frameIndex(feet[f]);
+  Data data(model);
+  const int nv = model.nv;
+  // per phase and contact, the plan's CoP at each grid point in the sole's frame
+  std::vector<std::map<std::string, std::vector<Eigen::Vector2d>>> planLocal(traj.phases.size());
+  for (size_t p = 0; p < traj.phases.size(); ++p)
+    for (const auto& [contact, cops] : input.planCops[p]) {
+      const int fr = model.frameIndex(contact);
+      if (fr < 0) continue;
+      std::vector<Eigen::Vector2d>& local = planLocal[p][contact];
+      for (size_t j = 0; j < cops.size(); ++j) {
+        forwardKinematics(model, data,
+                          traj.phases[p].states.col(static_cast<Eigen::Index>(j)).head(nv));
+        local.push_back(framePlacement(model, data, fr).inverse().actPoint(cops[j]).head<2>());
+      }
+    }
+  const double weight = model.totalMass() * model.gravity.norm();
+  const double loaded = 0.05 * weight / static_cast<double>(feet.size());
+  const double t0 = traj.startTime();
+  std::vector<double> sq(feet.size(), 0.0), worst(feet.size(), 0.0);
+  std::vector<long> count(feet.size(), 0);
+  for (const ReplaySample& smp : res.samples) {
+    const double tc = period > 0 ? t0 + std::fmod(std::max(0.0, smp.t - t0), period) : smp.t;
+    const int p = std::clamp(traj.phaseAt(tc), 0, static_cast<int>(traj.phases.size()) - 1);
+    bool kinematics = false;
+    for (size_t f = 0; f < feet.size(); ++f) {
+      const auto it = planLocal[p].find(feet[f]);
+      if (it == planLocal[p].end() || frame[f] < 0 || f >= smp.footCop.size()) continue;
+      if (!smp.footCop[f].allFinite() || smp.footForce[f].z() <= loaded) continue;
+      if (plannedForce(input, feet[f], tc).z() <= loaded) continue;
+      const TrajectoryPhase& ph = traj.phases[p];
+      const int j = ph.interval(tc);
+      const double a = ph.times[j], b = ph.times[j + 1];
+      const double s = b > a ? std::clamp((tc - a) / (b - a), 0.0, 1.0) : 0.0;
+      const Eigen::Vector2d plan = (1.0 - s) * it->second[j] + s * it->second[j + 1];
+      if (!kinematics) forwardKinematics(model, data, smp.q.head(nv));
+      kinematics = true;
+      const Eigen::Vector2d sim =
+          framePlacement(model, data, frame[f]).inverse().actPoint(smp.footCop[f]).head<2>();
+      const double e = (sim - plan).norm();
+      sq[f] += e * e;
+      worst[f] = std::max(worst[f], e);
+      ++count[f];
+    }
+  }
+  double total = 0.0, max = 0.0;
+  long n = 0;
+  for (size_t f = 0; f < feet.size(); ++f) {
+    total += sq[f];
+    max = std::max(max, worst[f]);
+    n += count[f];
+    if (f < r["contact_forces"].size()) {
+      r["contact_forces"][f]["cop_error_rms_m"] =
+          count[f] > 0 ? number(std::sqrt(sq[f] / count[f])) : json(nullptr);
+      r["contact_forces"][f]["cop_error_max_m"] = count[f] > 0 ? number(worst[f]) : json(nullptr);
+    }
+  }
+  if (n == 0) return;
+  r["cop_error_rms_m"] = number(std::sqrt(total / n));
+  r["cop_error_max_m"] = number(max);
+}
+
 // Touchdown and lift-off timing, MuJoCo against the plan, over the control samples. A planned
 // event of a foot (its planned stance starting or ending between two samples) owns the window
 // reaching halfway to the foot's previous and next planned events (by as much on the far side for
@@ -999,6 +1086,7 @@ SolutionReplay replaySolution(const SolutionReplayInput& input,
     r["base_height_rms_m"] = nullptr;
   }
   contactForceMetrics(input, ro, out.result, periodic ? period : 0.0, setup.mjcf.friction[0], r);
+  copMetrics(input, ro, out.result, periodic ? period : 0.0, r);
   gaitEventMetrics(ro, out.result, r);
   cycleMetrics(met, out.result, periodic ? period : 0.0, controlPeriod, r);
   const json& pc = input.planChecks;

@@ -64,6 +64,7 @@ int runReplay(const ReplayArgs& args) {
     input.urdfOptions.balanceInertia = sc.balanceInertia;
     input.controlLimits = sol.controlLimits;
     input.planForces = sol.planForces;
+    input.planCops = sol.planCops;
     input.planFriction = sol.planFriction;
     input.planChecks = sol.planChecks;
     validation = sc.validation;

@@ -5,6 +5,8 @@
 //   - the trot and the walk on a floor with friction 0.2: friction_ratio (the plans assumed 0.3
 //     and 0.5);
 //   - the kick with muscles 20 % weaker: reserve_to_muscle_ratio;
+//   - the walk with its torso's centre of mass 2 cm forward: cop_error_rms_m (a check the test
+//     adds);
 //   - the trot and the walk with their commands 30 ms late: the touchdown and lift-off timing;
 //   - the Bryson-Denham example, whose planned force exceeds the slider's 1 N effort limit:
 //     feedforward_beyond_drive_fraction (of the recommended checks; the file has none).
@@ -109,6 +111,39 @@ TEST_P(Mismatch, LateCommandsFailTheGaitTiming) {
 }
 
 INSTANTIATE_TEST_SUITE_P(Gaits, Mismatch, ::testing::Values("trot", "humanoid_walk"));
+
+// The walk judged by its soles' CoP error (RMS at most 1 cm; the nominal replay's is about 4 mm)
+// and replayed on its robot with the torso's centre of mass 2 cm forward: MuJoCo's soles carry
+// the load further forward than the plan's, and only the CoP check sees it (the robot keeps
+// walking, about 3 cm off).
+TEST(MismatchCop, ShiftedTorsoMassFailsTheCop) {
+  const std::string dir = test::makeTempDir("mismatch_cop");
+  const std::string scenario = kSource + "/scenarios/humanoid_walk.yaml";
+  const auto solved = test::runCommand(test::collocoBinary() + " optimize " + scenario +
+                                       " --quiet --out " + dir + "/plan");
+  ASSERT_EQ(solved.exitCode, 0) << solved.err;
+  YAML::Node v = test::portableScenario(scenario);
+  v["validation"]["cop_error_rms_m"]["max"] = 0.01;
+  test::writeYaml(dir + "/cop.yaml", v);
+  const auto nominal = test::runCommand(test::collocoBinary() + " replay " + dir +
+                                        "/plan/solution.json --scenario " + dir +
+                                        "/cop.yaml --quiet --out " + dir + "/nominal");
+  EXPECT_EQ(nominal.exitCode, 0) << nominal.err;
+  std::string urdf = test::readText(v["model"]["urdf"].as<std::string>());
+  const std::string com = "<origin xyz=\"0 0 0.08\"/>";
+  const size_t at = urdf.find(com, urdf.find("<link name=\"torso\">"));
+  ASSERT_NE(at, std::string::npos);
+  urdf.replace(at, com.size(), "<origin xyz=\"0.02 0 0.08\"/>");
+  test::writeFile(dir + "/shifted.urdf", urdf);
+  v["replay"]["model"] = dir + "/shifted.urdf";
+  test::writeYaml(dir + "/shifted.yaml", v);
+  const auto r = test::runCommand(test::collocoBinary() + " replay " + dir +
+                                  "/plan/solution.json --scenario " + dir +
+                                  "/shifted.yaml --quiet --out " + dir + "/shifted");
+  EXPECT_EQ(r.exitCode, 1) << r.err;
+  const auto failed = failedChecks(dir + "/shifted/report.json");
+  EXPECT_EQ(failed, std::vector<std::string>{"cop_error_rms_m"});
+}
 
 TEST(MismatchKick, WeakerMusclesFail) {
   const std::string dir = test::makeTempDir("mismatch_kick");

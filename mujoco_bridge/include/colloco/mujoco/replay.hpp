@@ -123,6 +123,9 @@ struct ReplaySample {
   std::vector<bool> footPlanned;  ///< per foot: planned stance (false without a schedule)
   /// per foot: the floor's force on the foot geom, summed over its contacts, world axes [N]
   std::vector<Vec3> footForce;
+  /// per foot: the centre of pressure of the floor's normal forces on the foot geom, world
+  /// coordinates [m]; NaN when the foot bears no normal force
+  std::vector<Vec3> footCop;
 };
 
 /// Per foot: contact-schedule agreement and slip.

@@ -149,6 +149,9 @@ struct SolutionDocument {
   /// "contact_forces": per trajectory phase, contact → the plan's force on the robot at each grid
   /// point (world axes [N]); empty when the file has none.
   std::vector<std::map<std::string, std::vector<Vec3>>> planForces;
+  /// "contact_forces" ... "cop": per trajectory phase, sole contact → the plan's centre of
+  /// pressure at each grid point (world coordinates [m], on the floor); soles only.
+  std::vector<std::map<std::string, std::vector<Vec3>>> planCops;
   /// "contact_model.friction": the friction coefficient the plan's constraints allow (0: none).
   double planFriction = 0.0;
   /// "plan_checks": the plan between its nodes and re-integrated (null when absent).
@@ -175,6 +178,8 @@ struct SolutionReplayInput {
   std::map<std::string, std::pair<double, double>> controlLimits;
   /// The plan's contact forces per trajectory phase (SolutionDocument::planForces; may be empty).
   std::vector<std::map<std::string, std::vector<Vec3>>> planForces;
+  /// The plan's centres of pressure of its soles per phase (SolutionDocument::planCops).
+  std::vector<std::map<std::string, std::vector<Vec3>>> planCops;
   double planFriction = 0.0;  ///< SolutionDocument::planFriction
   nlohmann::json planChecks;  ///< SolutionDocument::planChecks
 };
@@ -239,7 +244,9 @@ ReplaySetup replaySetup(const SolutionReplayInput& input, const SolutionReplayOp
 /// carries the weight the plan carries), impact_peak_bw, friction_use_max_sim and
 /// friction_use_max_plan (largest |f_t| / (μ_sim f_z) over loaded samples), plan_friction,
 /// sim_friction and friction_ratio (μ_sim / μ_plan), and per foot "contact_forces"; null without
-/// contacts. Gait events, per foot against the plan's schedule (null without one):
+/// contacts. For soles, cop_error_rms_m and cop_error_max_m (also per foot): the distance between
+/// MuJoCo's centre of pressure and the plan's, each in the sole's frame at its own state, over
+/// the samples where both bear load. Gait events, per foot against the plan's schedule (null without one):
 /// touchdown_timing_error_rms_s / _max_s and liftoff_timing_error_rms_s / _max_s (MuJoCo's event
 /// of the same kind nearest to each planned one, within halfway to the foot's neighbouring planned
 /// events), gait_events_planned and gait_events_missed (planned events MuJoCo does not show).
