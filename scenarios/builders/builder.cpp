@@ -337,9 +337,8 @@ BuiltProblem buildProblem(const Scenario& sc, int gridOverride) {
           std::make_shared<FrameHeightConstraint>(modelPtr, framesOf(model, landingPoints), r);
       onGround->upper = onGround->lower;
       phase.initialConstraints.push_back(onGround);
-      phase.initialConstraints.push_back(
-          std::make_shared<FrameVelocityConstraint>(modelPtr, framesOf(model, landingPoints),
-                                                    rollingOf(sc, landingPoints)));
+      phase.initialConstraints.push_back(std::make_shared<FrameVelocityConstraint>(
+          modelPtr, framesOf(model, landingPoints), rollingOf(sc, landingPoints)));
     }
     if (cs.clearanceHeight) {
       if (!ps.duration.fixed())
@@ -633,6 +632,7 @@ ScenarioSolution optimizeScenario(const Scenario& sc, int gridOverride,
     MeshRefinementOptions mo;
     mo.tolerance = first.refineTolerance;
     mo.maxRounds = first.refineMaxRounds;
+    mo.switchFraction = first.refineSwitchFraction;
     mo.collocation = built.collocation;
     MeshRefinementResult r = solveWithMeshRefinement(built.problem, mo, guess ? &*guess : nullptr);
     sol.result = std::move(r.result);
@@ -702,6 +702,8 @@ nlohmann::json solutionJson(const Scenario& sc, const ScenarioSolution& sol) {
                         {"iterations", r.report.iterations},
                         {"wall_s", r.report.wallSeconds},
                         {"max_error", finiteOrNull(r.maxError)},
+                        {"max_violation", finiteOrNull(r.maxViolation)},
+                        {"switching_intervals", r.switchingIntervals},
                         {"intervals_refined", r.intervalsRefined}});
     }
     doc["solve"]["refinement"] = rounds;

@@ -185,12 +185,15 @@ void parseGrid(const YamlNode& n, ScenarioPhase& phase) {
   }
   if (n.has("refinement")) {
     const YamlNode r = n.at("refinement");
-    r.expectKeys({"tolerance", "max_rounds"});
+    r.expectKeys({"tolerance", "max_rounds", "switch_fraction"});
     phase.refine = true;
     phase.refineTolerance = r.number("tolerance", phase.refineTolerance);
     if (!(phase.refineTolerance > 0)) r.at("tolerance").fail("tolerance must be positive");
     phase.refineMaxRounds = r.integer("max_rounds", phase.refineMaxRounds);
     if (phase.refineMaxRounds < 1) r.at("max_rounds").fail("max_rounds must be at least 1");
+    phase.refineSwitchFraction = r.number("switch_fraction", phase.refineSwitchFraction);
+    if (!(phase.refineSwitchFraction >= 0 && phase.refineSwitchFraction <= 1))
+      r.at("switch_fraction").fail("switch_fraction must be in [0, 1] (0: switches not refined)");
   }
 }
 

@@ -44,6 +44,71 @@ TEST(MeshRefinement, BrachistochroneRefinesUntilTolerance) {
   EXPECT_NEAR(out.result.trajectory.phases[0].duration(), exact, 1e-6 * exact);
 }
 
+TEST(MeshRefinement, MinimumTimeSwitchIsRefined) {
+  // bang-bang, t* = 2 s with the switch at 1 s. On 11 points the switch falls inside an interval,
+  // across which the linear control runs from +1 to -1: the dynamics residual vanishes there
+  // and no bound is violated, so only the switch criterion refines it.
+  auto p = test::minimumTimeDoubleIntegrator(1.0, 1.0, 11);
+  MeshRefinementOptions off;
+  off.switchFraction = 0.0;
+  off.maxRounds = 8;
+  const auto plain = solveWithMeshRefinement(p, off);
+  ASSERT_TRUE(plain.result.report.converged);
+  ASSERT_EQ(plain.rounds.size(), 1u);
+  EXPECT_EQ(plain.rounds[0].intervalsRefined, 0);
+  const double plainError = plain.result.trajectory.phases[0].duration() - 2.0;
+  EXPECT_GT(plainError, 5e-3);  // 0.67 % long
+
+  auto q = test::minimumTimeDoubleIntegrator(1.0, 1.0, 11);
+  MeshRefinementOptions on;
+  on.maxRounds = 8;
+  const auto refined = solveWithMeshRefinement(q, on);
+  ASSERT_TRUE(refined.result.report.converged);
+  EXPECT_GE(refined.rounds.size(), 2u);
+  EXPECT_GT(refined.rounds[0].switchingIntervals, 0);
+  EXPECT_GT(refined.rounds[0].intervalsRefined, 0);
+  const TrajectoryPhase& ph = refined.result.trajectory.phases[0];
+  const double error = ph.duration() - 2.0;
+  std::printf("minimum time: %.7f s uniform 11 points, %.7f s after %zu rounds, %d points\n",
+              2.0 + plainError, 2.0 + error, refined.rounds.size(), ph.gridPoints());
+  EXPECT_LT(std::abs(error), plainError / 50.0);
+  // the shortest interval of the final grid holds the switch, at half the duration
+  int shortest = 0;
+  for (int j = 1; j + 1 < ph.gridPoints(); ++j)
+    if (ph.times[j + 1] - ph.times[j] < ph.times[shortest + 1] - ph.times[shortest]) shortest = j;
+  const double mid = ph.times.front() + 0.5 * ph.duration();
+  EXPECT_LE(ph.times[shortest], mid + 1e-9);
+  EXPECT_GE(ph.times[shortest + 1], mid - 1e-9);
+}
+
+TEST(MeshRefinement, BoundViolatedBetweenNodesIsRefined) {
+  // Bryson-Denham with x <= 1/9 active on an arc: at the nodes the bound holds, the cubic state
+  // between them crosses it
+  auto p = test::brysonDenham(1.0 / 9.0, 6);
+  const auto coarse = solveCollocation(p);
+  ASSERT_TRUE(coarse.report.converged);
+  const auto v0 = intervalViolations(p, coarse.trajectory);
+  double worst = 0.0;
+  for (double v : v0[0]) worst = std::max(worst, v);
+  EXPECT_GT(worst, 1e-4);
+  // every interval's residual is below the tolerance: only the violations refine
+  const auto residuals = intervalErrors(p, coarse.trajectory);
+  for (double e : residuals[0]) EXPECT_LT(e, 1e-6);
+
+  auto q = test::brysonDenham(1.0 / 9.0, 6);
+  MeshRefinementOptions opts;
+  opts.tolerance = 1e-4;
+  opts.maxRounds = 10;
+  const auto out = solveWithMeshRefinement(q, opts);
+  ASSERT_TRUE(out.toleranceMet);
+  EXPECT_GT(out.rounds.front().maxViolation, opts.tolerance);
+  EXPECT_GT(out.rounds.front().intervalsRefined, 0);
+  EXPECT_LE(out.rounds.back().maxViolation, opts.tolerance);
+  std::printf("Bryson-Denham: violation %.2e on 6 points, %.2e on %zu after %zu rounds\n",
+              out.rounds.front().maxViolation, out.rounds.back().maxViolation,
+              out.rounds.back().grids[0].size(), out.rounds.size());
+}
+
 TEST(Shooting, DoubleIntegratorMatchesCollocation) {
   // with controls linear on the same 11 points, states are cubic: Hermite-Simpson is exact,
   // so shooting and collocation solve the same finite problem and agree to solver accuracy

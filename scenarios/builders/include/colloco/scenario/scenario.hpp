@@ -76,7 +76,7 @@ struct ContactSpec {
   enum class Type { Point, Flat };
   std::string frame;  ///< a frame of the model (a URDF link)
   Type type = Type::Point;
-  double radius = 0.0;               ///< point: sphere radius [m]; the frame is the sphere's centre
+  double radius = 0.0;  ///< point: sphere radius [m]; the frame is the sphere's centre
   /// point: the sphere rolls on the ground (its bottom point at rest) instead of its centre being
   /// held (colloco/dynamics/contact.hpp)
   bool rolling = false;
@@ -129,8 +129,11 @@ struct ScenarioPhase {
   bool refine = false;            ///< mesh refinement requested
   double refineTolerance = 1e-6;  ///< max local error
   int refineMaxRounds = 4;        ///< solves including the first
-  StateRanges initial, final;     ///< boundary conditions
-  StateRanges bounds;             ///< path-bound overrides (default: the URDF's limits)
+  /// a control changing by more than this fraction of its range over an interval marks a switch,
+  /// which is refined (MeshRefinementOptions::switchFraction; 0: not refined)
+  double refineSwitchFraction = 0.25;
+  StateRanges initial, final;  ///< boundary conditions
+  StateRanges bounds;          ///< path-bound overrides (default: the URDF's limits)
   std::map<std::string, Range> controlBounds;  ///< control bound overrides by control name
   Objective objective;
   std::optional<Tracking> tracking;
@@ -167,7 +170,7 @@ struct Scenario {
   bool floatingBase = false;
   std::map<std::string, double> lockedJoints;  ///< model.locked_joints (a reduced model)
   bool balanceInertia = false;                 ///< model.balance_inertia
-  ActuatorMap actuators;  ///< model.actuators, already applied to `model`
+  ActuatorMap actuators;                       ///< model.actuators, already applied to `model`
   std::shared_ptr<const Model> model;
   std::shared_ptr<const MuscleModel> muscleModel;  ///< null if torque-driven
   std::vector<ContactSpec> contacts;               ///< model.contacts
