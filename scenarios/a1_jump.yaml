@@ -5,6 +5,7 @@ name: a1_jump
 description: "Pronking jump of a 12 kg quadruped (A1 class): four-foot stance, then flight, periodic"
 model:
   urdf: ../models/a1_quadruped/a1.urdf
+  actuators: ../models/a1_quadruped/actuators.yaml   # Unitree A1 motors: armature, torque-speed line
   floating_base: true
   contacts:                          # foot-sphere centres
     FL_foot: {type: point, radius: 0.02}

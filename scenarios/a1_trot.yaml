@@ -18,6 +18,7 @@ name: a1_trot
 description: "Trot of a 12 kg quadruped (A1 class) at 0.3 m/s, 0.3 s cycle, mirror-periodic"
 model:
   urdf: ../models/a1_quadruped/a1.urdf
+  actuators: ../models/a1_quadruped/actuators.yaml   # Unitree A1 motors: armature, torque-speed line
   floating_base: true
   contacts:                          # foot-sphere centres
     FL_foot: {type: point, radius: 0.02}
