@@ -109,6 +109,35 @@ nlohmann::json benchDynamics(const BenchModel& bm) {
       [&] { mjd_transitionFD(m.get(), d.get(), 1e-6, 0, A.data(), B.data(), nullptr, nullptr); });
   j["mujoco_transition_fd_us"] = fdUs;
   j["mujoco_transition_fd_over_aba_derivatives"] = fdUs / derivUs;
+  // MuJoCo's mass matrix and inverse dynamics, each with the kinematics it needs, as colloco's
+  // crba and rnea compute theirs: mj_kinematics, mj_comPos (and mj_comVel), then mj_crb and
+  // mj_fullM (the dense matrix), resp. mj_rne with the accelerations
+  std::vector<mjtNum> fullM(static_cast<size_t>(m->nv) * m->nv);
+  const double mjCrbUs = microsecondsPerCall([&] {
+    mj_kinematics(m.get(), d.get());
+    mj_comPos(m.get(), d.get());
+    mj_crb(m.get(), d.get());
+    mj_fullM(m.get(), fullM.data(), d->qM);
+  });
+  j["mujoco_crb_us"] = mjCrbUs;
+  j["mujoco_crb_over_crba"] = mjCrbUs / j["crba_us"].get<double>();
+  // mj_crb and mj_fullM alone, the kinematics done beforehand (a lower bound for MuJoCo)
+  const double mjCrbOnlyUs = microsecondsPerCall([&] {
+    mj_crb(m.get(), d.get());
+    mj_fullM(m.get(), fullM.data(), d->qM);
+  });
+  j["mujoco_crb_only_us"] = mjCrbOnlyUs;
+  j["mujoco_crb_only_over_crba"] = mjCrbOnlyUs / j["crba_us"].get<double>();
+  for (int i = 0; i < m->nv; ++i) d->qacc[i] = tau[static_cast<Eigen::Index>(i) % model.nv];
+  std::vector<mjtNum> rne(static_cast<size_t>(m->nv));
+  const double mjRneUs = microsecondsPerCall([&] {
+    mj_kinematics(m.get(), d.get());
+    mj_comPos(m.get(), d.get());
+    mj_comVel(m.get(), d.get());
+    mj_rne(m.get(), d.get(), 1, rne.data());
+  });
+  j["mujoco_rne_us"] = mjRneUs;
+  j["mujoco_rne_over_rnea"] = mjRneUs / j["rnea_us"].get<double>();
   return j;
 }
 
@@ -336,7 +365,9 @@ bool refuseDebug(int& exitCode) {
 void addBenchCommand(CLI::App& app, int& exitCode) {
   auto* bench = app.add_subcommand("bench", "benchmarks (Release builds only)");
   bench->require_subcommand(1);
-  auto* dyn = bench->add_subcommand("dynamics", "ABA, RNEA, CRBA against MuJoCo's forward pass");
+  auto* dyn = bench->add_subcommand(
+      "dynamics",
+      "ABA, RNEA, CRBA against MuJoCo's forward pass, mass matrix and inverse dynamics");
   static bool asJson = false;
   dyn->add_flag("--json", asJson, "print JSON");
   dyn->callback([&exitCode] {
@@ -353,6 +384,10 @@ void addBenchCommand(CLI::App& app, int& exitCode) {
     opt.fixedFraction = 0.0;
     models.push_back({"random30", "30-body random tree (revolute and prismatic)",
                       randomTreeUrdf(rng, opt, "random30"), false});
+    RandomTreeOptions floating = opt;
+    floating.links = 32;
+    models.push_back({"floating38", "38-dof floating random tree (32 bodies, humanoid-sized)",
+                      randomTreeUrdf(rng, floating, "floating38"), true});
     nlohmann::json out;
     out["build_type"] = buildType;
     out["unit"] = "microseconds per call (median of 41 batches)";
@@ -367,7 +402,12 @@ void addBenchCommand(CLI::App& app, int& exitCode) {
                   << " us, MuJoCo forward " << m["mujoco_forward_us"] << " us ("
                   << m["mujoco_forward_over_aba"] << "x ABA); derivatives "
                   << m["aba_derivatives_us"] << " us (" << m["aba_derivatives_over_aba"]
-                  << "x ABA), MuJoCo mjd_transitionFD " << m["mujoco_transition_fd_us"] << " us\n";
+                  << "x ABA), MuJoCo mjd_transitionFD " << m["mujoco_transition_fd_us"]
+                  << " us; MuJoCo CRB " << m["mujoco_crb_us"] << " us ("
+                  << m["mujoco_crb_over_crba"] << "x CRBA; without its kinematics "
+                  << m["mujoco_crb_only_us"] << " us, " << m["mujoco_crb_only_over_crba"]
+                  << "x), MuJoCo RNE " << m["mujoco_rne_us"] << " us (" << m["mujoco_rne_over_rnea"]
+                  << "x RNEA)\n";
       }
     }
     exitCode = kOk;

@@ -45,5 +45,33 @@ TEST(BenchRobustness, ReportsRatesOfOneThreadAndEveryCore) {
   EXPECT_LE(j["pass_rate"].get<double>(), 1.0);
 }
 
+// `colloco bench dynamics --json`: per benchmark model, colloco's ABA, RNEA, CRBA and derivatives
+// and MuJoCo's forward pass, mass matrix and inverse dynamics on the same model, each a positive
+// time, with the ratios the report states.
+TEST(BenchDynamics, ReportsEngineAndMujocoTimes) {
+  const std::string buildType = COLLOCO_BUILD_TYPE;
+  const auto r = test::runCommand(test::collocoBinary() + " bench dynamics --json");
+  if (buildType == "Debug" || buildType.empty()) {
+    EXPECT_EQ(r.exitCode, 2) << r.out << r.err;
+    return;
+  }
+  ASSERT_EQ(r.exitCode, 0) << r.out << r.err;
+  const nlohmann::json j = nlohmann::json::parse(r.out);
+  EXPECT_EQ(j["build_type"], buildType);
+  ASSERT_EQ(j["models"].size(), 4u);
+  int floating = 0;
+  for (const auto& m : j["models"]) {
+    for (const char* k : {"aba_us", "rnea_us", "crba_us", "aba_derivatives_us", "mujoco_forward_us",
+                          "mujoco_crb_us", "mujoco_crb_only_us", "mujoco_rne_us"})
+      EXPECT_GT(m[k].get<double>(), 0.0) << m["model"] << " " << k;
+    EXPECT_NEAR(m["mujoco_crb_over_crba"].get<double>(),
+                m["mujoco_crb_us"].get<double>() / m["crba_us"].get<double>(), 1e-9);
+    EXPECT_NEAR(m["mujoco_rne_over_rnea"].get<double>(),
+                m["mujoco_rne_us"].get<double>() / m["rnea_us"].get<double>(), 1e-9);
+    floating += m["model"] == "quadruped18" || m["model"] == "floating38";
+  }
+  EXPECT_EQ(floating, 2);
+}
+
 }  // namespace
 }  // namespace colloco

@@ -50,14 +50,21 @@ struct Data {
   };
   std::vector<JointCache> joint;  ///< per body (constant)
 
-  // CRBA workspace.
-  std::vector<Inertia> Ycrb;  ///< composite rigid-body inertia of subtree i, body frame
+  // CRBA workspace: the composite rigid-body inertia of subtree i in the world frame, about the
+  // world origin, in additive form (mass m, first moment m c, rotational inertia
+  // J_o = I_c − m [c]×[c]×), so that a subtree's is the plain sum of its bodies'.
+  std::vector<double> crbMass;
+  std::vector<Vec3> crbMoment;
+  std::vector<Mat3> crbInertia;
 
   // Results.
-  VecX tau;   ///< rnea: generalized forces, dim nv
-  VecX qdd;   ///< aba / contactDynamics: generalized accelerations, dim nv
-  VecX nle;   ///< nonLinearEffects: bias forces C(q, v) q̇ + g(q), dim nv
-  MatX M;     ///< crba: joint-space mass matrix, nv × nv, symmetric (both triangles filled)
+  VecX tau;  ///< rnea: generalized forces, dim nv
+  VecX qdd;  ///< aba / contactDynamics: generalized accelerations, dim nv
+  VecX nle;  ///< nonLinearEffects: bias forces C(q, v) q̇ + g(q), dim nv
+  /// crba: joint-space mass matrix, nv × nv, symmetric (both triangles filled). Entries between
+  /// bodies on different branches are structurally zero: set so at construction and never
+  /// written (crba and the derivatives write ancestor pairs only).
+  MatX M;
   MatX Mfac;  ///< choleskyFactor: tree-sparse LᵀDL factor of M (see crba.hpp)
   VecX tmp;   ///< scratch, dim nv
 
