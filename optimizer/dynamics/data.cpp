@@ -25,6 +25,8 @@ Data::Data(const Model& model) {
     jc.Rc = R * ax * ax;
     jc.parentAxis = R * a;
     jc.identityRotation = R == Mat3::Identity();
+    const Inertia& I = model.inertia[i];
+    jc.massless = I.mass == 0.0 && I.inertiaCom.isZero(0.0);
     for (int k = 0; k < 3 && jc.identityRotation; ++k) {
       if (std::abs(a[k]) == 1.0 && a[(k + 1) % 3] == 0.0 && a[(k + 2) % 3] == 0.0) {
         jc.axisIndex = k;

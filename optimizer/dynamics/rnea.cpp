@@ -21,7 +21,11 @@ const VecX& rnea(const Model& model, Data& data, const Eigen::Ref<const VecX>& q
       data.ag[i] = data.liMi[i].actInvMotion(a0) + data.S[i] * a[i];
     }
     const Inertia& I = model.inertia[i];
-    data.f[i] = I * data.ag[i] + crossForce(data.v[i], I * data.v[i]);
+    if (data.joint[i].massless) {
+      data.f[i].setZero();
+    } else {
+      data.f[i] = I * data.ag[i] + crossForce(data.v[i], I * data.v[i]);
+    }
     if (fext) data.f[i] -= (*fext)[i];
   }
   for (int i = model.nbodies - 1; i >= 0; --i) {
@@ -47,7 +51,11 @@ const VecX& nonLinearEffects(const Model& model, Data& data, const Eigen::Ref<co
       data.ag[i] = data.liMi[i].actInvMotion(a0);
     }
     const Inertia& I = model.inertia[i];
-    data.f[i] = I * data.ag[i] + crossForce(data.v[i], I * data.v[i]);
+    if (data.joint[i].massless) {
+      data.f[i].setZero();
+    } else {
+      data.f[i] = I * data.ag[i] + crossForce(data.v[i], I * data.v[i]);
+    }
   }
   for (int i = model.nbodies - 1; i >= 0; --i) {
     data.nle[i] = data.S[i].dot(data.f[i]);

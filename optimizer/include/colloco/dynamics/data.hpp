@@ -47,6 +47,7 @@ struct Data {
     int axisIndex = -1;             ///< k when X.R = I and a = ±e_k, else −1
     double axisSign = 1.0;          ///< the sign of a = ±e_k
     bool identityRotation = false;  ///< X.R is exactly the identity
+    bool massless = false;          ///< body i has no mass and no inertia (a virtual joint's)
   };
   std::vector<JointCache> joint;  ///< per body (constant)
 
