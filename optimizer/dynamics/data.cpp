@@ -50,9 +50,7 @@ Data::Data(const Model& model) {
   oS.assign(n, Vec6::Zero());
   ov.assign(n, Vec6::Zero());
   oa.assign(n, Vec6::Zero());
-  crbMass.assign(n, 0.0);
-  crbMoment.assign(n, Vec3::Zero());
-  crbInertia.assign(n, Mat3::Zero());
+  Ycrb.assign(n, Inertia::Zero());
   tau = VecX::Zero(n);
   qdd = VecX::Zero(n);
   nle = VecX::Zero(n);

@@ -5,8 +5,7 @@
 
 namespace colloco {
 
-/// Joint-space mass matrix M(q) into data.M (nv × nv, both triangles). Fills data.liMi, oMi and
-/// the world-frame motion subspaces data.oS.
+/// Joint-space mass matrix M(q) into data.M (nv × nv, both triangles). Fills data.liMi, oMi.
 const MatX& crba(const Model& model, Data& data, const Eigen::Ref<const VecX>& q);
 
 /// Factorizes data.M as Lᵀ D L (Featherstone's LTDL, exploiting the tree's sparsity: L(i, j) is

@@ -51,12 +51,8 @@ struct Data {
   };
   std::vector<JointCache> joint;  ///< per body (constant)
 
-  // CRBA workspace: the composite rigid-body inertia of subtree i in the world frame, about the
-  // world origin, in additive form (mass m, first moment m c, rotational inertia
-  // J_o = I_c − m [c]×[c]×), so that a subtree's is the plain sum of its bodies'.
-  std::vector<double> crbMass;
-  std::vector<Vec3> crbMoment;
-  std::vector<Mat3> crbInertia;
+  // CRBA workspace.
+  std::vector<Inertia> Ycrb;  ///< composite rigid-body inertia of subtree i, body frame
 
   // Results.
   VecX tau;  ///< rnea: generalized forces, dim nv
