@@ -113,6 +113,29 @@ std::string inertial(const Inertia& I, const std::string& body) {
   return out;
 }
 
+// The box of uniform density with the body's mass and principal moments, as "pos=... quat=...
+// size=..." attributes (half extents along the principal axes), or "" for a body without mass or
+// inertia. For half extents (a, b, c) the moments are m/3 (b² + c²), m/3 (a² + c²),
+// m/3 (a² + b²), so a² = 3/(2m) (I_2 + I_3 − I_1) and so on; an extent that round-off or a
+// degenerate inertia leaves at zero gets 2 % of the largest, so that the box stays visible.
+std::string inertiaBoxAttributes(const Inertia& I) {
+  if (!(I.mass > 0.0) || I.inertiaCom.isZero(0.0)) return "";
+  const Mat3 sym = 0.5 * (I.inertiaCom + I.inertiaCom.transpose());
+  Eigen::SelfAdjointEigenSolver<Mat3> eig(sym);
+  if (eig.info() != Eigen::Success) return "";
+  Mat3 V = eig.eigenvectors();
+  if (V.determinant() < 0.0) V.col(2) = -V.col(2);
+  const Vec3 m = eig.eigenvalues().cwiseMax(0.0);
+  Vec3 half;
+  for (int k = 0; k < 3; ++k)
+    half[k] = std::sqrt(std::max(0.0, 1.5 / I.mass * (m.sum() - 2.0 * m[k])));
+  if (!(half.maxCoeff() > 0.0) || !half.allFinite()) return "";
+  half = half.cwiseMax(0.02 * half.maxCoeff());
+  std::string out = "pos=\"" + vec(I.com) + "\"";
+  if (!isIdentity(V)) out += " quat=\"" + quat(V) + "\"";
+  return out + " size=\"" + vec(half) + "\"";
+}
+
 const char* integratorName(Integrator integrator) {
   switch (integrator) {
     case Integrator::Euler:
@@ -318,6 +341,13 @@ class Writer {
       }
       out_ << indent << "<geom type=\"sphere\" size=\"" << num(1.6 * radius_) << "\" rgba=\""
            << color << "\" group=\"1\"" << visualClass << "/>\n";
+      // a body with mass is drawn as its inertia box; the capsules to its children and frames
+      // then only collide (group 3, not drawn), and they are drawn for massless links
+      const std::string box = b >= 0 ? inertiaBoxAttributes(model_.inertia[b]) : std::string();
+      if (!box.empty())
+        out_ << indent << "<geom type=\"box\" " << box << " rgba=\"" << color
+             << "\" group=\"1\" contype=\"0\" conaffinity=\"0\"/>\n";
+      const char* capsuleGroup = box.empty() ? "1" : "3";
       std::vector<Vec3> drawn;
       for (const Vec3& e : ends) {
         if (e.norm() < 1e-6) continue;
@@ -325,7 +355,8 @@ class Writer {
           continue;
         drawn.push_back(e);
         out_ << indent << "<geom type=\"capsule\" fromto=\"0 0 0 " << vec(e) << "\" size=\""
-             << num(radius_) << "\" rgba=\"" << color << "\" group=\"1\"" << visualClass << "/>\n";
+             << num(radius_) << "\" rgba=\"" << color << "\" group=\"" << capsuleGroup << "\""
+             << visualClass << "/>\n";
       }
     }
     for (size_t k = 0; k < model_.frames.size(); ++k) {

@@ -4,8 +4,11 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdlib>
+#include <sstream>
+#include <vector>
 
 #include "colloco/model/model.hpp"
 #include "colloco/mujoco/filmstrip.hpp"
@@ -222,6 +225,47 @@ TEST(Render, ExportedLegModelRenders) {
   dump(flexed, "leg");
   EXPECT_GT(variance(flexed), 100.0);
   EXPECT_GT(differingPixels(straight, flexed), 300) << "the leg is visible and moved";
+}
+
+// A link without visual geometry is drawn as the uniform box of its mass and inertia: a 2 kg slab
+// whose inertia is that of a 0.4 x 0.2 x 0.1 m box becomes a box of half extents 0.2, 0.1 and
+// 0.05 m, and it is what the frame shows.
+TEST(Render, LinkWithoutVisualIsItsInertiaBox) {
+  const double m = 2.0, a = 0.4, b = 0.2, c = 0.1;
+  const auto moment = [&](double u, double v) { return m / 12.0 * (u * u + v * v); };
+  const std::string urdf =
+      "<robot name=\"slab\"><link name=\"slab\"><inertial><mass value=\"2\"/>"
+      "<inertia ixx=\"" +
+      std::to_string(moment(b, c)) + "\" iyy=\"" + std::to_string(moment(a, c)) + "\" izz=\"" +
+      std::to_string(moment(a, b)) + "\" ixy=\"0\" ixz=\"0\" iyz=\"0\"/></inertial></link></robot>";
+  const Model model = loadUrdfString(urdf, {true}, "slab");
+  const std::string xml = mj::exportMjcf(model, {});
+  const size_t box = xml.find("type=\"box\"");
+  ASSERT_NE(box, std::string::npos) << xml;
+  const size_t size = xml.find("size=\"", box);
+  ASSERT_NE(size, std::string::npos);
+  std::istringstream in(xml.substr(size + 6));
+  std::vector<double> half(3);
+  in >> half[0] >> half[1] >> half[2];
+  std::sort(half.begin(), half.end());
+  // std::to_string keeps six decimals of the moments: the extents agree to about 1e-5
+  EXPECT_NEAR(half[0], c / 2, 1e-4);
+  EXPECT_NEAR(half[1], b / 2, 1e-4);
+  EXPECT_NEAR(half[2], a / 2, 1e-4);
+
+  const auto frame = [&](bool visuals) {
+    mj::MjcfOptions mo;
+    mo.visualGeoms = visuals;
+    mj::ModelPtr mm = mj::loadXmlString(mj::exportMjcf(model, mo), "slab.xml");
+    mj::DataPtr d = mj::makeData(mm.get());
+    d->qpos[2] = 0.15;
+    mj_forward(mm.get(), d.get());
+    mj::Renderer renderer(mm.get(), fixedCamera());
+    return renderer.render(d.get());
+  };
+  const mj::Image with = frame(true), without = frame(false);
+  dump(with, "inertia_box");
+  EXPECT_GT(differingPixels(with, without), 2000) << "the box is drawn";
 }
 
 TEST(Render, BadOptionsAreErrors) {

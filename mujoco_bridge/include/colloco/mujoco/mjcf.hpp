@@ -85,7 +85,10 @@ struct MjcfOptions {
   /// ctrlrange of the motors, dim nv (empty: ±model.effortLimit); an infinite pair leaves the
   /// motor unlimited.
   std::vector<double> ctrlLower, ctrlUpper;
-  bool visualGeoms = true;    ///< capsules along links and spheres at joints, for rendering
+  /// for rendering: each body with mass as its inertia-equivalent box, spheres at the joints, and
+  /// capsules along massless links (the capsules of bodies with a box are group 3: not drawn, and
+  /// colliding only with linkCollision)
+  bool visualGeoms = true;
   double visualRadius = 0.0;  ///< capsule radius [m]; <= 0: 1.5 % of the model's extent
   int offscreenWidth = 640;   ///< <visual><global offwidth offheight>, pixels
   int offscreenHeight = 480;
