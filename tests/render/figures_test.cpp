@@ -100,7 +100,8 @@ TEST(Figures, PaperFigures) {
     }
   EXPECT_GT(slow.y.back(), 1.0);
   // Fig. 2 peaks at 1.1 l0
-  const report::Series& tl = report::paperTensionLength().panels[0].series[0];
+  const report::Figure tensionLength = report::paperTensionLength();
+  const report::Series& tl = tensionLength.panels[0].series[0];
   const size_t peak = std::max_element(tl.y.begin(), tl.y.end()) - tl.y.begin();
   EXPECT_NEAR(tl.x[peak], 1.1, 0.01);
 
