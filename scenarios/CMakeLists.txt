@@ -20,12 +20,17 @@ set_target_properties(colloco_run PROPERTIES EXPORT_NAME run)
 target_link_libraries(colloco_run PUBLIC colloco::scenarios colloco::mujoco_bridge)
 
 # The `colloco` command-line program.
+# The commands are a static library (not installed) so that the fuzz targets and the tests can
+# call the same readers the program uses; the program is main.cpp on top of it.
 file(GLOB CLI_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/cli/*.cpp)
-add_executable(colloco ${CLI_SOURCES})
-target_link_libraries(colloco PRIVATE colloco::run colloco::scenarios colloco::optimizer colloco::mujoco_bridge
-  CLI11::CLI11 nlohmann_json::nlohmann_json yaml-cpp)
-target_compile_definitions(colloco PRIVATE COLLOCO_BUILD_TYPE="${CMAKE_BUILD_TYPE}")
-target_include_directories(colloco PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/cli)
+list(REMOVE_ITEM CLI_SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/cli/main.cpp)
+add_library(colloco_cli STATIC ${CLI_SOURCES})
+target_link_libraries(colloco_cli PUBLIC colloco::run colloco::scenarios colloco::optimizer
+  colloco::mujoco_bridge CLI11::CLI11 nlohmann_json::nlohmann_json yaml-cpp)
+target_compile_definitions(colloco_cli PRIVATE COLLOCO_BUILD_TYPE="${CMAKE_BUILD_TYPE}")
+target_include_directories(colloco_cli PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/cli)
+add_executable(colloco ${CMAKE_CURRENT_SOURCE_DIR}/cli/main.cpp)
+target_link_libraries(colloco PRIVATE colloco_cli)
 set_target_properties(colloco PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})
 
 install(TARGETS colloco_scenarios colloco_run EXPORT colloco-targets

@@ -255,12 +255,17 @@ std::string pathFromSolution(const std::string& solutionFile, const std::string&
 }  // namespace
 
 SolutionDocument loadSolutionFile(const std::string& path) {
+  std::string text;
+  const std::string error = readWholeFile(path, text);
+  if (!error.empty()) throw SolutionError(path + ": cannot read the solution file: " + error);
+  return parseSolutionDocument(text, path);
+}
+
+SolutionDocument parseSolutionDocument(const std::string& text, const std::string& path) {
   SolutionDocument s;
   s.file = path;
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw SolutionError(path + ": cannot read the solution file");
   try {
-    s.doc = json::parse(in);
+    s.doc = json::parse(text);
   } catch (const json::exception& e) {
     throw SolutionError(path + ": not a JSON document: " + e.what());
   }
@@ -315,7 +320,26 @@ SolutionDocument loadSolutionFile(const std::string& path) {
         }
       }
     }
-    if (s.doc.contains("plan_checks")) s.planChecks = s.doc.at("plan_checks");
+    if (s.doc.contains("plan_checks") && !s.doc.at("plan_checks").is_null()) {
+      // the values the replay's report copies (number or null): checked here, before any replay
+      const json& pc = s.doc.at("plan_checks");
+      const auto value = [&](const char* group, const char* key) {
+        const json* x = &pc;
+        for (const char* k : {group, key}) {
+          if (!k) continue;
+          if (!x->is_object() || !x->contains(k))
+            throw SolutionError(path + ": plan_checks: missing \"" + std::string(k) + "\"");
+          x = &x->at(k);
+        }
+        if (!x->is_number() && !x->is_null())
+          throw SolutionError(path + ": plan_checks." + (group ? std::string(group) + "." : "") +
+                              key + ": expected a number or null");
+      };
+      value("state_bounds", "violated_fraction");
+      value(nullptr, "path_violated_fraction");
+      value("reintegration", "position_drift_max");
+      s.planChecks = pc;
+    }
     if (s.doc.contains("contact_model")) {
       s.planFriction = s.doc.at("contact_model").at("friction").get<double>();
       if (!(s.planFriction > 0.0) || !std::isfinite(s.planFriction))
@@ -742,8 +766,7 @@ void contactForceMetrics(const SolutionReplayInput& input, const ReplayOptions& 
 
 }  // namespace
 
-SolutionReplay replaySolution(const SolutionReplayInput& input,
-                              const SolutionReplayOptions& options) {
+void checkReplayInput(const SolutionReplayInput& input) {
   if (!input.model) throw SolutionError("replay: no model");
   const Model& model = *input.model;
   const Trajectory& traj = input.trajectory;
@@ -758,6 +781,13 @@ SolutionReplay replaySolution(const SolutionReplayInput& input,
   }
   if (traj.phases.empty()) throw SolutionError("the trajectory has no phases");
   for (const auto& ph : traj.phases) trajectoryLayout(model, input.muscles.get(), ph);
+}
+
+SolutionReplay replaySolution(const SolutionReplayInput& input,
+                              const SolutionReplayOptions& options) {
+  checkReplayInput(input);
+  const Model& model = *input.model;
+  const Trajectory& traj = input.trajectory;
 
   ReplaySetup setup = replaySetup(input, options);
   const bool muscles = static_cast<bool>(input.muscles);

@@ -38,10 +38,7 @@ MomentArm readArm(const Model& model, const YamlNode& node, const std::string& j
   return a;
 }
 
-}  // namespace
-
-MuscleModel loadMuscles(const std::string& path, const Model& model) {
-  const YamlNode root = YamlNode::load(path);
+MuscleModel musclesOf(const YamlNode& root, const std::string& path, const Model& model) {
   root.expectKeys({"activation", "tension_length", "muscles", "passive_torques"});
   MuscleModel mm;
   mm.nv = model.nv;
@@ -111,6 +108,16 @@ MuscleModel loadMuscles(const std::string& path, const Model& model) {
     }
   }
   return mm;
+}
+
+}  // namespace
+
+MuscleModel loadMuscles(const std::string& path, const Model& model) {
+  return musclesOf(YamlNode::load(path), path, model);
+}
+
+MuscleModel parseMuscles(const std::string& text, const std::string& file, const Model& model) {
+  return musclesOf(YamlNode::parse(text, file), file, model);
 }
 
 }  // namespace colloco

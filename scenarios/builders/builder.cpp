@@ -337,9 +337,8 @@ BuiltProblem buildProblem(const Scenario& sc, int gridOverride) {
           std::make_shared<FrameHeightConstraint>(modelPtr, framesOf(model, landingPoints), r);
       onGround->upper = onGround->lower;
       phase.initialConstraints.push_back(onGround);
-      phase.initialConstraints.push_back(
-          std::make_shared<FrameVelocityConstraint>(modelPtr, framesOf(model, landingPoints),
-                                                    rollingOf(sc, landingPoints)));
+      phase.initialConstraints.push_back(std::make_shared<FrameVelocityConstraint>(
+          modelPtr, framesOf(model, landingPoints), rollingOf(sc, landingPoints)));
     }
     if (cs.clearanceHeight) {
       if (!ps.duration.fixed())
@@ -601,6 +600,24 @@ std::string matchGuessByName(const OptimalControlProblem& problem, Trajectory& g
 
 }  // namespace
 
+Trajectory parseGuess(const std::string& text, const Scenario& sc,
+                      const OptimalControlProblem& problem) {
+  const auto fail = [&](const std::string& why) {
+    throw InputFileError(
+        sc.guess.mark.message("cannot use guess trajectory '" + sc.guess.trajectory + "': " + why));
+  };
+  Trajectory guess;
+  try {
+    const nlohmann::json j = nlohmann::json::parse(text);
+    guess = Trajectory::fromJson(j.is_object() && j.contains("trajectory") ? j["trajectory"] : j);
+  } catch (const std::exception& e) {
+    fail(e.what());
+  }
+  const std::string why = matchGuessByName(problem, guess);
+  if (!why.empty()) fail(why);
+  return guess;
+}
+
 ScenarioSolution optimizeScenario(const Scenario& sc, int gridOverride,
                                   std::function<bool(const IterationInfo&)> progress) {
   const auto start = Clock::now();
@@ -608,23 +625,12 @@ ScenarioSolution optimizeScenario(const Scenario& sc, int gridOverride,
   built.collocation.solver.iterationCallback = std::move(progress);
   std::optional<Trajectory> guess;
   if (!sc.guess.trajectory.empty()) {
-    const auto fail = [&](const std::string& why) {
+    std::string text;
+    const std::string error = readWholeFile(sc.guess.trajectory, text);
+    if (!error.empty())
       throw InputFileError(sc.guess.mark.message("cannot use guess trajectory '" +
-                                                 sc.guess.trajectory + "': " + why));
-    };
-    try {
-      std::string text;
-      const std::string error = readWholeFile(sc.guess.trajectory, text);
-      if (!error.empty()) fail(error);
-      const nlohmann::json j = nlohmann::json::parse(text);
-      guess = Trajectory::fromJson(j.contains("trajectory") ? j["trajectory"] : j);
-    } catch (const InputFileError&) {
-      throw;
-    } catch (const std::exception& e) {
-      fail(e.what());
-    }
-    const std::string why = matchGuessByName(built.problem, *guess);
-    if (!why.empty()) fail(why);
+                                                 sc.guess.trajectory + "': " + error));
+    guess = parseGuess(text, sc, built.problem);
   }
   if (!guess && built.guess) guess = built.guess;
   ScenarioSolution sol;

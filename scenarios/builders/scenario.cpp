@@ -221,78 +221,13 @@ Objective parseObjective(const YamlNode& n) {
   return o;
 }
 
-// CSV: '#' comments, a header "time,<joint>,...", then rows. JSON: {"time": [...],
-// "positions": {"<joint>": [...]}}.
+// The tracking reference `t.reference` (parseReference).
 void loadReference(const YamlNode& refNode, Tracking& t) {
-  const std::string& path = t.reference;
-  std::ifstream in(path);
-  if (!in) refNode.fail("cannot open the tracking reference '" + path + "'");
-  const auto bad = [&](int line, const std::string& what) {
-    throw InputFileError(path + ":" + std::to_string(line) + ": " + what);
-  };
-  if (fs::path(path).extension() == ".json") {
-    nlohmann::json j;
-    try {
-      in >> j;
-    } catch (const nlohmann::json::exception& e) {
-      bad(1, std::string("not valid JSON: ") + e.what());
-    }
-    try {
-      t.time = j.at("time").get<std::vector<double>>();
-      for (const auto& [name, values] : j.at("positions").items())
-        t.positions[name] = values.get<std::vector<double>>();
-    } catch (const nlohmann::json::exception& e) {
-      bad(1, std::string("expected {\"time\": [...], \"positions\": {joint: [...]}}: ") + e.what());
-    }
-  } else {
-    std::string line;
-    std::vector<std::string> header;
-    int lineNo = 0;
-    while (std::getline(in, line)) {
-      ++lineNo;
-      if (!line.empty() && line.back() == '\r') line.pop_back();
-      const auto first = line.find_first_not_of(" \t");
-      if (first == std::string::npos || line[first] == '#') continue;
-      std::vector<std::string> cells;
-      std::stringstream ss(line);
-      std::string cell;
-      while (std::getline(ss, cell, ',')) {
-        const auto a = cell.find_first_not_of(" \t"), b = cell.find_last_not_of(" \t");
-        cells.push_back(a == std::string::npos ? "" : cell.substr(a, b - a + 1));
-      }
-      if (header.empty()) {
-        header = cells;
-        if (header.empty() || header[0] != "time") bad(lineNo, "the first column must be 'time'");
-        if (header.size() < 2) bad(lineNo, "no joint columns");
-        continue;
-      }
-      if (cells.size() != header.size())
-        bad(lineNo, "expected " + std::to_string(header.size()) + " values, got " +
-                        std::to_string(cells.size()));
-      for (size_t c = 0; c < cells.size(); ++c) {
-        double x;
-        try {
-          size_t used = 0;
-          x = std::stod(cells[c], &used);
-          if (used != cells[c].size()) throw std::invalid_argument(cells[c]);
-        } catch (const std::exception&) {
-          bad(lineNo, "column '" + header[c] + "': expected a number, got '" + cells[c] + "'");
-        }
-        if (!std::isfinite(x))
-          bad(lineNo,
-              "column '" + header[c] + "': expected a finite number, got '" + cells[c] + "'");
-        (c == 0 ? t.time : t.positions[header[c]]).push_back(x);
-      }
-    }
-    if (header.empty()) bad(lineNo, "no header line");
-  }
-  if (t.time.size() < 2) bad(1, "a reference needs at least two samples");
-  for (size_t i = 1; i < t.time.size(); ++i)
-    if (!(t.time[i] > t.time[i - 1])) bad(1, "times must increase");
-  for (const auto& [name, values] : t.positions)
-    if (values.size() != t.time.size())
-      bad(1, "column '" + name + "' has " + std::to_string(values.size()) + " values, time has " +
-                 std::to_string(t.time.size()));
+  std::string text;
+  const std::string error = readWholeFile(t.reference, text);
+  if (!error.empty())
+    refNode.fail("cannot read the tracking reference '" + t.reference + "': " + error);
+  parseReference(text, t.reference, t.time, t.positions);
 }
 
 Tracking parseTracking(const YamlNode& n, const std::string& directory, const ModelNames& names) {
@@ -301,6 +236,7 @@ Tracking parseTracking(const YamlNode& n, const std::string& directory, const Mo
   t.mark = markOf(n);
   const YamlNode ref = n.at("reference");
   t.reference = resolve(directory, ref.asString());
+  if (!isFile(t.reference)) ref.fail("tracking reference '" + t.reference + "' not found");
   t.weight = n.number("weight", 1.0);
   t.effortWeight = n.number("effort_weight", 0.0);
   if (t.weight < 0) n.at("weight").fail("weight must be >= 0");
@@ -589,6 +525,86 @@ void completeReplayDefaults(Scenario& sc) {
 }
 
 }  // namespace
+
+void parseReference(const std::string& text, const std::string& path, std::vector<double>& time,
+                    std::map<std::string, std::vector<double>>& positions) {
+  time.clear();
+  positions.clear();
+  const auto bad = [&](int line, const std::string& what) {
+    throw InputFileError(path + ":" + std::to_string(line) + ": " + what);
+  };
+  const size_t invalid = firstInvalidUtf8(text);
+  if (invalid != std::string::npos)
+    bad(lineAt(text, invalid), "not valid UTF-8 (byte offset " + std::to_string(invalid) + ")");
+  if (fs::path(path).extension() == ".json") {
+    nlohmann::json j;
+    try {
+      j = nlohmann::json::parse(text);
+    } catch (const nlohmann::json::exception& e) {
+      bad(1, std::string("not valid JSON: ") + e.what());
+    }
+    try {
+      time = j.at("time").get<std::vector<double>>();
+      for (const auto& [name, values] : j.at("positions").items())
+        positions[name] = values.get<std::vector<double>>();
+    } catch (const nlohmann::json::exception& e) {
+      bad(1, std::string("expected {\"time\": [...], \"positions\": {joint: [...]}}: ") + e.what());
+    }
+    if (positions.empty()) bad(1, "no joint positions");
+  } else {
+    std::istringstream in(text);
+    std::string line;
+    std::vector<std::string> header;
+    int lineNo = 0;
+    while (std::getline(in, line)) {
+      ++lineNo;
+      if (!line.empty() && line.back() == '\r') line.pop_back();
+      const auto first = line.find_first_not_of(" \t");
+      if (first == std::string::npos || line[first] == '#') continue;
+      std::vector<std::string> cells;
+      std::stringstream ss(line);
+      std::string cell;
+      while (std::getline(ss, cell, ',')) {
+        const auto a = cell.find_first_not_of(" \t"), b = cell.find_last_not_of(" \t");
+        cells.push_back(a == std::string::npos ? "" : cell.substr(a, b - a + 1));
+      }
+      if (header.empty()) {
+        header = cells;
+        if (header.empty() || header[0] != "time") bad(lineNo, "the first column must be 'time'");
+        if (header.size() < 2) bad(lineNo, "no joint columns");
+        for (size_t c = 1; c < header.size(); ++c)
+          if (std::find(header.begin(), header.begin() + c, header[c]) != header.begin() + c)
+            bad(lineNo, "column '" + header[c] + "' appears twice");
+        continue;
+      }
+      if (cells.size() != header.size())
+        bad(lineNo, "expected " + std::to_string(header.size()) + " values, got " +
+                        std::to_string(cells.size()));
+      for (size_t c = 0; c < cells.size(); ++c) {
+        double x;
+        try {
+          size_t used = 0;
+          x = std::stod(cells[c], &used);
+          if (used != cells[c].size()) throw std::invalid_argument(cells[c]);
+        } catch (const std::exception&) {
+          bad(lineNo, "column '" + header[c] + "': expected a number, got '" + cells[c] + "'");
+        }
+        if (!std::isfinite(x))
+          bad(lineNo,
+              "column '" + header[c] + "': expected a finite number, got '" + cells[c] + "'");
+        (c == 0 ? time : positions[header[c]]).push_back(x);
+      }
+    }
+    if (header.empty()) bad(lineNo, "no header line");
+  }
+  if (time.size() < 2) bad(1, "a reference needs at least two samples");
+  for (size_t i = 1; i < time.size(); ++i)
+    if (!(time[i] > time[i - 1])) bad(1, "times must increase");
+  for (const auto& [name, values] : positions)
+    if (values.size() != time.size())
+      bad(1, "column '" + name + "' has " + std::to_string(values.size()) + " values, time has " +
+                 std::to_string(time.size()));
+}
 
 Scenario parseScenario(const std::string& text, const std::string& file,
                        const std::string& directory) {

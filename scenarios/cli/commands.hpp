@@ -5,10 +5,13 @@
 
 #include <CLI/CLI.hpp>
 #include <functional>
+#include <iosfwd>
 #include <nlohmann/json.hpp>
 #include <stdexcept>
 #include <string>
 
+#include "colloco/model/model.hpp"
+#include "colloco/nlp/ipopt_solver.hpp"
 #include "colloco/util/file_io.hpp"
 
 namespace colloco::cli {
@@ -49,11 +52,30 @@ void addValidateCommand(CLI::App& app, int& exitCode);
 void addRenderCommand(CLI::App& app, int& exitCode);
 void addRobustnessCommand(CLI::App& app, int& exitCode);
 
-/// Reads a whole file; InputError naming the path and the reason if it cannot.
+/// Reads a whole file; InputError naming the path and the reason if it cannot, or if the text
+/// is not valid UTF-8 (requireUtf8).
 std::string readFile(const std::string& path);
+/// InputError "PATH:LINE: not valid UTF-8 (byte offset N)" for text that is not UTF-8.
+void requireUtf8(const std::string& text, const std::string& path);
 
 /// Reads and parses a JSON file; InputError naming the path if it cannot be read or parsed.
 nlohmann::json readJsonFile(const std::string& path);
+
+/// The text `colloco model` prints for a model, and its JSON form (`--json`).
+void printModel(const Model& model, std::ostream& out);
+nlohmann::json modelJson(const Model& model);
+
+/// What `colloco dynamics` prints: forward dynamics of `model` at the state `stateText` (the text
+/// of `stateFile`: a JSON object with any of "q", "v", "tau", each joint name → number; absent
+/// ones are zero), with the mass matrix and bias forces (`massMatrix`) and dqdd_dq, dqdd_dv,
+/// dqdd_dtau (`derivatives`). InputError naming the state file (and key) for a bad state;
+/// NumericalError naming the model, the joint and the state file for a result that is not finite.
+nlohmann::json dynamicsJson(const Model& model, const std::string& stateFile,
+                            const std::string& stateText, bool massMatrix, bool derivatives);
+
+/// The solve report as recorded in a solution document ("solve" and "nlp"), for `colloco
+/// render`; InputError naming `file` when a field is missing or of the wrong type.
+SolveReport reportFromSolution(const nlohmann::json& solution, const std::string& file);
 
 /// The scenario file a solution document names ("scenario.file", stored relative to the
 /// solution's folder), resolved; InputError when it names none.

@@ -18,14 +18,18 @@
 
 namespace colloco::cli {
 
-std::string readFile(const std::string& path) {
-  std::string text;
-  const std::string error = readWholeFile(path, text);
-  if (!error.empty()) throw InputError(path + ": cannot read the file: " + error);
+void requireUtf8(const std::string& text, const std::string& path) {
   const size_t bad = firstInvalidUtf8(text);
   if (bad != std::string::npos)
     throw InputError(path + ":" + std::to_string(lineAt(text, bad)) +
                      ": not valid UTF-8 (byte offset " + std::to_string(bad) + ")");
+}
+
+std::string readFile(const std::string& path) {
+  std::string text;
+  const std::string error = readWholeFile(path, text);
+  if (!error.empty()) throw InputError(path + ": cannot read the file: " + error);
+  requireUtf8(text, path);
   return text;
 }
 
@@ -58,6 +62,47 @@ std::string vecText(const Vec3& v) {
   s << std::setprecision(4) << "(" << v.x() << ", " << v.y() << ", " << v.z() << ")";
   return s.str();
 }
+
+// Reads one of "q", "v", "tau" from the state file: an object joint name → number.
+VecX readJointVector(const Model& model, const nlohmann::json& state, const std::string& key,
+                     const std::string& file) {
+  VecX x = VecX::Zero(model.nv);
+  if (!state.contains(key)) return x;
+  const auto& obj = state.at(key);
+  if (!obj.is_object()) {
+    throw InputError(file + ": key \"" + key + "\": expected an object from joint name to number");
+  }
+  for (auto it = obj.begin(); it != obj.end(); ++it) {
+    const int i = model.jointIndex(it.key());
+    if (i < 0) {
+      throw InputError(file + ": key \"" + key + "\": unknown joint \"" + it.key() + "\" (model " +
+                       model.name + " has: " + joinNames(model.jointName) + ")");
+    }
+    if (!it.value().is_number()) {
+      throw InputError(file + ": key \"" + key + "\".\"" + it.key() + "\": expected a number");
+    }
+    x[i] = it.value().get<double>();
+    if (!std::isfinite(x[i])) {
+      throw InputError(file + ": key \"" + key + "\".\"" + it.key() + "\": not a finite number");
+    }
+  }
+  return x;
+}
+
+// NumericalError naming the model, the state file and the first joint of `x` that is not finite.
+void requireFinite(const Model& model, const std::string& stateFile, const std::string& what,
+                   const VecX& x) {
+  for (int i = 0; i < x.size(); ++i) {
+    if (std::isfinite(x[i])) continue;
+    std::ostringstream value;
+    value << x[i];
+    throw NumericalError(model.sourceFile + ": model " + model.name + ": " + what + " of joint '" +
+                         model.jointName[i] + "' is " + value.str() + " at the state in " +
+                         stateFile + " (the state's magnitudes overflow the dynamics)");
+  }
+}
+
+}  // namespace
 
 void printModel(const Model& model, std::ostream& out) {
   out << "model " << model.name << " (" << model.sourceFile << ")\n";
@@ -123,46 +168,54 @@ nlohmann::json modelJson(const Model& model) {
   return j;
 }
 
-// Reads one of "q", "v", "tau" from the state file: an object joint name → number.
-VecX readJointVector(const Model& model, const nlohmann::json& state, const std::string& key,
-                     const std::string& file) {
-  VecX x = VecX::Zero(model.nv);
-  if (!state.contains(key)) return x;
-  const auto& obj = state.at(key);
-  if (!obj.is_object()) {
-    throw InputError(file + ": key \"" + key + "\": expected an object from joint name to number");
+nlohmann::json dynamicsJson(const Model& model, const std::string& stateFile,
+                            const std::string& stateText, bool massMatrix, bool derivatives) {
+  nlohmann::json state;
+  try {
+    state = nlohmann::json::parse(stateText);
+  } catch (const nlohmann::json::exception& e) {
+    // parse errors, and numbers beyond a double (out_of_range.406)
+    throw InputError(stateFile + ": not valid JSON: " + e.what());
   }
-  for (auto it = obj.begin(); it != obj.end(); ++it) {
-    const int i = model.jointIndex(it.key());
-    if (i < 0) {
-      throw InputError(file + ": key \"" + key + "\": unknown joint \"" + it.key() + "\" (model " +
-                       model.name + " has: " + joinNames(model.jointName) + ")");
-    }
-    if (!it.value().is_number()) {
-      throw InputError(file + ": key \"" + key + "\".\"" + it.key() + "\": expected a number");
-    }
-    x[i] = it.value().get<double>();
-    if (!std::isfinite(x[i])) {
-      throw InputError(file + ": key \"" + key + "\".\"" + it.key() + "\": not a finite number");
+  if (!state.is_object()) throw InputError(stateFile + ": expected a JSON object");
+  for (auto it = state.begin(); it != state.end(); ++it) {
+    if (it.key() != "q" && it.key() != "v" && it.key() != "tau") {
+      throw InputError(stateFile + ": unknown key \"" + it.key() + "\" (expected q, v, tau)");
     }
   }
-  return x;
+  const VecX q = readJointVector(model, state, "q", stateFile);
+  const VecX v = readJointVector(model, state, "v", stateFile);
+  const VecX tau = readJointVector(model, state, "tau", stateFile);
+  Data data(model);
+  nlohmann::json out;
+  out["model"] = model.name;
+  out["joints"] = model.jointName;
+  const VecX qdd = aba(model, data, q, v, tau);
+  requireFinite(model, stateFile, "qdd", qdd);
+  out["qdd"] = jointObject(model, qdd);
+  if (massMatrix) {
+    crba(model, data, q);
+    const MatX M = data.M;
+    const VecX bias = nonLinearEffects(model, data, q, v);
+    if (!M.allFinite())
+      throw NumericalError(model.sourceFile + ": model " + model.name +
+                           ": the mass matrix at the state in " + stateFile + " is not finite");
+    requireFinite(model, stateFile, "bias", bias);
+    out["mass_matrix"] = matrixJson(M);
+    out["bias"] = jointObject(model, bias);
+  }
+  if (derivatives) {
+    addDerivativesJson(model, q, v, tau, out);
+    for (const char* key : {"dqdd_dq", "dqdd_dv", "dqdd_dtau"}) {
+      for (const auto& row : out[key])
+        for (const auto& x : row)
+          if (!x.is_number() || !std::isfinite(x.get<double>()))
+            throw NumericalError(model.sourceFile + ": model " + model.name + ": " + key +
+                                 " at the state in " + stateFile + " is not finite");
+    }
+  }
+  return out;
 }
-
-// NumericalError naming the model, the state file and the first joint of `x` that is not finite.
-void requireFinite(const Model& model, const std::string& stateFile, const std::string& what,
-                   const VecX& x) {
-  for (int i = 0; i < x.size(); ++i) {
-    if (std::isfinite(x[i])) continue;
-    std::ostringstream value;
-    value << x[i];
-    throw NumericalError(model.sourceFile + ": model " + model.name + ": " + what + " of joint '" +
-                         model.jointName[i] + "' is " + value.str() + " at the state in " +
-                         stateFile + " (the state's magnitudes overflow the dynamics)");
-  }
-}
-
-}  // namespace
 
 void addModelCommands(CLI::App& app, int& exitCode) {
   auto* model = app.add_subcommand("model", "summarize a URDF model: joints, limits, mass, frames");
@@ -220,51 +273,8 @@ void addModelCommands(CLI::App& app, int& exitCode) {
   dyn->callback([&exitCode] {
     exitCode = withContext(dynModel + " (state " + stateFile + ")", [] {
       const Model m = loadUrdf(dynModel, {dynFloating});
-      const std::string text = readFile(stateFile);
-      nlohmann::json state;
-      try {
-        state = nlohmann::json::parse(text);
-      } catch (const nlohmann::json::exception& e) {
-        // parse errors, and numbers beyond a double (out_of_range.406)
-        throw InputError(stateFile + ": not valid JSON: " + e.what());
-      }
-      if (!state.is_object()) throw InputError(stateFile + ": expected a JSON object");
-      for (auto it = state.begin(); it != state.end(); ++it) {
-        if (it.key() != "q" && it.key() != "v" && it.key() != "tau") {
-          throw InputError(stateFile + ": unknown key \"" + it.key() + "\" (expected q, v, tau)");
-        }
-      }
-      const VecX q = readJointVector(m, state, "q", stateFile);
-      const VecX v = readJointVector(m, state, "v", stateFile);
-      const VecX tau = readJointVector(m, state, "tau", stateFile);
-      Data data(m);
-      nlohmann::json out;
-      out["model"] = m.name;
-      out["joints"] = m.jointName;
-      const VecX qdd = aba(m, data, q, v, tau);
-      requireFinite(m, stateFile, "qdd", qdd);
-      out["qdd"] = jointObject(m, qdd);
-      if (massMatrix) {
-        crba(m, data, q);
-        const MatX M = data.M;
-        const VecX bias = nonLinearEffects(m, data, q, v);
-        if (!M.allFinite())
-          throw NumericalError(dynModel + ": model " + m.name +
-                               ": the mass matrix at the state in " + stateFile + " is not finite");
-        requireFinite(m, stateFile, "bias", bias);
-        out["mass_matrix"] = matrixJson(M);
-        out["bias"] = jointObject(m, bias);
-      }
-      if (derivatives) {
-        addDerivativesJson(m, q, v, tau, out);
-        for (const char* key : {"dqdd_dq", "dqdd_dv", "dqdd_dtau"}) {
-          for (const auto& row : out[key])
-            for (const auto& x : row)
-              if (!x.is_number() || !std::isfinite(x.get<double>()))
-                throw NumericalError(dynModel + ": model " + m.name + ": " + key +
-                                     " at the state in " + stateFile + " is not finite");
-        }
-      }
+      const nlohmann::json out =
+          dynamicsJson(m, stateFile, readFile(stateFile), massMatrix, derivatives);
       std::cout << out.dump(2) << "\n";
       return static_cast<int>(kOk);
     });

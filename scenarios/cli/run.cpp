@@ -9,7 +9,9 @@
 #include <unistd.h>
 
 #include <chrono>
+#include <climits>
 #include <cmath>
+#include <cstdint>
 #include <cstdio>
 #include <filesystem>
 #include <iostream>
@@ -252,27 +254,6 @@ int runScenario(const RunArgs& args) {
                               sol.result.report);
 }
 
-/// The solve report as recorded in a solution document (for `colloco render`).
-SolveReport reportFromSolution(const nlohmann::json& solution, const std::string& file) {
-  SolveReport r;
-  try {
-    const auto& solve = solution.at("solve");
-    const auto& nlp = solution.at("nlp");
-    r.status = solve.at("status").get<std::string>();
-    r.converged = solve.at("converged").get<bool>();
-    r.iterations = solve.at("iterations").get<int>();
-    r.wallSeconds = solve.at("wall_s").get<double>();
-    r.objective = solve.at("objective").get<double>();
-    r.sizes.variables = nlp.at("variables").get<int>();
-    r.sizes.equalityConstraints = nlp.at("equality_constraints").get<int>();
-    r.sizes.inequalityConstraints = nlp.at("inequality_constraints").get<int>();
-    r.sizes.gridPoints = nlp.at("grid_points").get<int>();
-  } catch (const nlohmann::json::exception& e) {
-    throw InputError(file + ": not a solution of colloco optimize or run: " + e.what());
-  }
-  return r;
-}
-
 int replayValidateRender(const RunArgs& args, Progress& progress, const RunScenario& sc,
                          const fs::path& outDir, const nlohmann::json& solution,
                          const SolveReport& r) {
@@ -434,6 +415,38 @@ int replayValidateRender(const RunArgs& args, Progress& progress, const RunScena
 }
 
 }  // namespace
+
+SolveReport reportFromSolution(const nlohmann::json& solution, const std::string& file) {
+  SolveReport r;
+  // an integer field: a JSON integer that fits an int (converting a float or a larger number
+  // would be undefined behaviour)
+  const auto integer = [&](const nlohmann::json& group, const char* name, const char* key) {
+    const nlohmann::json& x = group.at(key);
+    const bool fits = x.is_number_unsigned() ? x.get<std::uint64_t>() <= INT_MAX
+                      : x.is_number_integer()
+                          ? x.get<std::int64_t>() >= INT_MIN && x.get<std::int64_t>() <= INT_MAX
+                          : false;
+    if (!fits)
+      throw InputError(file + ": " + name + "." + key + ": expected an integer, got " + x.dump());
+    return x.get<int>();
+  };
+  try {
+    const auto& solve = solution.at("solve");
+    const auto& nlp = solution.at("nlp");
+    r.status = solve.at("status").get<std::string>();
+    r.converged = solve.at("converged").get<bool>();
+    r.iterations = integer(solve, "solve", "iterations");
+    r.wallSeconds = solve.at("wall_s").get<double>();
+    r.objective = solve.at("objective").get<double>();
+    r.sizes.variables = integer(nlp, "nlp", "variables");
+    r.sizes.equalityConstraints = integer(nlp, "nlp", "equality_constraints");
+    r.sizes.inequalityConstraints = integer(nlp, "nlp", "inequality_constraints");
+    r.sizes.gridPoints = integer(nlp, "nlp", "grid_points");
+  } catch (const nlohmann::json::exception& e) {
+    throw InputError(file + ": not a solution of colloco optimize or run: " + e.what());
+  }
+  return r;
+}
 
 namespace {
 

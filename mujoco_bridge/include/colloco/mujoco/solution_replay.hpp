@@ -158,6 +158,9 @@ struct SolutionDocument {
 /// Reads and checks a solution file (JSON object with a "trajectory"; NaN or null values, wrong
 /// types and missing fields are SolutionError naming the file and the field).
 SolutionDocument loadSolutionFile(const std::string& path);
+/// The same from the text of the solution file `path` (relative paths in it are resolved against
+/// the folder of `path`).
+SolutionDocument parseSolutionDocument(const std::string& text, const std::string& path);
 
 /// Everything a replay needs.
 struct SolutionReplayInput {
@@ -224,6 +227,11 @@ struct ReplaySetup {
   VecX shift;           ///< per-cycle shift of q (dim nv)
 };
 ReplaySetup replaySetup(const SolutionReplayInput& input, const SolutionReplayOptions& options);
+
+/// The checks replaySolution makes before it simulates: a model, the solution's joint names
+/// against it, the trajectory (increasing times, finite values, at least one phase) and every
+/// phase's layout (trajectoryLayout). Throws SolutionError.
+void checkReplayInput(const SolutionReplayInput& input);
 
 /// Checks the input (joint names against the model, trajectory layout, NaN), exports the MJCF,
 /// replays and measures. The "replay" object holds joint_rms_rad, joint_max_rad, fell, cycles,

@@ -109,9 +109,12 @@ struct MuscleModel {
   int index(const std::string& name) const;
 };
 
-/// Reads a muscle file (YAML, see models/kick_leg/muscles.yaml) for `model`. Throws MuscleError
-/// naming the file, the key (and line) and what was expected.
+/// Reads a muscle file (YAML, see models/kick_leg/muscles.yaml) for `model`. Throws
+/// InputFileError (colloco/util/yaml_reader.hpp) naming the file, the line, the key and what was
+/// expected.
 MuscleModel loadMuscles(const std::string& path, const Model& model);
+/// The same from the text of a muscle file; `file` is used in messages.
+MuscleModel parseMuscles(const std::string& text, const std::string& file, const Model& model);
 
 /// Workspace and results of muscleTorques for one MuscleModel.
 struct MuscleData {

@@ -40,6 +40,13 @@ BuiltProblem buildProblem(const Scenario& scenario, int gridOverride = 0);
 /// mirrored, x_b(t) = P (x_a(t − T) + shift), u_b = P_u u_a).
 Trajectory completeCycle(const Scenario& scenario, const Trajectory& solved);
 
+/// The scenario's guess.trajectory from its text (a solution document, or the "trajectory"
+/// object of one), its rows matched to `problem`'s state and control names phase by phase.
+/// Throws InputFileError naming the scenario's guess key and the guess file (a guess for another
+/// model, a malformed file).
+Trajectory parseGuess(const std::string& text, const Scenario& scenario,
+                      const OptimalControlProblem& problem);
+
 /// The outcome of optimizing a scenario.
 struct ScenarioSolution {
   CollocationResult result;

@@ -71,12 +71,20 @@ struct Tracking {
   SourceMark mark;
 };
 
+/// Parses the text of a tracking reference `file` into `time` and `positions` (cleared first):
+/// CSV ('#' comments, a header "time,<joint>,...", then rows of finite numbers), or JSON
+/// {"time": [...], "positions": {"<joint>": [...]}} when `file` ends in ".json". Times increase,
+/// every column has one value per time, at least two samples. Throws InputFileError
+/// "FILE:LINE: reason".
+void parseReference(const std::string& text, const std::string& file, std::vector<double>& time,
+                    std::map<std::string, std::vector<double>>& positions);
+
 /// A named contact frame of the model (`model.contacts`).
 struct ContactSpec {
   enum class Type { Point, Flat };
   std::string frame;  ///< a frame of the model (a URDF link)
   Type type = Type::Point;
-  double radius = 0.0;               ///< point: sphere radius [m]; the frame is the sphere's centre
+  double radius = 0.0;  ///< point: sphere radius [m]; the frame is the sphere's centre
   /// point: the sphere rolls on the ground (its bottom point at rest) instead of its centre being
   /// held (colloco/dynamics/contact.hpp)
   bool rolling = false;
@@ -167,7 +175,7 @@ struct Scenario {
   bool floatingBase = false;
   std::map<std::string, double> lockedJoints;  ///< model.locked_joints (a reduced model)
   bool balanceInertia = false;                 ///< model.balance_inertia
-  ActuatorMap actuators;  ///< model.actuators, already applied to `model`
+  ActuatorMap actuators;                       ///< model.actuators, already applied to `model`
   std::shared_ptr<const Model> model;
   std::shared_ptr<const MuscleModel> muscleModel;  ///< null if torque-driven
   std::vector<ContactSpec> contacts;               ///< model.contacts
