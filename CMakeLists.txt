@@ -27,6 +27,7 @@ option(COLLOCO_BUILD_TESTS "Build the GoogleTest suite" ON)
 option(COLLOCO_BUILD_BENCHMARKS "Build the Google Benchmark executables" ON)
 option(COLLOCO_BUILD_PYTHON "Build the Python module colloco (pybind11)" ON)
 set(COLLOCO_SANITIZE "" CACHE STRING "Comma-separated sanitizers, e.g. address,undefined")
+option(COLLOCO_FUZZ "Build the libFuzzer targets of the readers (tests/fuzz; needs clang)" OFF)
 if(COLLOCO_BUILD_PYTHON AND NOT CMAKE_POSITION_INDEPENDENT_CODE)
   message(FATAL_ERROR "COLLOCO_BUILD_PYTHON needs CMAKE_POSITION_INDEPENDENT_CODE=ON")
 endif()
@@ -36,10 +37,15 @@ if(CMAKE_BUILD_TYPE STREQUAL "Release")
   add_compile_options(-march=x86-64-v2)
 endif()
 if(COLLOCO_SANITIZE)
-  # GCC 12 reports false maybe-uninitialized warnings inside libstdc++ under the sanitizers
-  add_compile_options(-fsanitize=${COLLOCO_SANITIZE} -fno-omit-frame-pointer -fno-sanitize-recover=all
-                      -Wno-maybe-uninitialized)
+  add_compile_options(-fsanitize=${COLLOCO_SANITIZE} -fno-omit-frame-pointer -fno-sanitize-recover=all)
   add_link_options(-fsanitize=${COLLOCO_SANITIZE})
+  if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
+    # GCC 12 reports false maybe-uninitialized warnings inside libstdc++ under the sanitizers
+    add_compile_options(-Wno-maybe-uninitialized)
+  endif()
+endif()
+if(COLLOCO_FUZZ AND NOT CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
+  message(FATAL_ERROR "COLLOCO_FUZZ needs clang (libFuzzer), e.g. -DCMAKE_CXX_COMPILER=clang++-14")
 endif()
 
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
@@ -57,6 +63,25 @@ add_subdirectory(mujoco_bridge)
 add_subdirectory(scenarios)
 if(COLLOCO_BUILD_PYTHON)
   add_subdirectory(python)
+endif()
+if(COLLOCO_FUZZ)
+  # libFuzzer's coverage feedback where the readers are: the file readers and checks of the
+  # optimizer library, the scenario builders, the run stages' settings, the solution reader and
+  # the CLI (the fuzz targets themselves: tests/fuzz). The engine (dynamics, transcription,
+  # solver) is built without it: its comparison callbacks in the numerical loops would make the
+  # sanitizer suite about three times slower, and no reader decides anything there. The fuzz
+  # targets link libFuzzer; every other program gets the sanitizer runtime's empty callbacks.
+  set(coverage -fsanitize=fuzzer-no-link)
+  target_compile_options(colloco_scenarios PRIVATE ${coverage})
+  target_compile_options(colloco_run PRIVATE ${coverage})
+  target_compile_options(colloco_cli PRIVATE ${coverage})
+  file(GLOB readers ${PROJECT_SOURCE_DIR}/optimizer/model/*.cpp
+    ${PROJECT_SOURCE_DIR}/optimizer/util/*.cpp ${PROJECT_SOURCE_DIR}/optimizer/trajectory/*.cpp
+    ${PROJECT_SOURCE_DIR}/optimizer/muscle/muscle_file.cpp)
+  set_source_files_properties(${readers} DIRECTORY optimizer PROPERTIES COMPILE_OPTIONS
+    "${coverage}")
+  set_source_files_properties(mujoco_bridge/src/solution_replay.cpp DIRECTORY mujoco_bridge
+    PROPERTIES COMPILE_OPTIONS "${coverage}")
 endif()
 
 # Installation: libraries, headers, the executable, the models, a CMake package

@@ -16,6 +16,23 @@ target_include_directories(colloco_test_support PUBLIC ${CMAKE_CURRENT_SOURCE_DI
 target_link_libraries(colloco_test_support PUBLIC colloco::optimizer colloco::mujoco_bridge)
 target_compile_definitions(colloco_test_support PRIVATE ${COLLOCO_TEST_DEFS})
 
+# With AddressSanitizer, the Python interpreter (not built with it) loads the sanitized module
+# only with the sanitizer's shared runtime preloaded (LD_PRELOAD). The colloco binary carries the
+# runtime itself and refuses a second one: tests/python/conftest.py starts it without LD_PRELOAD.
+# LeakSanitizer is off in these processes: CPython does not free its own objects at exit, and
+# every report would be the interpreter's (colloco's code is leak-checked by the C++ suites).
+set(COLLOCO_PYTHON_SANITIZER_ENV)
+if(COLLOCO_SANITIZE MATCHES "address")
+  if(CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
+    set(runtime libclang_rt.asan-x86_64.so)
+  else()
+    set(runtime libasan.so)
+  endif()
+  execute_process(COMMAND ${CMAKE_CXX_COMPILER} -print-file-name=${runtime}
+    OUTPUT_VARIABLE COLLOCO_ASAN_RUNTIME OUTPUT_STRIP_TRAILING_WHITESPACE)
+  set(COLLOCO_PYTHON_SANITIZER_ENV "LD_PRELOAD=${COLLOCO_ASAN_RUNTIME};ASAN_OPTIONS=detect_leaks=0")
+endif()
+
 # Test folders whose tests run the `colloco` binary (the others need only the libraries).
 set(COLLOCO_CLI_TEST_FOLDERS cli mujoco scenarios render gaits hardening robustness)
 
@@ -53,10 +70,18 @@ if(COLLOCO_BUILD_PYTHON)
   set(COLLOCO_CONSUMER_PYTHON_ARGS -DPYTHON=${Python_EXECUTABLE}
     -DPYTHON_DIR=${COLLOCO_PYTHON_INSTALL_DIR})
 endif()
+# A sanitized build's libraries need the sanitizer runtime: the consumer is then built with the
+# same compiler and linked with the same -fsanitize, and the interpreter gets the runtime
+# preloaded (see COLLOCO_PYTHON_SANITIZER_ENV).
+set(COLLOCO_CONSUMER_SANITIZER_ARGS)
+if(COLLOCO_SANITIZE)
+  set(COLLOCO_CONSUMER_SANITIZER_ARGS -DCXX=${CMAKE_CXX_COMPILER}
+    -DLINK_FLAGS=-fsanitize=${COLLOCO_SANITIZE} -DPRELOAD=${COLLOCO_ASAN_RUNTIME})
+endif()
 add_test(NAME install_consumer COMMAND ${CMAKE_COMMAND} -DBUILD_DIR=${CMAKE_BINARY_DIR}
   -DSOURCE_DIR=${CMAKE_CURRENT_SOURCE_DIR}/install/consumer
   -DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/install_consumer -DLIBDIR=${CMAKE_INSTALL_LIBDIR}
-  ${COLLOCO_CONSUMER_PYTHON_ARGS}
+  ${COLLOCO_CONSUMER_PYTHON_ARGS} ${COLLOCO_CONSUMER_SANITIZER_ARGS}
   -P ${CMAKE_CURRENT_SOURCE_DIR}/install/run_consumer.cmake)
 set_tests_properties(install_consumer PROPERTIES TIMEOUT 300)
 
@@ -65,7 +90,7 @@ if(COLLOCO_BUILD_PYTHON)
   add_test(NAME python_tests COMMAND ${Python_EXECUTABLE} -m pytest -q -p no:cacheprovider
     ${CMAKE_CURRENT_SOURCE_DIR}/python)
   set_tests_properties(python_tests PROPERTIES TIMEOUT 300
-    ENVIRONMENT "PYTHONPATH=${CMAKE_BINARY_DIR}/python;COLLOCO_BINARY=$<TARGET_FILE:colloco>;COLLOCO_SOURCE_DIR=${PROJECT_SOURCE_DIR}")
+    ENVIRONMENT "PYTHONPATH=${CMAKE_BINARY_DIR}/python;COLLOCO_BINARY=$<TARGET_FILE:colloco>;COLLOCO_SOURCE_DIR=${PROJECT_SOURCE_DIR};${COLLOCO_PYTHON_SANITIZER_ENV}")
 endif()
 
 # A disk that fills up, for the hardening tests (LD_PRELOAD; see full_disk_shim.cpp).
@@ -74,6 +99,9 @@ target_link_libraries(colloco_full_disk_shim PRIVATE ${CMAKE_DL_LIBS})
 add_dependencies(hardening_tests colloco_full_disk_shim)
 target_compile_definitions(hardening_tests PRIVATE
   COLLOCO_FULL_DISK_SHIM="$<TARGET_FILE:colloco_full_disk_shim>")
+
+# libFuzzer targets of the readers and the regression runs of their inputs
+add_subdirectory(fuzz)
 
 if(COLLOCO_BUILD_BENCHMARKS)
   add_subdirectory(benchmarks)

@@ -16,8 +16,13 @@ def source_dir():
 
 
 def run_cli(*args, check=True):
-    """Runs the colloco CLI; returns the CompletedProcess (text mode)."""
-    proc = subprocess.run([COLLOCO_BINARY, *map(str, args)], capture_output=True, text=True)
+    """Runs the colloco CLI; returns the CompletedProcess (text mode). The binary gets the
+    environment without LD_PRELOAD: under AddressSanitizer the interpreter runs with the
+    sanitizer's shared runtime preloaded (tests/CMakeLists.txt), which the sanitized binary,
+    linked with the runtime itself, would refuse as a second one."""
+    env = {k: v for k, v in os.environ.items() if k != "LD_PRELOAD"}
+    proc = subprocess.run([COLLOCO_BINARY, *map(str, args)], capture_output=True, text=True,
+                          env=env)
     if check and proc.returncode != 0:
         raise AssertionError(f"colloco {' '.join(map(str, args))} exited {proc.returncode}: "
                              f"{proc.stderr}")
