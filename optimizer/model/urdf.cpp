@@ -371,16 +371,7 @@ Model loadUrdfString(const std::string& xml, const UrdfOptions& options,
                      " joints of the file's " + std::to_string(declared.links) + " and " +
                      std::to_string(declared.joints));
   }
-  // a link that is the child of two joints closes a kinematic loop
-  std::map<std::string, std::string> parentJointOf;
-  for (const auto& [jointName, joint] : urdfModel->joints_) {
-    auto [it, inserted] = parentJointOf.emplace(joint->child_link_name, jointName);
-    if (!inserted) {
-      throw ModelError(sourceName + ": link '" + joint->child_link_name + "': child of joints '" +
-                       it->second + "' and '" + jointName +
-                       "': closed kinematic loops are not supported");
-    }
-  }
+  // the check above made sure the links form a tree (one root, no loops)
   const auto root = urdfModel->getRoot();
   if (!root) throw ModelError(sourceName + ": URDF has no root link");
   for (const auto& [name, value] : options.lockedJoints) {

@@ -4,6 +4,7 @@
 
 #include <charconv>
 #include <cmath>
+#include <map>
 #include <set>
 #include <vector>
 
@@ -308,6 +309,9 @@ UrdfCounts checkUrdfText(const std::string& xml, const std::string& source) {
     ++counts.links;
   }
   if (links.empty()) check.fail(robot, "<robot>: no <link>");
+  // the tree: link → the joint whose child it is; parent link → its child links
+  std::map<std::string, std::string> parentJointOf;
+  std::map<std::string, std::vector<std::string>> childrenOf;
   for (const TiXmlElement* j = robot->FirstChildElement("joint"); j;
        j = j->NextSiblingElement("joint")) {
     const char* name = j->Attribute("name");
@@ -315,8 +319,40 @@ UrdfCounts checkUrdfText(const std::string& xml, const std::string& source) {
     if (!joints.insert(name).second) check.fail(j, "joint " + quoted(name) + ": declared twice");
     std::string type;
     check.joint(j, "joint " + quoted(name), links, type);
+    const std::string parent = j->FirstChildElement("parent")->Attribute("link");
+    const std::string child = j->FirstChildElement("child")->Attribute("link");
+    if (parent == child)
+      check.fail(j,
+                 "joint " + quoted(name) + ": parent and child are the same link " + quoted(child));
+    const auto [it, inserted] = parentJointOf.emplace(child, name);
+    if (!inserted)
+      check.fail(j, "link " + quoted(child) + ": child of joints " + quoted(it->second) + " and " +
+                        quoted(name) + ": closed kinematic loops are not supported");
+    childrenOf[parent].push_back(child);
     ++counts.joints;
   }
+  // one root, and every link reached from it. urdfdom links its links to each other with shared
+  // pointers before it looks for the root, and leaks them when the links form a loop and it
+  // gives up: a document that is not a tree never reaches it.
+  std::vector<std::string> roots;
+  for (const std::string& l : links)
+    if (!parentJointOf.count(l)) roots.push_back(l);
+  if (roots.empty())
+    check.fail(robot, "<robot>: no root link (every link is the child of a joint: a closed loop)");
+  if (roots.size() > 1)
+    check.fail(robot, "<robot>: links " + quoted(roots[0]) + " and " + quoted(roots[1]) +
+                          " are both roots (no joint connects them)");
+  std::set<std::string> reached{roots[0]};
+  for (std::vector<std::string> stack{roots[0]}; !stack.empty();) {
+    const std::string l = stack.back();
+    stack.pop_back();
+    for (const std::string& c : childrenOf[l])
+      if (reached.insert(c).second) stack.push_back(c);
+  }
+  for (const std::string& l : links)
+    if (!reached.count(l))
+      check.fail(robot, "link " + quoted(l) + ": not connected to the root link " +
+                            quoted(roots[0]) + " (its joints form a closed loop)");
   return counts;
 }
 

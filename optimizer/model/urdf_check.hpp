@@ -24,7 +24,8 @@ struct UrdfCounts {
 /// every element urdfdom reads is complete: names present and unique, joint types known, parent
 /// and child links declared, every numeric attribute a finite number (the right count of them
 /// for vectors) with magnitude at most 1e9 outside <limit>, <safety_controller> and
-/// <calibration>.
+/// <calibration>; and the joints connect the links into one tree (one root link, each other
+/// link the child of one joint and reached from the root).
 UrdfCounts checkUrdfText(const std::string& xml, const std::string& source);
 
 }  // namespace colloco::detail

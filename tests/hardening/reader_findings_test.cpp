@@ -129,5 +129,37 @@ TEST(ReaderFindings, SolveCountsMustBeIntegers) {
   }
 }
 
+// urdfdom links the links to each other with shared pointers before it looks for the root and
+// leaked them (LeakSanitizer) when they formed a loop and it gave up; the check before urdfdom
+// refuses every document whose joints do not make one tree.
+TEST(ReaderFindings, UrdfThatIsNotATreeIsRefusedBeforeUrdfdom) {
+  const std::string dir = test::makeTempDir("colloco-urdf-tree");
+  const std::string links = "<link name=\"base\"/><link name=\"arm\"/><link name=\"tip\"/>";
+  const auto joint = [](const char* name, const char* parent, const char* child) {
+    return std::string("<joint name=\"") + name + "\" type=\"continuous\"><parent link=\"" +
+           parent + "\"/><child link=\"" + child + "\"/></joint>";
+  };
+  for (const auto& [name, body, message] :
+       {std::tuple<std::string, std::string, std::string>{
+            "self", joint("a", "base", "arm") + joint("b", "arm", "arm"),
+            ":1: joint 'b': parent and child are the same link 'arm'"},
+        {"twice", joint("a", "base", "arm") + joint("b", "base", "tip") + joint("c", "arm", "tip"),
+         ":1: link 'tip': child of joints 'b' and 'c': closed kinematic loops are not supported"},
+        {"noroot", joint("a", "base", "arm") + joint("b", "arm", "tip") + joint("c", "tip", "base"),
+         ":1: <robot>: no root link"},
+        {"tworoots", joint("a", "base", "arm"),
+         ":1: <robot>: links 'base' and 'tip' are both roots"},
+        {"island",
+         "<link name=\"x\"/>" + joint("a", "base", "arm") + joint("b", "tip", "x") +
+             joint("c", "x", "tip"),
+         ":1: link 'tip': not connected to the root link 'base'"}}) {
+    const std::string file = dir + "/" + name + ".urdf";
+    test::writeFile(file, "<robot name=\"r\">" + links + body + "</robot>\n");
+    const auto r = colloco("model " + file);
+    EXPECT_EQ(r.exitCode, 2) << name << ": " << r.err;
+    EXPECT_NE(r.err.find(file + message), std::string::npos) << name << ": " << r.err;
+  }
+}
+
 }  // namespace
 }  // namespace colloco
