@@ -71,6 +71,14 @@ struct Tracking {
   SourceMark mark;
 };
 
+/// Parses the text of a tracking reference `file` into `time` and `positions` (cleared first):
+/// CSV ('#' comments, a header "time,<joint>,...", then rows of finite numbers), or JSON
+/// {"time": [...], "positions": {"<joint>": [...]}} when `file` ends in ".json". Times increase,
+/// every column has one value per time, at least two samples. Throws InputFileError
+/// "FILE:LINE: reason".
+void parseReference(const std::string& text, const std::string& file, std::vector<double>& time,
+                    std::map<std::string, std::vector<double>>& positions);
+
 /// A named contact frame of the model (`model.contacts`).
 struct ContactSpec {
   enum class Type { Point, Flat };
