@@ -2,6 +2,7 @@
 
 #include <Eigen/Cholesky>
 #include <cmath>
+#include <cstdio>
 #include <string>
 
 #include "colloco/dynamics/crba.hpp"
@@ -9,6 +10,28 @@
 #include "colloco/dynamics/rnea.hpp"
 
 namespace colloco {
+
+std::string singularContactMessage(const std::string& kind, const Model& model,
+                                   const std::vector<int>& frames,
+                                   const Eigen::Ref<const VecX>& q) {
+  std::string m = kind + ": model " + model.name;
+  if (!model.sourceFile.empty()) m += " (" + model.sourceFile + ")";
+  m += ": contact frame" + std::string(frames.size() == 1 ? " " : "s ");
+  for (size_t c = 0; c < frames.size(); ++c) {
+    const int f = frames[c];
+    m += (c ? ", '" : "'") +
+         (f >= 0 && f < static_cast<int>(model.frames.size()) ? model.frames[f].name
+                                                              : std::to_string(f)) +
+         "'";
+  }
+  m += ": J M⁻¹ Jᵀ is singular (the contact constraints are not independent) at q = {";
+  for (int i = 0; i < q.size() && i < static_cast<int>(model.jointName.size()); ++i) {
+    char value[32];
+    std::snprintf(value, sizeof(value), "%.6g", q[i]);
+    m += (i ? ", " : "") + model.jointName[i] + ": " + value;
+  }
+  return m + "}";
+}
 
 ContactData::ContactData(const Model& model, std::vector<int> contactFrames,
                          std::vector<double> rollingRadii)
@@ -72,7 +95,7 @@ void contactDynamics(const Model& model, Data& data, ContactData& cdata,
   cdata.A.noalias() = cdata.J * cdata.MinvJt;
   Eigen::LLT<Eigen::Ref<MatX>> llt(cdata.A);
   if (llt.info() != Eigen::Success) {
-    throw ContactError("contact constraints are not independent (J M⁻¹ Jᵀ is singular)");
+    throw SingularContactError(singularContactMessage("point contact", model, cdata.frames, q));
   }
   cdata.rhs = -cdata.gamma;
   cdata.rhs.noalias() -= cdata.J * data.qdd;

@@ -70,7 +70,7 @@ void flatContactDynamics(const Model& model, Data& data, FlatContactData& sd,
   // one ≤ 0: pivots L_ii² below 1e-12 of the largest count as singular
   const auto pivots = sd.llt.matrixLLT().diagonal();
   if (sd.llt.info() != Eigen::Success || !(pivots.minCoeff() > 1e-6 * pivots.maxCoeff()))
-    throw ContactError("flat contact: J M⁻¹ Jᵀ is singular");
+    throw SingularContactError(singularContactMessage("flat contact", model, sd.frames, q));
   sd.wrench = -sd.gamma;
   sd.wrench.noalias() -= sd.J * sd.qdd;
   if (sd.k == 1) {  // a fixed-size right-hand side: Eigen's unrolled triangular solves

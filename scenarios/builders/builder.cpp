@@ -834,15 +834,18 @@ nlohmann::json solutionJson(const Scenario& sc, const ScenarioSolution& sol) {
   return doc;
 }
 
+std::string jsonText(const nlohmann::json& doc) {
+  // invalid UTF-8 is refused by the readers; replacing it here keeps dump() from throwing
+  return doc.dump(1, ' ', false, nlohmann::json::error_handler_t::replace) + "\n";
+}
+
 void writeJsonAtomically(const nlohmann::json& doc, const std::string& path) {
   const fs::path target(path);
   const fs::path dir = target.has_parent_path() ? target.parent_path() : fs::path(".");
   std::error_code ec;
   fs::create_directories(dir, ec);
   if (ec) throw OutputError(dir.string() + ": cannot create the directory: " + ec.message());
-  // invalid UTF-8 is refused by the readers; replacing it here keeps dump() from throwing
-  writeFileAtomically(path,
-                      doc.dump(1, ' ', false, nlohmann::json::error_handler_t::replace) + "\n");
+  writeFileAtomically(path, jsonText(doc));
 }
 
 }  // namespace colloco::scenario

@@ -4,6 +4,7 @@
 #pragma once
 
 #include <CLI/CLI.hpp>
+#include <filesystem>
 #include <functional>
 #include <iosfwd>
 #include <nlohmann/json.hpp>
@@ -38,10 +39,38 @@ enum ExitCode {
 };
 
 /// Runs a command's body and returns its exit code. Errors that already name their file
-/// (InputError, InputFileError, ModelError, OutputError, NumericalError) pass unchanged; any
+/// (InputError, InputFileError, ModelError, OutputError, NumericalError) pass unchanged; a
+/// SingularContactError becomes NumericalError "CONTEXT: message"; any
 /// other exception (nlohmann-json, yaml-cpp, std::filesystem, MuJoCo, an invalid_argument from
 /// a library) becomes InputError "CONTEXT: message", CONTEXT naming the command's input files.
 int withContext(const std::string& context, const std::function<int()>& body);
+
+/// A new run id, "YYYYMMDDTHHMMSSZ-xxxxxxxx" (UTC time and 32 random bits). Each command that
+/// writes outputs stamps them with one, so that a file an earlier run left in the same folder
+/// can be told apart from this run's.
+std::string newRunId();
+
+/// The FNV-1a 64-bit hash of `content` as 16 hex digits: a fingerprint of a file's content.
+std::string contentHash(const std::string& content);
+
+/// The files one command wrote into a folder, as report.json's "outputs": each path relative
+/// to the folder → {"bytes", "fnv1a64"}. A file in the folder that is not listed, or whose
+/// size or hash differs, is not this run's.
+class RunOutputs {
+ public:
+  explicit RunOutputs(std::string dir) : dir_(std::move(dir)) {}
+  /// Records a file by the content that was written to it.
+  void add(const std::string& relativePath, const std::string& content);
+  /// Records a file by reading it back; OutputError if it cannot be read.
+  void addFile(const std::string& relativePath);
+  /// Records a figure: `pngPath` (".png") and the SVG beside it, when one was written.
+  void addFigure(const std::string& pngPath);
+  const nlohmann::json& json() const { return files_; }
+
+ private:
+  std::string dir_;
+  nlohmann::json files_ = nlohmann::json::object();
+};
 
 void addModelCommands(CLI::App& app, int& exitCode);
 void addBenchCommand(CLI::App& app, int& exitCode);

@@ -5,6 +5,7 @@
 #include <filesystem>
 #include <nlohmann/json.hpp>
 
+#include "colloco/dynamics/contact.hpp"
 #include "colloco/model/model.hpp"
 #include "colloco/mujoco/handle.hpp"
 #include "colloco/mujoco/solution_replay.hpp"
@@ -26,6 +27,9 @@ int withContext(const std::string& context, const std::function<int()>& body) {
     throw;
   } catch (const ModelError&) {
     throw;
+  } catch (const SingularContactError& e) {
+    // a singular contact at a state: the message names the model, the frames and the state
+    throw NumericalError(context + ": " + e.what());
   } catch (const InputFileError& e) {
     throw InputError(e.what());
   } catch (const mj::VideoError& e) {

@@ -50,8 +50,9 @@ int runOptimize(const OptimizeArgs& args) {
   }
 
   const std::string path = (std::filesystem::path(outDir) / "solution.json").string();
-  scenario::writeJsonAtomically(
-      scenario::relativeSolutionPaths(scenario::solutionJson(sc, sol), path), path);
+  nlohmann::json solution = scenario::relativeSolutionPaths(scenario::solutionJson(sc, sol), path);
+  solution["run_id"] = newRunId();
+  scenario::writeJsonAtomically(solution, path);
 
   const SolveReport& r = sol.result.report;
   if (!args.quiet) {

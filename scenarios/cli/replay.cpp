@@ -95,6 +95,11 @@ int runReplay(const ReplayArgs& args) {
     passed = replay.report["validation"]["passed"].get<bool>();
   }
   const std::string outDir = args.out.empty() ? "renders/" + input.name : args.out;
+  RunOutputs outputs(outDir);
+  outputs.add("model.xml", replay.mjcf);
+  outputs.add("timeseries.csv", replay.timeseriesCsv);
+  replay.report["run_id"] = newRunId();
+  replay.report["outputs"] = outputs.json();
   mj::writeReplayOutputs(outDir, replay);
 
   if (!args.quiet) {

@@ -66,7 +66,7 @@ std::string robustnessLine(const nlohmann::json& s) {
 }
 
 nlohmann::json finishRobustness(const nlohmann::json& complete, const fs::path& dir,
-                                double minPassRate) {
+                                double minPassRate, const std::string& runId) {
   nlohmann::json summary = run::summarizeRobustness(complete);
   summary["min_pass_rate"] = minPassRate > 0 ? nlohmann::json(minPassRate) : nlohmann::json();
   summary["passed"] = robustnessPassed(summary, minPassRate);
@@ -75,6 +75,7 @@ nlohmann::json finishRobustness(const nlohmann::json& complete, const fs::path& 
       run::writeRobustnessFigures((dir / "figures").string(), summary);
   summary["figures"] = nlohmann::json::array();
   for (const auto& f : figures) summary["figures"].push_back("figures/" + f + ".png");
+  summary["run_id"] = runId;
   scenario::writeJsonAtomically(summary, (dir / "robustness.json").string());
   return summary;
 }
@@ -121,7 +122,7 @@ void addRobustnessCommand(CLI::App& app, int& exitCode) {
       const double minPassRate = complete["sweep"].value("min_pass_rate", 0.0);
       const fs::path dir =
           args->out.empty() ? fs::path(args->parts.front()).parent_path() : fs::path(args->out);
-      const nlohmann::json summary = finishRobustness(complete, dir, minPassRate);
+      const nlohmann::json summary = finishRobustness(complete, dir, minPassRate, newRunId());
       if (!args->quiet) std::cerr << robustnessLine(summary) << "\n";
       std::cout << (dir / "robustness.json").string() << "\n";
       return summary["passed"].get<bool>() ? kOk : kValidationFailed;
@@ -163,11 +164,12 @@ void addRobustnessCommand(CLI::App& app, int& exitCode) {
         createDirectories(dir.string());
         const fs::path file = dir / ("robustness.shard-" + std::to_string(shard.first) + "-of-" +
                                      std::to_string(shard.second) + ".json");
+        partial["run_id"] = newRunId();
         scenario::writeJsonAtomically(partial, file.string());
         std::cout << file.string() << "\n";
         return kOk;
       }
-      const nlohmann::json summary = finishRobustness(partial, dir, spec.minPassRate);
+      const nlohmann::json summary = finishRobustness(partial, dir, spec.minPassRate, newRunId());
       if (!args->quiet) std::cerr << robustnessLine(summary) << "\n";
       std::cout << (dir / "robustness.json").string() << "\n";
       return summary["passed"].get<bool>() ? kOk : kValidationFailed;

@@ -249,9 +249,9 @@ int runScenario(const RunArgs& args) {
   const scenario::ScenarioSolution sol =
       scenario::optimizeScenario(scenarioFile, args.grid, iterationLine(progress, sc.name));
   const fs::path dir = outputDir(args, sc);
-  return replayValidateRender(args, progress, sc, dir,
-                              storedSolution(scenario::solutionJson(scenarioFile, sol), dir),
-                              sol.result.report);
+  nlohmann::json solution = storedSolution(scenario::solutionJson(scenarioFile, sol), dir);
+  solution["run_id"] = newRunId();
+  return replayValidateRender(args, progress, sc, dir, solution, sol.result.report);
 }
 
 int replayValidateRender(const RunArgs& args, Progress& progress, const RunScenario& sc,
@@ -259,17 +259,26 @@ int replayValidateRender(const RunArgs& args, Progress& progress, const RunScena
                          const SolveReport& r) {
   const RenderSettings render = renderSettings(sc.render, sc.file);
   const fs::path solutionPath = outDir / "solution.json";
-  scenario::writeJsonAtomically(solution, solutionPath.string());
+  // this command's id, on report.json, robustness.json and the page; solution.json keeps the id
+  // of the run that solved it (`colloco render` writes it back unchanged)
+  const std::string runId = newRunId();
+  RunOutputs outputs(outDir.string());
+  const std::string solutionText = scenario::jsonText(solution);
+  writeFileAtomically(solutionPath.string(), solutionText);
+  outputs.add("solution.json", solutionText);
   progress.done(sc.name + ": optimize " + r.status + " after " + std::to_string(r.iterations) +
                 " iterations" + fmt(", %.3f s", r.wallSeconds) +
                 fmt(", objective %.6g", r.objective) + "; NLP " +
                 std::to_string(r.sizes.variables) + " variables, " +
                 std::to_string(r.sizes.equalityConstraints) + " equalities");
   nlohmann::json report;
+  report["run_id"] = runId;
+  report["solution_run_id"] = solution.contains("run_id") ? solution["run_id"] : nlohmann::json();
   report["scenario"] = {{"name", sc.name}, {"file", sc.file}};
   report["nlp"] = solution["nlp"];
   report["solve"] = solution["solve"];
   if (!solution["solve"]["converged"].get<bool>()) {
+    report["outputs"] = outputs.json();
     scenario::writeJsonAtomically(report, (outDir / "report.json").string());
     std::cerr << "colloco run: the solver did not converge (Ipopt status " << r.status
               << "); the last iterate is in " << solutionPath.string() << "\n";
@@ -294,6 +303,9 @@ int replayValidateRender(const RunArgs& args, Progress& progress, const RunScena
                   c["name"].get<std::string>() + " = " + c["value"].dump() + "  " +
                   c["limit"].dump());
   }
+  outputs.add("model.xml", replay.mjcf);
+  outputs.add("timeseries.csv", replay.timeseriesCsv);
+  replay.report["outputs"] = outputs.json();
   mj::writeReplayOutputs(outDir.string(), replay);
 
   // the robustness sweep, when the scenario asks for one
@@ -304,7 +316,12 @@ int replayValidateRender(const RunArgs& args, Progress& progress, const RunScena
     run::SweepOptions so;
     so.progress = robustnessProgress(args.quiet, sc.name);
     const nlohmann::json partial = run::robustnessSweep(sc, solutionPath.string(), spec, so);
-    robustness = finishRobustness(partial, outDir, spec.minPassRate);
+    robustness = finishRobustness(partial, outDir, spec.minPassRate, runId);
+    outputs.addFile("robustness.json");
+    for (const auto& f : robustness["figures"]) {
+      const std::string png = f.get<std::string>();
+      outputs.addFigure(png);
+    }
     robust = robustness["passed"].get<bool>();
     progress.done(sc.name + ": " + robustnessLine(robustness) +
                   (robust ? "" : " — BELOW min_pass_rate"));
@@ -314,6 +331,7 @@ int replayValidateRender(const RunArgs& args, Progress& progress, const RunScena
                                    {"wilson_95", robustness["wilson_95"]},
                                    {"min_pass_rate", robustness["min_pass_rate"]},
                                    {"passed", robust}};
+    replay.report["outputs"] = outputs.json();
     scenario::writeJsonAtomically(replay.report, (outDir / "report.json").string());
   }
 
@@ -349,7 +367,8 @@ int replayValidateRender(const RunArgs& args, Progress& progress, const RunScena
                   {"Ipopt status", r.status},
                   {"iterations", std::to_string(r.iterations)},
                   {"solve time", fmt("%.3f s", r.wallSeconds)},
-                  {"objective", fmt("%.6g", r.objective)}};
+                  {"objective", fmt("%.6g", r.objective)},
+                  {"run id", runId}};
     page.video = "video.mp4";
     page.filmstrip = "filmstrip.png";
     page.figures = figures;
@@ -405,6 +424,11 @@ int replayValidateRender(const RunArgs& args, Progress& progress, const RunScena
                                {"height", render.height}, {"filmstrip", "filmstrip.png"},
                                {"html", "report.html"},   {"figures", nlohmann::json::array()}};
     for (const auto& f : figures) replay.report["render"]["figures"].push_back(f.path);
+    for (const char* f : {"video.mp4", "filmstrip.png", "report.html"}) outputs.addFile(f);
+    for (const auto& f : figures) {
+      outputs.addFigure(f.path);
+    }
+    replay.report["outputs"] = outputs.json();
     scenario::writeJsonAtomically(replay.report, (outDir / "report.json").string());
     progress.done(sc.name + ": rendered " + std::to_string(n) + " frames, filmstrip, " +
                   std::to_string(figures.size()) + " figures, report.html");

@@ -3,6 +3,9 @@
 #include <gtest/gtest.h>
 
 #include <unistd.h>
+
+#include <cstdint>
+#include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
@@ -23,6 +26,41 @@ test::CommandResult colloco(const std::string& args) {
 nlohmann::json readJson(const fs::path& p) {
   std::ifstream in(p);
   return nlohmann::json::parse(in);
+}
+
+std::string fileText(const fs::path& p) {
+  std::ifstream in(p, std::ios::binary);
+  std::stringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+// FNV-1a 64 of a file's bytes, as report.json's "outputs" records it
+std::string fnv1a64(const fs::path& p) {
+  std::uint64_t h = 14695981039346656037ull;
+  for (const unsigned char c : fileText(p)) {
+    h ^= c;
+    h *= 1099511628211ull;
+  }
+  char hex[17];
+  std::snprintf(hex, sizeof(hex), "%016llx", static_cast<unsigned long long>(h));
+  return hex;
+}
+
+// Every file report.json's "outputs" lists is in `dir` with the recorded size and hash.
+void expectOutputsAsRecorded(const fs::path& dir, const nlohmann::json& report) {
+  ASSERT_TRUE(report.contains("outputs") && report["outputs"].is_object());
+  for (const auto& [file, rec] : report["outputs"].items()) {
+    ASSERT_TRUE(fs::is_regular_file(dir / file)) << file;
+    EXPECT_EQ(rec["bytes"].get<std::uintmax_t>(), fs::file_size(dir / file)) << file;
+    EXPECT_EQ(rec["fnv1a64"].get<std::string>(), fnv1a64(dir / file)) << file;
+  }
+}
+
+bool isRunId(const nlohmann::json& id) {
+  if (!id.is_string()) return false;
+  const std::string s = id.get<std::string>();
+  return s.size() == 25 && s[8] == 'T' && s[15] == 'Z' && s[16] == '-';
 }
 
 TEST(RunCommand, KickEndToEnd) {
@@ -58,6 +96,17 @@ TEST(RunCommand, KickEndToEnd) {
   EXPECT_EQ(stream["height"], 480);
   EXPECT_EQ(std::stoi(stream["nb_read_frames"].get<std::string>()),
             report["render"]["frames"].get<int>());
+  // one run id on the outputs; report.json records each file this run wrote, with its hash
+  EXPECT_TRUE(isRunId(report["run_id"])) << report["run_id"];
+  const auto solution = readJson(fs::path(out) / "solution.json");
+  EXPECT_TRUE(isRunId(solution["run_id"]));
+  EXPECT_EQ(report["solution_run_id"], solution["run_id"]);
+  for (const char* f : {"solution.json", "model.xml", "timeseries.csv", "video.mp4",
+                        "filmstrip.png", "report.html", "figures/joints.png", "figures/joints.svg"})
+    EXPECT_TRUE(report["outputs"].contains(f)) << f;
+  expectOutputsAsRecorded(out, report);
+  EXPECT_NE(fileText(fs::path(out) / "report.html").find(report["run_id"].get<std::string>()),
+            std::string::npos);
   // no temporary files left behind
   for (const auto& e : fs::recursive_directory_iterator(out)) {
     EXPECT_EQ(e.path().filename().string().find(".tmp"), std::string::npos) << e.path();
@@ -73,6 +122,10 @@ TEST(RunCommand, KickEndToEnd) {
   EXPECT_EQ(rerendered["render"]["frames"], report["render"]["frames"]);
   EXPECT_EQ(rerendered["replay"]["joint_rms_rad"], report["replay"]["joint_rms_rad"])
       << "the replay is deterministic";
+  EXPECT_TRUE(isRunId(rerendered["run_id"]));
+  EXPECT_NE(rerendered["run_id"], report["run_id"]) << "rendering again is another run";
+  EXPECT_EQ(rerendered["solution_run_id"], solution["run_id"]) << "the same solution";
+  expectOutputsAsRecorded(out, rerendered);
 }
 
 TEST(RunCommand, FailedValidationExits1) {
@@ -90,12 +143,19 @@ TEST(RunCommand, FailedValidationExits1) {
   const std::string scenario =
       kSource + "/scenarios/kick_strict_test_" + std::to_string(::getpid()) + ".yaml";
   test::writeFile(scenario, yaml);
+  // a filmstrip an earlier run left in the folder
+  test::writeFile(dir + "/filmstrip.png", "an earlier run's filmstrip");
   const auto r = colloco("run " + scenario + " --grid 12 --no-render --out " + dir);
   fs::remove(scenario);
   EXPECT_EQ(r.exitCode, 1) << r.err;
   const auto report = readJson(fs::path(dir) / "report.json");
   EXPECT_FALSE(report["validation"]["passed"].get<bool>());
   EXPECT_FALSE(fs::exists(fs::path(dir) / "video.mp4")) << "--no-render";
+  // the earlier run's file is recognisable: report.json does not list it as this run's
+  EXPECT_TRUE(report["outputs"].contains("solution.json"));
+  EXPECT_TRUE(report["outputs"].contains("timeseries.csv"));
+  EXPECT_FALSE(report["outputs"].contains("filmstrip.png"));
+  expectOutputsAsRecorded(dir, report);
 }
 
 struct BadRun {

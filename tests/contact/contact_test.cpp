@@ -5,6 +5,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdio>
 #include <memory>
 #include <random>
 #include <string>
@@ -340,6 +341,18 @@ TEST(ContactErrors, SingularContactsThrow) {
   PointContactDynamics singularPoint(fixed, {hip}), regularPoint(fixed, {sole});
   EXPECT_THROW(singularPoint.eval(0, x, u, p, xdot), ContactError);
   EXPECT_NO_THROW(regularPoint.eval(0, x, u, p, xdot));
+  try {
+    singularPoint.eval(0, x, u, p, xdot);
+    ADD_FAILURE() << "no ContactError";
+  } catch (const ContactError& e) {
+    const std::string what = e.what();
+    EXPECT_EQ(what.rfind("point contact: model " + fixed->name, 0), 0u) << what;
+    EXPECT_NE(what.find("contact frame 'l_hip_yaw_link': J M⁻¹ Jᵀ is singular"), std::string::npos)
+        << what;
+    char q0[32];
+    std::snprintf(q0, sizeof(q0), "%.6g", x[0]);
+    EXPECT_NE(what.find("at q = {" + fixed->jointName[0] + ": " + q0), std::string::npos) << what;
+  }
   PointContactForceConstraint forces(fixed, {hip}, 0.5, 0.5);
   Eigen::VectorXd g(forces.size());
   EXPECT_THROW(forces.eval(0, x, u, p, g), ContactError);

@@ -324,10 +324,19 @@ TEST(FlatContactList, SingularOrEmptyContactSetsThrow) {
   EXPECT_THROW(g.eval(0, x, u, p, gv), ContactError);
   EXPECT_THROW(FlatContactData(*model, std::vector<int>{}), ContactError);
   EXPECT_THROW(FlatContactData(*model, std::vector<int>{l, -1}), ContactError);
+  // the message names the model, the contact frames and the state
   try {
     twice.eval(0, x, u, p, xdot);
+    ADD_FAILURE() << "no ContactError";
   } catch (const ContactError& e) {
-    EXPECT_EQ(std::string(e.what()), "flat contact: J M⁻¹ Jᵀ is singular");
+    const std::string what = e.what();
+    const std::string frame = "'" + model->frames[l].name + "'";
+    EXPECT_EQ(what.rfind("flat contact: model " + model->name, 0), 0u) << what;
+    EXPECT_NE(what.find("contact frames " + frame + ", " + frame + ": J M⁻¹ Jᵀ is singular"),
+              std::string::npos)
+        << what;
+    EXPECT_NE(what.find("at q = {" + model->jointName[0] + ": "), std::string::npos) << what;
+    EXPECT_NE(what.find(model->jointName[model->nv - 1] + ": "), std::string::npos) << what;
   }
 }
 

@@ -59,6 +59,14 @@ json readJson(const std::string& path) {
   return json::parse(test::readText(path));
 }
 
+// robustness.json's text without its "run_id" (each command writes its own), which must be there
+std::string withoutRunId(const std::string& path) {
+  json j = readJson(path);
+  EXPECT_TRUE(j.contains("run_id") && j["run_id"].is_string()) << path;
+  j.erase("run_id");
+  return j.dump(1);
+}
+
 bool absentOrEmpty(const std::string& dir) {
   return !fs::exists(dir) || (fs::is_directory(dir) && fs::is_empty(dir));
 }
@@ -216,9 +224,11 @@ TEST_F(RobustnessCli, ShardsMergeToTheSingleRun) {
   const std::string merged = dir_ + "/merged";
   const auto m = merge({files[2], files[0], files[1]}, merged);
   ASSERT_EQ(m.exitCode, 0) << m.err;
-  const std::string a = test::readText(merged + "/robustness.json");
-  ASSERT_FALSE(a.empty());
-  EXPECT_TRUE(a == test::readText(single + "/robustness.json"))
+  EXPECT_NE(readJson(merged + "/robustness.json")["run_id"],
+            readJson(single + "/robustness.json")["run_id"]);
+  const std::string a = withoutRunId(merged + "/robustness.json");
+  ASSERT_GT(a.size(), 100u);
+  EXPECT_TRUE(a == withoutRunId(single + "/robustness.json"))
       << "the merged robustness.json differs from the single run's";
   for (const char* f : {"robustness_pass_rate", "robustness_metrics", "robustness_margins"})
     EXPECT_TRUE(fs::exists(merged + "/figures/" + f + ".png")) << f;
@@ -229,9 +239,9 @@ TEST_F(RobustnessCli, ThreadCountDoesNotChangeTheResult) {
   const auto two = robustness("--no-margins --threads 2 --out " + dir_ + "/threads2");
   ASSERT_EQ(one.exitCode, 0) << one.err;
   ASSERT_EQ(two.exitCode, 0) << two.err;
-  const std::string a = test::readText(dir_ + "/threads1/robustness.json");
+  const std::string a = withoutRunId(dir_ + "/threads1/robustness.json");
   EXPECT_EQ(readJson(dir_ + "/threads1/robustness.json")["samples"], 6);
-  EXPECT_TRUE(a == test::readText(dir_ + "/threads2/robustness.json"))
+  EXPECT_TRUE(a == withoutRunId(dir_ + "/threads2/robustness.json"))
       << "robustness.json differs between 1 and 2 threads";
 }
 

@@ -17,6 +17,7 @@
 #pragma once
 
 #include <stdexcept>
+#include <string>
 #include <vector>
 
 #include "colloco/dynamics/data.hpp"
@@ -28,6 +29,19 @@ class ContactError : public std::runtime_error {
   using std::runtime_error::runtime_error;
 };
 
+/// A contact-space inertia J M⁻¹ Jᵀ that is singular at the state evaluated: a numerical
+/// failure at that state rather than a bad contact set-up.
+class SingularContactError : public ContactError {
+ public:
+  using ContactError::ContactError;
+};
+
+/// The message of a SingularContactError for a singular contact-space inertia J M⁻¹ Jᵀ at the state
+/// q (dim nq): "KIND: model NAME (FILE): contact frames 'a', 'b': J M⁻¹ Jᵀ is singular at q =
+/// {joint: value, ...}". Builds a string: for the error path only.
+std::string singularContactMessage(const std::string& kind, const Model& model,
+                                   const std::vector<int>& frames, const Eigen::Ref<const VecX>& q);
+
 /// Workspace for one set of contact frames.
 struct ContactData {
   /// rollingRadii: per contact frame, the radius of a rolling sphere centred at its origin, or 0
@@ -35,16 +49,16 @@ struct ContactData {
   ContactData(const Model& model, std::vector<int> contactFrames,
               std::vector<double> rollingRadii = {});
 
-  std::vector<int> frames;  ///< contact frames (their origins are the contact points)
+  std::vector<int> frames;      ///< contact frames (their origins are the contact points)
   std::vector<double> rolling;  ///< per contact: rolling sphere radius [m], 0 for a fixed point
   MatX J6;                      ///< 6 × nv scratch: a frame's Jacobian
-  MatX J;      ///< 3k × nv stacked point (or rolling) Jacobians, world axes
-  VecX gamma;  ///< 3k, J̇ v: point (or rolling) accelerations at q̈ = 0, world axes
-  MatX MinvJt;              ///< nv × 3k, M⁻¹ J_cᵀ
-  MatX A;                   ///< 3k × 3k, J_c M⁻¹ J_cᵀ, then its Cholesky factor
-  VecX force;               ///< 3k, contact forces f_c, world axes
-  VecX rhs;                 ///< 3k scratch
-  VecX zero;                ///< nv zeros
+  MatX J;                       ///< 3k × nv stacked point (or rolling) Jacobians, world axes
+  VecX gamma;   ///< 3k, J̇ v: point (or rolling) accelerations at q̈ = 0, world axes
+  MatX MinvJt;  ///< nv × 3k, M⁻¹ J_cᵀ
+  MatX A;       ///< 3k × 3k, J_c M⁻¹ J_cᵀ, then its Cholesky factor
+  VecX force;   ///< 3k, contact forces f_c, world axes
+  VecX rhs;     ///< 3k scratch
+  VecX zero;    ///< nv zeros
 };
 
 /// Constrained accelerations into data.qdd (dim nv) and contact forces into cdata.force (3k).

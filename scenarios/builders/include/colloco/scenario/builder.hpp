@@ -63,6 +63,10 @@ ScenarioSolution optimizeScenario(const Scenario& scenario, int gridOverride = 0
 /// muscle models "muscles" (forces and joint torques at the grid points).
 nlohmann::json solutionJson(const Scenario& scenario, const ScenarioSolution& solution);
 
+/// The text writeJsonAtomically writes for `doc` (indented JSON, invalid UTF-8 replaced, a final
+/// newline).
+std::string jsonText(const nlohmann::json& doc);
+
 /// Writes `doc` to DIR/solution.json atomically (temporary file in DIR, then rename).
 /// Creates DIR if needed. Throws std::runtime_error if it cannot.
 void writeJsonAtomically(const nlohmann::json& doc, const std::string& path);
