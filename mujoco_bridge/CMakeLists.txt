@@ -7,6 +7,8 @@ target_include_directories(colloco_mujoco_bridge PUBLIC
 set_target_properties(colloco_mujoco_bridge PROPERTIES EXPORT_NAME mujoco_bridge)
 # OSMesa before MuJoCo so that gl* calls resolve to OSMesa (see shared toolchain notes).
 target_link_libraries(colloco_mujoco_bridge PUBLIC colloco::optimizer PkgConfig::OSMESA mujoco::mujoco)
+# Assimp converts the meshes MuJoCo cannot read (COLLADA, ASCII STL, ...) at export time.
+target_link_libraries(colloco_mujoco_bridge PRIVATE assimp::assimp)
 install(TARGETS colloco_mujoco_bridge EXPORT colloco-targets
   ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR} LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR})
 install(DIRECTORY include/ DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})

@@ -8,6 +8,11 @@
      (its range is negative only); all knees point backward.
      <leg>_foot is the centre of the 0.02 m foot sphere (fixed joint <leg>_foot_fixed). -->
 <robot name="a1_class_quadruped">
+  <!-- visual colours; the shapes are drawn only (README.md: Visuals) -->
+  <material name="body"><color rgba="0.18 0.18 0.20 1"/></material>
+  <material name="dark"><color rgba="0.12 0.12 0.13 1"/></material>
+  <material name="silver"><color rgba="0.70 0.71 0.74 1"/></material>
+  <material name="foot"><color rgba="0.05 0.05 0.05 1"/></material>
   <link name="trunk">
     <!-- body with battery and electronics -->
     <inertial>
@@ -15,6 +20,15 @@
       <mass value="4.713"/>
       <inertia ixx="1.683993e-02" ixy="8.390200e-05" ixz="5.976790e-04" iyy="5.657903e-02" iyz="2.513400e-05" izz="6.471360e-02"/>
     </inertial>
+    <visual name="trunk">
+      <geometry><box size="0.267 0.194 0.114"/></geometry>
+      <material name="body"/>
+    </visual>
+    <visual name="face">
+      <origin xyz="0.14 0 0.01"/>
+      <geometry><box size="0.02 0.12 0.05"/></geometry>
+      <material name="dark"/>
+    </visual>
   </link>
   <!-- FL leg (front left) -->
   <joint name="FL_hip_joint" type="revolute">
@@ -31,6 +45,11 @@
       <mass value="0.696"/>
       <inertia ixx="4.692460e-04" ixy="-9.409000e-06" ixz="-3.420000e-07" iyy="8.074900e-04" iyz="-4.660000e-07" izz="5.529290e-04"/>
     </inertial>
+    <visual name="hip">
+      <origin xyz="0 0 0" rpy="1.5708 0 0"/>
+      <geometry><cylinder radius="0.046" length="0.04"/></geometry>
+      <material name="dark"/>
+    </visual>
   </link>
   <joint name="FL_thigh_joint" type="revolute">
     <parent link="FL_hip"/>
@@ -46,6 +65,11 @@
       <mass value="1.013"/>
       <inertia ixx="5.529065e-03" ixy="4.825000e-06" ixz="3.438690e-04" iyy="5.139339e-03" iyz="2.244800e-05" izz="1.367788e-03"/>
     </inertial>
+    <visual name="thigh">
+      <origin xyz="0 0 -0.1"/>
+      <geometry><box size="0.034 0.0245 0.2"/></geometry>
+      <material name="silver"/>
+    </visual>
   </link>
   <joint name="FL_calf_joint" type="revolute">
     <parent link="FL_thigh"/>
@@ -61,6 +85,11 @@
       <mass value="0.166"/>
       <inertia ixx="2.997972e-03" ixy="0.000000e+00" ixz="-1.411630e-04" iyy="3.014022e-03" iyz="0.000000e+00" izz="3.242600e-05"/>
     </inertial>
+    <visual name="calf">
+      <origin xyz="0 0 -0.1"/>
+      <geometry><box size="0.016 0.016 0.2"/></geometry>
+      <material name="dark"/>
+    </visual>
   </link>
   <joint name="FL_foot_fixed" type="fixed">
     <parent link="FL_calf"/>
@@ -74,6 +103,10 @@
       <mass value="0.06"/>
       <inertia ixx="9.600000e-06" ixy="0.000000e+00" ixz="0.000000e+00" iyy="9.600000e-06" iyz="0.000000e+00" izz="9.600000e-06"/>
     </inertial>
+    <visual name="foot">
+      <geometry><sphere radius="0.022"/></geometry>
+      <material name="foot"/>
+    </visual>
   </link>
   <!-- FR leg (front right) -->
   <joint name="FR_hip_joint" type="revolute">
@@ -90,6 +123,11 @@
       <mass value="0.696"/>
       <inertia ixx="4.692460e-04" ixy="9.409000e-06" ixz="-3.420000e-07" iyy="8.074900e-04" iyz="4.660000e-07" izz="5.529290e-04"/>
     </inertial>
+    <visual name="hip">
+      <origin xyz="0 0 0" rpy="1.5708 0 0"/>
+      <geometry><cylinder radius="0.046" length="0.04"/></geometry>
+      <material name="dark"/>
+    </visual>
   </link>
   <joint name="FR_thigh_joint" type="revolute">
     <parent link="FR_hip"/>
@@ -105,6 +143,11 @@
       <mass value="1.013"/>
       <inertia ixx="5.529065e-03" ixy="-4.825000e-06" ixz="3.438690e-04" iyy="5.139339e-03" iyz="-2.244800e-05" izz="1.367788e-03"/>
     </inertial>
+    <visual name="thigh">
+      <origin xyz="0 0 -0.1"/>
+      <geometry><box size="0.034 0.0245 0.2"/></geometry>
+      <material name="silver"/>
+    </visual>
   </link>
   <joint name="FR_calf_joint" type="revolute">
     <parent link="FR_thigh"/>
@@ -120,6 +163,11 @@
       <mass value="0.166"/>
       <inertia ixx="2.997972e-03" ixy="0.000000e+00" ixz="-1.411630e-04" iyy="3.014022e-03" iyz="0.000000e+00" izz="3.242600e-05"/>
     </inertial>
+    <visual name="calf">
+      <origin xyz="0 0 -0.1"/>
+      <geometry><box size="0.016 0.016 0.2"/></geometry>
+      <material name="dark"/>
+    </visual>
   </link>
   <joint name="FR_foot_fixed" type="fixed">
     <parent link="FR_calf"/>
@@ -133,6 +181,10 @@
       <mass value="0.06"/>
       <inertia ixx="9.600000e-06" ixy="0.000000e+00" ixz="0.000000e+00" iyy="9.600000e-06" iyz="0.000000e+00" izz="9.600000e-06"/>
     </inertial>
+    <visual name="foot">
+      <geometry><sphere radius="0.022"/></geometry>
+      <material name="foot"/>
+    </visual>
   </link>
   <!-- RL leg (rear left) -->
   <joint name="RL_hip_joint" type="revolute">
@@ -149,6 +201,11 @@
       <mass value="0.696"/>
       <inertia ixx="4.692460e-04" ixy="9.409000e-06" ixz="3.420000e-07" iyy="8.074900e-04" iyz="-4.660000e-07" izz="5.529290e-04"/>
     </inertial>
+    <visual name="hip">
+      <origin xyz="0 0 0" rpy="1.5708 0 0"/>
+      <geometry><cylinder radius="0.046" length="0.04"/></geometry>
+      <material name="dark"/>
+    </visual>
   </link>
   <joint name="RL_thigh_joint" type="revolute">
     <parent link="RL_hip"/>
@@ -164,6 +221,11 @@
       <mass value="1.013"/>
       <inertia ixx="5.529065e-03" ixy="4.825000e-06" ixz="3.438690e-04" iyy="5.139339e-03" iyz="2.244800e-05" izz="1.367788e-03"/>
     </inertial>
+    <visual name="thigh">
+      <origin xyz="0 0 -0.1"/>
+      <geometry><box size="0.034 0.0245 0.2"/></geometry>
+      <material name="silver"/>
+    </visual>
   </link>
   <joint name="RL_calf_joint" type="revolute">
     <parent link="RL_thigh"/>
@@ -179,6 +241,11 @@
       <mass value="0.166"/>
       <inertia ixx="2.997972e-03" ixy="0.000000e+00" ixz="-1.411630e-04" iyy="3.014022e-03" iyz="0.000000e+00" izz="3.242600e-05"/>
     </inertial>
+    <visual name="calf">
+      <origin xyz="0 0 -0.1"/>
+      <geometry><box size="0.016 0.016 0.2"/></geometry>
+      <material name="dark"/>
+    </visual>
   </link>
   <joint name="RL_foot_fixed" type="fixed">
     <parent link="RL_calf"/>
@@ -192,6 +259,10 @@
       <mass value="0.06"/>
       <inertia ixx="9.600000e-06" ixy="0.000000e+00" ixz="0.000000e+00" iyy="9.600000e-06" iyz="0.000000e+00" izz="9.600000e-06"/>
     </inertial>
+    <visual name="foot">
+      <geometry><sphere radius="0.022"/></geometry>
+      <material name="foot"/>
+    </visual>
   </link>
   <!-- RR leg (rear right) -->
   <joint name="RR_hip_joint" type="revolute">
@@ -208,6 +279,11 @@
       <mass value="0.696"/>
       <inertia ixx="4.692460e-04" ixy="-9.409000e-06" ixz="3.420000e-07" iyy="8.074900e-04" iyz="4.660000e-07" izz="5.529290e-04"/>
     </inertial>
+    <visual name="hip">
+      <origin xyz="0 0 0" rpy="1.5708 0 0"/>
+      <geometry><cylinder radius="0.046" length="0.04"/></geometry>
+      <material name="dark"/>
+    </visual>
   </link>
   <joint name="RR_thigh_joint" type="revolute">
     <parent link="RR_hip"/>
@@ -223,6 +299,11 @@
       <mass value="1.013"/>
       <inertia ixx="5.529065e-03" ixy="-4.825000e-06" ixz="3.438690e-04" iyy="5.139339e-03" iyz="-2.244800e-05" izz="1.367788e-03"/>
     </inertial>
+    <visual name="thigh">
+      <origin xyz="0 0 -0.1"/>
+      <geometry><box size="0.034 0.0245 0.2"/></geometry>
+      <material name="silver"/>
+    </visual>
   </link>
   <joint name="RR_calf_joint" type="revolute">
     <parent link="RR_thigh"/>
@@ -238,6 +319,11 @@
       <mass value="0.166"/>
       <inertia ixx="2.997972e-03" ixy="0.000000e+00" ixz="-1.411630e-04" iyy="3.014022e-03" iyz="0.000000e+00" izz="3.242600e-05"/>
     </inertial>
+    <visual name="calf">
+      <origin xyz="0 0 -0.1"/>
+      <geometry><box size="0.016 0.016 0.2"/></geometry>
+      <material name="dark"/>
+    </visual>
   </link>
   <joint name="RR_foot_fixed" type="fixed">
     <parent link="RR_calf"/>
@@ -251,5 +337,9 @@
       <mass value="0.06"/>
       <inertia ixx="9.600000e-06" ixy="0.000000e+00" ixz="0.000000e+00" iyy="9.600000e-06" iyz="0.000000e+00" izz="9.600000e-06"/>
     </inertial>
+    <visual name="foot">
+      <geometry><sphere radius="0.022"/></geometry>
+      <material name="foot"/>
+    </visual>
   </link>
 </robot>

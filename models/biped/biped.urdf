@@ -10,12 +10,21 @@
      Torso, head and both arms are fixed links (merged into the pelvis body by a loader that
      merges fixed joints). <side>_sole: centre of the sole's bottom face, x forward, z up. -->
 <robot name="g1_class_biped">
+  <!-- visual colours; the shapes are drawn only (README.md: Visuals) -->
+  <material name="shell"><color rgba="0.84 0.85 0.87 1"/></material>
+  <material name="dark"><color rgba="0.18 0.18 0.20 1"/></material>
+  <material name="foot"><color rgba="0.28 0.28 0.30 1"/></material>
   <link name="pelvis">
     <inertial>
       <origin xyz="0 0 -0.07605"/>
       <mass value="3.813"/>
       <inertia ixx="1.054900e-02" ixy="0.000000e+00" ixz="2.100000e-06" iyy="9.308900e-03" iyz="0.000000e+00" izz="7.918400e-03"/>
     </inertial>
+    <visual name="pelvis">
+      <origin xyz="0 0 -0.07"/>
+      <geometry><box size="0.12 0.22 0.12"/></geometry>
+      <material name="shell"/>
+    </visual>
   </link>
   <joint name="waist_fixed" type="fixed">
     <!-- waist held straight; the torso frame sits on the waist axis, 0.044 m above the pelvis frame -->
@@ -29,6 +38,16 @@
       <mass value="6.78"/>
       <inertia ixx="5.905000e-02" ixy="3.330200e-05" ixz="-1.771500e-03" iyy="4.701400e-02" iyz="-2.239900e-05" izz="2.565200e-02"/>
     </inertial>
+    <visual name="torso">
+      <origin xyz="0 0 0.17"/>
+      <geometry><box size="0.16 0.26 0.32"/></geometry>
+      <material name="shell"/>
+    </visual>
+    <visual name="chest">
+      <origin xyz="0.085 0 0.22"/>
+      <geometry><box size="0.02 0.16 0.14"/></geometry>
+      <material name="dark"/>
+    </visual>
   </link>
   <joint name="head_fixed" type="fixed">
     <!-- head frame at the head's centre of mass -->
@@ -42,6 +61,10 @@
       <mass value="1.036"/>
       <inertia ixx="4.085051e-03" ixy="-2.543000e-06" ixz="-6.945500e-05" iyy="4.185212e-03" iyz="-3.726000e-06" izz="1.807911e-03"/>
     </inertial>
+    <visual name="head">
+      <geometry><box size="0.12 0.12 0.16"/></geometry>
+      <material name="dark"/>
+    </visual>
   </link>
   <joint name="left_arm_fixed" type="fixed">
     <!-- arm hanging in the maker's zero pose, five bodies merged; frame at the shoulder-pitch axis, torso axes -->
@@ -55,6 +78,11 @@
       <mass value="3.05193"/>
       <inertia ixx="2.256304e-02" ixy="-5.892205e-04" ixz="1.047180e-02" iyy="4.036173e-02" iyz="8.766740e-04" izz="1.949408e-02"/>
     </inertial>
+    <visual name="arm">
+      <origin xyz="0.0446 0.0453 -0.1184" rpy="-0.3437 2.7815 0"/>
+      <geometry><cylinder radius="0.04" length="0.2689"/></geometry>
+      <material name="shell"/>
+    </visual>
   </link>
   <joint name="right_arm_fixed" type="fixed">
     <!-- arm hanging in the maker's zero pose, five bodies merged; frame at the shoulder-pitch axis, torso axes -->
@@ -68,6 +96,11 @@
       <mass value="3.05193"/>
       <inertia ixx="2.256304e-02" ixy="5.892205e-04" ixz="1.047180e-02" iyy="4.036173e-02" iyz="-8.766740e-04" izz="1.949408e-02"/>
     </inertial>
+    <visual name="arm">
+      <origin xyz="0.0446 -0.0453 -0.1184" rpy="0.3437 2.7815 0"/>
+      <geometry><cylinder radius="0.04" length="0.2689"/></geometry>
+      <material name="shell"/>
+    </visual>
   </link>
   <!-- left leg -->
   <joint name="left_hip_pitch" type="revolute">
@@ -83,6 +116,11 @@
       <mass value="1.35"/>
       <inertia ixx="1.811000e-03" ixy="3.680000e-05" ixz="-3.440000e-05" iyy="1.419300e-03" iyz="1.710000e-04" izz="1.281200e-03"/>
     </inertial>
+    <visual name="hip_pitch">
+      <origin xyz="0 0.045 -0.02" rpy="1.5708 0 0"/>
+      <geometry><cylinder radius="0.045" length="0.07"/></geometry>
+      <material name="dark"/>
+    </visual>
   </link>
   <joint name="left_hip_roll" type="revolute">
     <parent link="left_hip_pitch_link"/>
@@ -97,6 +135,11 @@
       <mass value="1.52"/>
       <inertia ixx="2.377300e-03" ixy="-3.800000e-06" ixz="-3.908000e-04" iyy="2.412300e-03" iyz="1.840000e-05" izz="1.659500e-03"/>
     </inertial>
+    <visual name="hip_roll">
+      <origin xyz="0.0125 0 -0.0621" rpy="0 2.9428 0"/>
+      <geometry><cylinder radius="0.045" length="0.1266"/></geometry>
+      <material name="dark"/>
+    </visual>
   </link>
   <joint name="left_hip_yaw" type="revolute">
     <parent link="left_hip_roll_link"/>
@@ -111,6 +154,11 @@
       <mass value="1.702"/>
       <inertia ixx="5.777400e-03" ixy="-5.411000e-04" ixz="-2.394800e-03" iyy="7.612400e-03" iyz="-7.072000e-04" izz="3.149000e-03"/>
     </inertial>
+    <visual name="thigh">
+      <origin xyz="-0.0391 0.0011 -0.0887" rpy="-0.0111 -2.7259 0"/>
+      <geometry><cylinder radius="0.05" length="0.1939"/></geometry>
+      <material name="shell"/>
+    </visual>
   </link>
   <joint name="left_knee" type="revolute">
     <parent link="left_thigh"/>
@@ -125,6 +173,11 @@
       <mass value="1.932"/>
       <inertia ixx="1.132900e-02" ixy="4.820000e-05" ixz="-4.490000e-05" iyy="1.127700e-02" iyz="-7.146000e-04" izz="1.516800e-03"/>
     </inertial>
+    <visual name="shank">
+      <origin xyz="0 0 -0.15" rpy="0.0003 3.1416 0"/>
+      <geometry><cylinder radius="0.04" length="0.3"/></geometry>
+      <material name="shell"/>
+    </visual>
   </link>
   <joint name="left_ankle_pitch" type="revolute">
     <parent link="left_shank"/>
@@ -139,6 +192,10 @@
       <mass value="0.074"/>
       <inertia ixx="8.400000e-06" ixy="0.000000e+00" ixz="-2.900000e-06" iyy="1.890000e-05" iyz="0.000000e+00" izz="1.260000e-05"/>
     </inertial>
+    <visual name="ankle">
+      <geometry><box size="0.03 0.04 0.03"/></geometry>
+      <material name="dark"/>
+    </visual>
   </link>
   <joint name="left_ankle_roll" type="revolute">
     <parent link="left_ankle_link"/>
@@ -153,6 +210,11 @@
       <mass value="0.608"/>
       <inertia ixx="2.231000e-04" ixy="2.000000e-07" ixz="8.910000e-05" iyy="1.616100e-03" iyz="-1.000000e-07" izz="1.666700e-03"/>
     </inertial>
+    <visual name="foot">
+      <origin xyz="0.035 0 -0.02"/>
+      <geometry><box size="0.18 0.06 0.03"/></geometry>
+      <material name="foot"/>
+    </visual>
   </link>
   <joint name="left_sole_fixed" type="fixed">
     <!-- centre of the 0.18 x 0.06 m sole on its bottom face -->
@@ -175,6 +237,11 @@
       <mass value="1.35"/>
       <inertia ixx="1.811000e-03" ixy="-3.680000e-05" ixz="-3.440000e-05" iyy="1.419300e-03" iyz="-1.710000e-04" izz="1.281200e-03"/>
     </inertial>
+    <visual name="hip_pitch">
+      <origin xyz="0 -0.045 -0.02" rpy="1.5708 0 0"/>
+      <geometry><cylinder radius="0.045" length="0.07"/></geometry>
+      <material name="dark"/>
+    </visual>
   </link>
   <joint name="right_hip_roll" type="revolute">
     <parent link="right_hip_pitch_link"/>
@@ -189,6 +256,11 @@
       <mass value="1.52"/>
       <inertia ixx="2.377300e-03" ixy="3.800000e-06" ixz="-3.908000e-04" iyy="2.412300e-03" iyz="-1.840000e-05" izz="1.659500e-03"/>
     </inertial>
+    <visual name="hip_roll">
+      <origin xyz="0.0125 0 -0.0621" rpy="0 2.9428 0"/>
+      <geometry><cylinder radius="0.045" length="0.1266"/></geometry>
+      <material name="dark"/>
+    </visual>
   </link>
   <joint name="right_hip_yaw" type="revolute">
     <parent link="right_hip_roll_link"/>
@@ -203,6 +275,11 @@
       <mass value="1.702"/>
       <inertia ixx="5.777400e-03" ixy="5.411000e-04" ixz="-2.394800e-03" iyy="7.612400e-03" iyz="7.072000e-04" izz="3.149000e-03"/>
     </inertial>
+    <visual name="thigh">
+      <origin xyz="-0.0391 -0.0011 -0.0887" rpy="0.0111 -2.7259 0"/>
+      <geometry><cylinder radius="0.05" length="0.1939"/></geometry>
+      <material name="shell"/>
+    </visual>
   </link>
   <joint name="right_knee" type="revolute">
     <parent link="right_thigh"/>
@@ -217,6 +294,11 @@
       <mass value="1.932"/>
       <inertia ixx="1.132900e-02" ixy="-4.820000e-05" ixz="-4.490000e-05" iyy="1.127700e-02" iyz="7.146000e-04" izz="1.516800e-03"/>
     </inertial>
+    <visual name="shank">
+      <origin xyz="0 0 -0.15" rpy="-0.0003 3.1416 0"/>
+      <geometry><cylinder radius="0.04" length="0.3"/></geometry>
+      <material name="shell"/>
+    </visual>
   </link>
   <joint name="right_ankle_pitch" type="revolute">
     <parent link="right_shank"/>
@@ -231,6 +313,10 @@
       <mass value="0.074"/>
       <inertia ixx="8.400000e-06" ixy="0.000000e+00" ixz="-2.900000e-06" iyy="1.890000e-05" iyz="0.000000e+00" izz="1.260000e-05"/>
     </inertial>
+    <visual name="ankle">
+      <geometry><box size="0.03 0.04 0.03"/></geometry>
+      <material name="dark"/>
+    </visual>
   </link>
   <joint name="right_ankle_roll" type="revolute">
     <parent link="right_ankle_link"/>
@@ -245,6 +331,11 @@
       <mass value="0.608"/>
       <inertia ixx="2.231000e-04" ixy="-2.000000e-07" ixz="8.910000e-05" iyy="1.616100e-03" iyz="1.000000e-07" izz="1.666700e-03"/>
     </inertial>
+    <visual name="foot">
+      <origin xyz="0.035 0 -0.02"/>
+      <geometry><box size="0.18 0.06 0.03"/></geometry>
+      <material name="foot"/>
+    </visual>
   </link>
   <joint name="right_sole_fixed" type="fixed">
     <!-- centre of the 0.18 x 0.06 m sole on its bottom face -->

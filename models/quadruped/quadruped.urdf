@@ -6,6 +6,9 @@
      rotator > 0 swings the leg forward; elevator > 0 abducts (foot outward);
      knee > 0 flexes (front: foot moves forward, elbow behind; hind: foot moves back). -->
 <robot name="ers210_quadruped">
+  <!-- visual colours; the shapes are drawn only (README.md: Visuals) -->
+  <material name="shell"><color rgba="0.86 0.86 0.82 1"/></material>
+  <material name="dark"><color rgba="0.22 0.22 0.25 1"/></material>
   <link name="body">
     <!-- trunk with head and battery: 1.02 kg box 0.20 x 0.11 x 0.08 m (estimate) -->
     <inertial>
@@ -13,6 +16,20 @@
       <mass value="1.02"/>
       <inertia ixx="1.5725e-3" ixy="0" ixz="0" iyy="3.9440e-3" iyz="0" izz="4.4286e-3"/>
     </inertial>
+    <visual name="trunk">
+      <geometry><box size="0.2 0.11 0.08"/></geometry>
+      <material name="shell"/>
+    </visual>
+    <visual name="head">
+      <origin xyz="0.125 0 0.06"/>
+      <geometry><box size="0.06 0.07 0.06"/></geometry>
+      <material name="shell"/>
+    </visual>
+    <visual name="muzzle">
+      <origin xyz="0.17 0 0.045"/>
+      <geometry><box size="0.04 0.02 0.02"/></geometry>
+      <material name="dark"/>
+    </visual>
   </link>
   <link name="fl_shoulder">
     <inertial>
@@ -20,6 +37,10 @@
       <mass value="0.02"/>
       <inertia ixx="1.8e-6" ixy="0" ixz="0" iyy="1.8e-6" iyz="0" izz="1.8e-6"/>
     </inertial>
+    <visual name="shoulder">
+      <geometry><sphere radius="0.014"/></geometry>
+      <material name="dark"/>
+    </visual>
   </link>
   <link name="fl_upper">
     <inertial>
@@ -27,6 +48,11 @@
       <mass value="0.06"/>
       <inertia ixx="2.63e-5" ixy="0" ixz="0" iyy="2.63e-5" iyz="0" izz="4.3e-6"/>
     </inertial>
+    <visual name="thigh">
+      <origin xyz="0 0.0045 -0.0348" rpy="-0.1288 3.1416 0"/>
+      <geometry><cylinder radius="0.014" length="0.0701"/></geometry>
+      <material name="shell"/>
+    </visual>
   </link>
   <link name="fl_lower">
     <inertial>
@@ -34,6 +60,11 @@
       <mass value="0.035"/>
       <inertia ixx="1.35e-5" ixy="0" ixz="0" iyy="1.35e-5" iyz="0" izz="1.6e-6"/>
     </inertial>
+    <visual name="shin">
+      <origin xyz="-0.0025 0 -0.0326" rpy="0 -3.0646 0"/>
+      <geometry><cylinder radius="0.011" length="0.0654"/></geometry>
+      <material name="shell"/>
+    </visual>
   </link>
   <link name="fl_foot">
     <!-- spherical paw, radius 13.96 mm; the contact point is its centre -->
@@ -42,6 +73,10 @@
       <mass value="0.005"/>
       <inertia ixx="3.9e-7" ixy="0" ixz="0" iyy="3.9e-7" iyz="0" izz="3.9e-7"/>
     </inertial>
+    <visual name="paw">
+      <geometry><sphere radius="0.0145"/></geometry>
+      <material name="dark"/>
+    </visual>
   </link>
   <joint name="fl_rotator" type="revolute">
     <parent link="body"/>
@@ -75,6 +110,10 @@
       <mass value="0.02"/>
       <inertia ixx="1.8e-6" ixy="0" ixz="0" iyy="1.8e-6" iyz="0" izz="1.8e-6"/>
     </inertial>
+    <visual name="shoulder">
+      <geometry><sphere radius="0.014"/></geometry>
+      <material name="dark"/>
+    </visual>
   </link>
   <link name="fr_upper">
     <inertial>
@@ -82,6 +121,11 @@
       <mass value="0.06"/>
       <inertia ixx="2.63e-5" ixy="0" ixz="0" iyy="2.63e-5" iyz="0" izz="4.3e-6"/>
     </inertial>
+    <visual name="thigh">
+      <origin xyz="0 -0.0045 -0.0348" rpy="0.1288 3.1416 0"/>
+      <geometry><cylinder radius="0.014" length="0.0701"/></geometry>
+      <material name="shell"/>
+    </visual>
   </link>
   <link name="fr_lower">
     <inertial>
@@ -89,6 +133,11 @@
       <mass value="0.035"/>
       <inertia ixx="1.35e-5" ixy="0" ixz="0" iyy="1.35e-5" iyz="0" izz="1.6e-6"/>
     </inertial>
+    <visual name="shin">
+      <origin xyz="-0.0025 0 -0.0326" rpy="0 -3.0646 0"/>
+      <geometry><cylinder radius="0.011" length="0.0654"/></geometry>
+      <material name="shell"/>
+    </visual>
   </link>
   <link name="fr_foot">
     <!-- spherical paw, radius 13.96 mm; the contact point is its centre -->
@@ -97,6 +146,10 @@
       <mass value="0.005"/>
       <inertia ixx="3.9e-7" ixy="0" ixz="0" iyy="3.9e-7" iyz="0" izz="3.9e-7"/>
     </inertial>
+    <visual name="paw">
+      <geometry><sphere radius="0.0145"/></geometry>
+      <material name="dark"/>
+    </visual>
   </link>
   <joint name="fr_rotator" type="revolute">
     <parent link="body"/>
@@ -130,6 +183,10 @@
       <mass value="0.02"/>
       <inertia ixx="1.8e-6" ixy="0" ixz="0" iyy="1.8e-6" iyz="0" izz="1.8e-6"/>
     </inertial>
+    <visual name="shoulder">
+      <geometry><sphere radius="0.014"/></geometry>
+      <material name="dark"/>
+    </visual>
   </link>
   <link name="hl_upper">
     <inertial>
@@ -137,6 +194,11 @@
       <mass value="0.06"/>
       <inertia ixx="2.63e-5" ixy="0" ixz="0" iyy="2.63e-5" iyz="0" izz="4.3e-6"/>
     </inertial>
+    <visual name="thigh">
+      <origin xyz="0 0.0045 -0.0348" rpy="-0.1288 3.1416 0"/>
+      <geometry><cylinder radius="0.014" length="0.0701"/></geometry>
+      <material name="shell"/>
+    </visual>
   </link>
   <link name="hl_lower">
     <inertial>
@@ -144,6 +206,11 @@
       <mass value="0.035"/>
       <inertia ixx="1.35e-5" ixy="0" ixz="0" iyy="1.35e-5" iyz="0" izz="1.6e-6"/>
     </inertial>
+    <visual name="shin">
+      <origin xyz="0.0068 0 -0.0331" rpy="0 2.9402 0"/>
+      <geometry><cylinder radius="0.011" length="0.0676"/></geometry>
+      <material name="shell"/>
+    </visual>
   </link>
   <link name="hl_foot">
     <!-- spherical paw, radius 13.96 mm; the contact point is its centre -->
@@ -152,6 +219,10 @@
       <mass value="0.005"/>
       <inertia ixx="3.9e-7" ixy="0" ixz="0" iyy="3.9e-7" iyz="0" izz="3.9e-7"/>
     </inertial>
+    <visual name="paw">
+      <geometry><sphere radius="0.0145"/></geometry>
+      <material name="dark"/>
+    </visual>
   </link>
   <joint name="hl_rotator" type="revolute">
     <parent link="body"/>
@@ -185,6 +256,10 @@
       <mass value="0.02"/>
       <inertia ixx="1.8e-6" ixy="0" ixz="0" iyy="1.8e-6" iyz="0" izz="1.8e-6"/>
     </inertial>
+    <visual name="shoulder">
+      <geometry><sphere radius="0.014"/></geometry>
+      <material name="dark"/>
+    </visual>
   </link>
   <link name="hr_upper">
     <inertial>
@@ -192,6 +267,11 @@
       <mass value="0.06"/>
       <inertia ixx="2.63e-5" ixy="0" ixz="0" iyy="2.63e-5" iyz="0" izz="4.3e-6"/>
     </inertial>
+    <visual name="thigh">
+      <origin xyz="0 -0.0045 -0.0348" rpy="0.1288 3.1416 0"/>
+      <geometry><cylinder radius="0.014" length="0.0701"/></geometry>
+      <material name="shell"/>
+    </visual>
   </link>
   <link name="hr_lower">
     <inertial>
@@ -199,6 +279,11 @@
       <mass value="0.035"/>
       <inertia ixx="1.35e-5" ixy="0" ixz="0" iyy="1.35e-5" iyz="0" izz="1.6e-6"/>
     </inertial>
+    <visual name="shin">
+      <origin xyz="0.0068 0 -0.0331" rpy="0 2.9402 0"/>
+      <geometry><cylinder radius="0.011" length="0.0676"/></geometry>
+      <material name="shell"/>
+    </visual>
   </link>
   <link name="hr_foot">
     <!-- spherical paw, radius 13.96 mm; the contact point is its centre -->
@@ -207,6 +292,10 @@
       <mass value="0.005"/>
       <inertia ixx="3.9e-7" ixy="0" ixz="0" iyy="3.9e-7" iyz="0" izz="3.9e-7"/>
     </inertial>
+    <visual name="paw">
+      <geometry><sphere radius="0.0145"/></geometry>
+      <material name="dark"/>
+    </visual>
   </link>
   <joint name="hr_rotator" type="revolute">
     <parent link="body"/>

@@ -4,10 +4,14 @@
 
 #include <Eigen/Eigenvalues>
 
+#include <algorithm>
+#include <cctype>
 #include <cmath>
+#include <filesystem>
 #include <fstream>
 #include <map>
 #include <mutex>
+#include <set>
 #include <sstream>
 
 #include "colloco/model/model.hpp"
@@ -18,6 +22,8 @@ namespace colloco {
 
 const char* const kFloatingBaseJointNames[6] = {"base_x",   "base_y",     "base_z",
                                                 "base_yaw", "base_pitch", "base_roll"};
+
+const Eigen::Vector4d kDefaultVisualRgba(0.7, 0.7, 0.7, 1.0);
 
 namespace {
 
@@ -50,10 +56,16 @@ bool movable(const urdf::Joint& joint) {
          joint.type == urdf::Joint::PRISMATIC;
 }
 
+// Extensions of the mesh formats a visual may name: STL and OBJ MuJoCo reads itself, the others
+// the MJCF export converts through Assimp.
+const char* const kMeshExtensions[] = {"stl", "obj", "dae",  "ply", "off",
+                                       "3ds", "fbx", "gltf", "glb"};
+
 struct Builder {
   const urdf::ModelInterface& urdfModel;
   const std::string& source;
   const UrdfOptions& options;
+  const std::set<std::string>& coloredMaterials;
   Model& model;
 
   [[noreturn]] void fail(const std::string& element, const std::string& reason) const {
@@ -97,6 +109,133 @@ struct Builder {
     return I;
   }
 
+  // The absolute path of a mesh's `filename` (model.hpp: relative to the URDF's folder, file://,
+  // package://NAME/ against the ancestor folder named NAME); it must be an existing file of a
+  // known mesh format.
+  std::string meshPath(const std::string& filename, const std::string& where) const {
+    namespace fs = std::filesystem;
+    std::error_code ec;
+    fs::path folder = fs::absolute(fs::path(source).parent_path(), ec);
+    if (ec) fail(where, "cannot resolve the URDF's folder: " + ec.message());
+    fs::path path;
+    const std::string packagePrefix = "package://", filePrefix = "file://";
+    if (filename.rfind(packagePrefix, 0) == 0) {
+      const std::string rest = filename.substr(packagePrefix.size());
+      const size_t slash = rest.find('/');
+      if (slash == std::string::npos || slash == 0 || slash + 1 == rest.size())
+        fail(where, "mesh '" + filename + "': expected package://NAME/PATH");
+      const std::string package = rest.substr(0, slash);
+      fs::path root;
+      for (fs::path p = folder.lexically_normal(); !p.empty(); p = p.parent_path()) {
+        if (p.filename() == package) {
+          root = p;
+          break;
+        }
+        if (p == p.parent_path()) break;
+      }
+      if (root.empty())
+        fail(where, "mesh '" + filename + "': no folder named '" + package +
+                        "' contains the URDF (package:// paths are resolved against the URDF's "
+                        "ancestor folder of the package's name)");
+      path = root / rest.substr(slash + 1);
+    } else if (filename.rfind(filePrefix, 0) == 0) {
+      path = filename.substr(filePrefix.size());
+    } else {
+      path = fs::path(filename);
+    }
+    if (path.is_relative()) path = folder / path;
+    path = path.lexically_normal();
+    std::string ext = path.extension().string();
+    if (!ext.empty()) ext = ext.substr(1);
+    std::transform(ext.begin(), ext.end(), ext.begin(),
+                   [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
+    if (std::find(std::begin(kMeshExtensions), std::end(kMeshExtensions), ext) ==
+        std::end(kMeshExtensions)) {
+      std::string known;
+      for (const char* e : kMeshExtensions) known += (known.empty() ? "" : ", ") + std::string(e);
+      fail(where,
+           "mesh '" + filename + "': unknown mesh format '" + ext + "' (expected " + known + ")");
+    }
+    if (!fs::is_regular_file(path, ec))
+      fail(where, "mesh file '" + path.string() + "' does not exist (from '" + filename + "')");
+    return path.string();
+  }
+
+  // The checked shape of a <visual> or <collision> geometry.
+  Geometry geometry(const urdf::Geometry* g, const std::string& where) const {
+    if (!g) fail(where, "has no <geometry>");
+    Geometry out;
+    const auto positive = [&](double v, const char* what) {
+      if (!std::isfinite(v) || !(v > 0.0))
+        fail(where, std::string(what) + " must be a finite number > 0");
+      return v;
+    };
+    switch (g->type) {
+      case urdf::Geometry::BOX: {
+        const auto& box = static_cast<const urdf::Box&>(*g);
+        out.type = Geometry::Type::Box;
+        out.boxSize = Vec3(positive(box.dim.x, "<box> size"), positive(box.dim.y, "<box> size"),
+                           positive(box.dim.z, "<box> size"));
+        break;
+      }
+      case urdf::Geometry::CYLINDER: {
+        const auto& cylinder = static_cast<const urdf::Cylinder&>(*g);
+        out.type = Geometry::Type::Cylinder;
+        out.radius = positive(cylinder.radius, "<cylinder> radius");
+        out.length = positive(cylinder.length, "<cylinder> length");
+        break;
+      }
+      case urdf::Geometry::SPHERE:
+        out.type = Geometry::Type::Sphere;
+        out.radius = positive(static_cast<const urdf::Sphere&>(*g).radius, "<sphere> radius");
+        break;
+      case urdf::Geometry::MESH: {
+        const auto& mesh = static_cast<const urdf::Mesh&>(*g);
+        out.type = Geometry::Type::Mesh;
+        out.meshScale =
+            Vec3(positive(mesh.scale.x, "<mesh> scale"), positive(mesh.scale.y, "<mesh> scale"),
+                 positive(mesh.scale.z, "<mesh> scale"));
+        out.meshFile = meshPath(mesh.filename, where);
+        break;
+      }
+      default:
+        fail(where, "unknown <geometry>");
+    }
+    return out;
+  }
+
+  // The link's <visual> and <collision> elements, placed on body `body` at bodyMlink.
+  void addShapes(const urdf::Link& link, int body, const SE3& bodyMlink) {
+    const std::string where = "link '" + link.name + "'";
+    for (const auto& visual : link.visual_array) {
+      if (!visual) continue;
+      LinkShape shape;
+      shape.link = link.name;
+      shape.name = visual->name;
+      shape.body = body;
+      shape.placement = bodyMlink * toSE3(visual->origin);
+      shape.geometry = geometry(visual->geometry.get(), where + " <visual>");
+      shape.material = visual->material_name;
+      if (visual->material && coloredMaterials.count(visual->material_name)) {
+        const urdf::Color& c = visual->material->color;
+        shape.rgba = Eigen::Vector4d(c.r, c.g, c.b, c.a);
+        if (!shape.rgba.allFinite() || shape.rgba.minCoeff() < 0.0 || shape.rgba.maxCoeff() > 1.0)
+          fail(where + " <visual> <material>", "<color> rgba must be numbers in [0, 1]");
+      }
+      model.visuals.push_back(shape);
+    }
+    for (const auto& collision : link.collision_array) {
+      if (!collision) continue;
+      LinkShape shape;
+      shape.link = link.name;
+      shape.name = collision->name;
+      shape.body = body;
+      shape.placement = bodyMlink * toSE3(collision->origin);
+      shape.geometry = geometry(collision->geometry.get(), where + " <collision>");
+      model.collisions.push_back(shape);
+    }
+  }
+
   // One step of the depth-first walk over the URDF tree: a link to add as part of body `body`
   // at placement bodyMlink, or a joint whose child link hangs there. The walk keeps its own
   // stack, so a chain of any length loads; children are visited in urdfdom's order, and bodies
@@ -129,6 +268,7 @@ struct Builder {
     frame.placement = bodyMlink;
     frame.isLink = true;
     model.frames.push_back(frame);
+    addShapes(link, body, bodyMlink);
     if (link.inertial) {
       const Inertia I = linkInertia(link).transformedBy(bodyMlink);
       if (body >= 0) {
@@ -394,7 +534,7 @@ Model loadUrdfString(const std::string& xml, const UrdfOptions& options,
   model.sourceFile = sourceName;
   model.rootLink = root->name;
   model.floatingBase = options.floatingBase;
-  Builder builder{*urdfModel, sourceName, options, model};
+  Builder builder{*urdfModel, sourceName, options, declared.coloredMaterials, model};
   int rootBody = -1;
   if (options.floatingBase) {
     builder.addFloatingBase();

@@ -123,15 +123,17 @@ struct Checker {
     number(e, where, attribute, *text, bound);
   }
 
-  // A vector attribute of `count` numbers separated by spaces (urdfdom splits on ' ').
-  void vector(const TiXmlElement* e, const std::string& where, const char* attribute, int count,
-              bool required) const {
+  // A vector attribute of `count` numbers separated by spaces (urdfdom splits on ' '); its
+  // values (none when it is absent).
+  std::vector<double> vector(const TiXmlElement* e, const std::string& where, const char* attribute,
+                             int count, bool required) const {
     const std::string* text = e->Attribute(std::string(attribute));
     if (!text) {
       if (required)
         fail(e, where + " <" + e->ValueStr() + ">: missing attribute '" + attribute + "'");
-      return;
+      return {};
     }
+    std::vector<double> values;
     int found = 0;
     size_t i = 0;
     while (i < text->size()) {
@@ -141,7 +143,7 @@ struct Checker {
       }
       size_t j = text->find(' ', i);
       if (j == std::string::npos) j = text->size();
-      number(e, where, attribute, text->substr(i, j - i), 1e9);
+      values.push_back(number(e, where, attribute, text->substr(i, j - i), 1e9));
       ++found;
       i = j;
     }
@@ -149,6 +151,7 @@ struct Checker {
       fail(e, where + " <" + e->ValueStr() + "> " + attribute + ": " + quoted(*text) + " has " +
                   std::to_string(found) + " numbers, expected " + std::to_string(count));
     }
+    return values;
   }
 
   void origin(const TiXmlElement* parent, const std::string& where) const {
@@ -159,10 +162,18 @@ struct Checker {
     }
   }
 
-  void material(const TiXmlElement* m, const std::string& where) const {
+  // The material's colours are checked; a named material with a <color> is recorded.
+  void material(const TiXmlElement* m, const std::string& where, UrdfCounts& counts) const {
     for (const TiXmlElement* c = m->FirstChildElement("color"); c;
-         c = c->NextSiblingElement("color"))
-      vector(c, where, "rgba", 4, true);
+         c = c->NextSiblingElement("color")) {
+      // urdfdom turns a component outside [0, 1] into black without saying so
+      for (double v : vector(c, where, "rgba", 4, true)) {
+        if (v < 0.0 || v > 1.0)
+          fail(c, where + " <color> rgba: " + quoted(*c->Attribute(std::string("rgba"))) +
+                      " has a component outside [0, 1]");
+      }
+      if (const char* name = m->Attribute("name")) counts.coloredMaterials.insert(name);
+    }
   }
 
   void geometry(const TiXmlElement* owner, const std::string& where) const {
@@ -188,7 +199,7 @@ struct Checker {
     }
   }
 
-  void link(const TiXmlElement* l, const std::string& where) const {
+  void link(const TiXmlElement* l, const std::string& where, UrdfCounts& counts) const {
     for (const TiXmlElement* in = l->FirstChildElement("inertial"); in;
          in = in->NextSiblingElement("inertial")) {
       const std::string w = where + " <inertial>";
@@ -206,8 +217,11 @@ struct Checker {
         origin(v, w);
         geometry(v, w);
         for (const TiXmlElement* m = v->FirstChildElement("material"); m;
-             m = m->NextSiblingElement("material"))
-          material(m, w + " <material>");
+             m = m->NextSiblingElement("material")) {
+          // urdfdom refuses the whole document for a visual's material without a name
+          if (!m->Attribute("name")) fail(m, w + " <material>: missing attribute 'name'");
+          material(m, w + " <material>", counts);
+        }
       }
     }
   }
@@ -298,14 +312,14 @@ UrdfCounts checkUrdfText(const std::string& xml, const std::string& source) {
     if (!name) check.fail(m, "<material>: missing attribute 'name'");
     if (!materials.insert(name).second)
       check.fail(m, "material " + quoted(name) + ": declared twice");
-    check.material(m, "material " + quoted(name));
+    check.material(m, "material " + quoted(name), counts);
   }
   for (const TiXmlElement* l = robot->FirstChildElement("link"); l;
        l = l->NextSiblingElement("link")) {
     const char* name = l->Attribute("name");
     if (!name) check.fail(l, "<link>: missing attribute 'name'");
     if (!links.insert(name).second) check.fail(l, "link " + quoted(name) + ": declared twice");
-    check.link(l, "link " + quoted(name));
+    check.link(l, "link " + quoted(name), counts);
     ++counts.links;
   }
   if (links.empty()) check.fail(robot, "<robot>: no <link>");

@@ -4,6 +4,7 @@
 // logger, so this check is where the reasons come from.
 #pragma once
 
+#include <set>
 #include <string>
 
 namespace colloco::detail {
@@ -17,6 +18,9 @@ constexpr int kMaxUrdfNesting = 64;
 struct UrdfCounts {
   size_t links = 0;
   size_t joints = 0;
+  /// Names of the materials given a <color> somewhere (top-level or inside a <visual>): urdfdom
+  /// gives a material without one the colour black, which the model replaces by its default.
+  std::set<std::string> coloredMaterials;
 };
 
 /// Throws ModelError "SOURCE:LINE: element: reason" unless `xml` is valid UTF-8 without NUL
@@ -24,8 +28,8 @@ struct UrdfCounts {
 /// every element urdfdom reads is complete: names present and unique, joint types known, parent
 /// and child links declared, every numeric attribute a finite number (the right count of them
 /// for vectors) with magnitude at most 1e9 outside <limit>, <safety_controller> and
-/// <calibration>; and the joints connect the links into one tree (one root link, each other
-/// link the child of one joint and reached from the root).
+/// <calibration>; every <visual> <material> has a name; and the joints connect the links into one
+/// tree (one root link, each other link the child of one joint and reached from the root).
 UrdfCounts checkUrdfText(const std::string& xml, const std::string& source);
 
 }  // namespace colloco::detail

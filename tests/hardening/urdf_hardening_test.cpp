@@ -113,8 +113,20 @@ struct ModelRun {
   std::string path;
 };
 
+// A binary STL of one triangle: the mesh the template's second visual names.
+std::string oneTriangleStl() {
+  std::string stl(80, '\0');
+  const unsigned char count[4] = {1, 0, 0, 0};
+  stl.append(reinterpret_cast<const char*>(count), 4);
+  const float values[12] = {0, 0, 1, 0, 0, 0, 0.1f, 0, 0, 0, 0.1f, 0};
+  stl.append(reinterpret_cast<const char*>(values), sizeof(values));
+  stl.append(2, '\0');
+  return stl;
+}
+
 ModelRun model(const std::string& dir, const std::string& name, const std::string& text) {
   const std::string path = dir + "/" + name + ".urdf";
+  test::writeFile(dir + "/arm.stl", oneTriangleStl());
   test::writeFile(path, text);
   return {test::runCommand(test::collocoBinary() + " model " + path), path};
 }
@@ -139,6 +151,64 @@ TEST(UrdfHardening, PrintfConversionsInValuesExit2NamingTheFile) {
       EXPECT_NE(r.result.err.find("is not a number"), std::string::npos) << r.result.err;
     }
   }
+}
+
+TEST(UrdfHardening, BadVisualAndCollisionGeometryExit2NamingTheFileAndLink) {
+  const std::string dir = test::makeTempDir("colloco-urdf-geometry");
+  struct Case {
+    std::string key, value, reason;
+  };
+  const std::vector<Case> cases = {
+      {"box", "0.1 -0.1 0.1", "<visual>: <box> size must be a finite number > 0"},
+      {"box", "0 0.1 0.1", "<visual>: <box> size must be a finite number > 0"},
+      {"cyl_radius", "-0.05", "<collision>: <cylinder> radius must be a finite number > 0"},
+      {"cyl_length", "0", "<collision>: <cylinder> length must be a finite number > 0"},
+      {"sphere", "-1", "<collision>: <sphere> radius must be a finite number > 0"},
+      {"scale", "1 1 -1", "<visual>: <mesh> scale must be a finite number > 0"},
+  };
+  int k = 0;
+  for (const Case& c : cases) {
+    SCOPED_TRACE(c.key + " = " + c.value);
+    const ModelRun r = model(dir, "geometry" + std::to_string(k++), urdf({{c.key, c.value}}));
+    EXPECT_EQ(r.result.exitCode, 2) << r.result.err;
+    EXPECT_NE(r.result.err.find(r.path + ": link 'arm' " + c.reason), std::string::npos)
+        << r.result.err;
+  }
+  // the mesh file missing, of an unknown format, or in a package that is no ancestor folder
+  std::string missing = urdf({});
+  missing.replace(missing.find("arm.stl"), 7, "meshes/gone.stl");
+  const ModelRun gone = model(dir, "missing", missing);
+  EXPECT_EQ(gone.result.exitCode, 2) << gone.result.err;
+  EXPECT_NE(gone.result.err.find(gone.path + ": link 'arm' <visual>: mesh file '" + dir +
+                                 "/meshes/gone.stl' does not exist"),
+            std::string::npos)
+      << gone.result.err;
+  std::string unknown = urdf({});
+  unknown.replace(unknown.find("arm.stl"), 7, "arm.step");
+  test::writeFile(dir + "/arm.step", "ISO-10303-21;");
+  const ModelRun step = model(dir, "unknown", unknown);
+  EXPECT_EQ(step.result.exitCode, 2) << step.result.err;
+  EXPECT_NE(step.result.err.find(step.path + ": link 'arm' <visual>: mesh 'arm.step': unknown mesh "
+                                             "format 'step'"),
+            std::string::npos)
+      << step.result.err;
+  std::string package = urdf({});
+  package.replace(package.find("arm.stl"), 7, "package://no_such_package/arm.stl");
+  const ModelRun pkg = model(dir, "package", package);
+  EXPECT_EQ(pkg.result.exitCode, 2) << pkg.result.err;
+  EXPECT_NE(pkg.result.err.find(pkg.path + ": link 'arm' <visual>: mesh "
+                                           "'package://no_such_package/arm.stl': no folder named "
+                                           "'no_such_package' contains the URDF"),
+            std::string::npos)
+      << pkg.result.err;
+  // a visual's material needs a name (urdfdom would refuse the document without saying why)
+  std::string unnamed = urdf({});
+  unnamed.replace(unnamed.find("</visual>"), 0, "<material><color rgba=\"1 0 0 1\"/></material>");
+  const ModelRun mat = model(dir, "material", unnamed);
+  EXPECT_EQ(mat.result.exitCode, 2) << mat.result.err;
+  EXPECT_NE(mat.result.err.find("link 'arm' <visual> <material>: missing attribute 'name'"),
+            std::string::npos)
+      << mat.result.err;
 }
 
 TEST(UrdfHardening, PrintfConversionsInNames) {

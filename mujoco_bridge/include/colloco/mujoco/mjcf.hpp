@@ -20,8 +20,16 @@
 //   decomposition of the body's rotational inertia about its centre of mass (MuJoCo's own
 //   iterative one is less accurate). No geom contributes mass (inertiafromgeom="false").
 // - Every native frame becomes a site of the same name on its body; contact spheres and box
-//   soles are geoms named after their frame. A floor plane; small visual capsules along the
-//   links (contype = conaffinity = 0, no mass); motors (gear 1) on the actuated joints, named like
+//   soles are geoms named after their frame. A floor plane; the links' URDF <visual> elements
+//   (model.visuals) as geoms "LINK/visualK" (K counting a link's visuals from 0) of their colour
+//   in group 1 (box, cylinder, sphere, or a <mesh> asset:
+//   binary STL and OBJ referenced by their absolute path, other formats converted to STL, see
+//   MjcfOptions::meshFolder); a body none of whose links has a visual is drawn as its
+//   inertia-equivalent box instead. Small capsules along the links (drawn for massless links,
+//   otherwise group 3: colliding with MjcfOptions::linkCollision only). Every drawn geom has
+//   contype = conaffinity = 0 and no mass. Visuals of a merged massless body (below) are left out,
+//   as its frames are. With MjcfOptions::collisionGeoms, the URDF <collision> elements as geoms
+//   "LINK/collisionK" in group 2, translucent. Motors (gear 1) on the actuated joints, named like
 //   the joint, ctrlrange = MjcfOptions::ctrlLower/ctrlUpper or ±effort limit when finite; the
 //   joints' armature (reflected rotor inertia), damping and frictionloss; a light and a camera.
 #pragma once
@@ -85,19 +93,31 @@ struct MjcfOptions {
   /// ctrlrange of the motors, dim nv (empty: ±model.effortLimit); an infinite pair leaves the
   /// motor unlimited.
   std::vector<double> ctrlLower, ctrlUpper;
-  /// for rendering: each body with mass as its inertia-equivalent box, spheres at the joints, and
-  /// capsules along massless links (the capsules of bodies with a box are group 3: not drawn, and
-  /// colliding only with linkCollision)
+  /// for rendering: each body's URDF visuals, or its inertia-equivalent box when none of its
+  /// links has a visual; spheres at the joints and capsules along massless links (the spheres and
+  /// capsules of bodies with a box or visuals are group 3: not drawn, and colliding only with
+  /// linkCollision)
   bool visualGeoms = true;
+  /// Also draw the URDF <collision> elements (model.collisions): group 2, translucent
+  /// (collisionRgba), contype = conaffinity = 0, no mass. They take no part in contact.
+  bool collisionGeoms = false;
+  Eigen::Vector4d collisionRgba = Eigen::Vector4d(0.9, 0.4, 0.1, 0.4);  ///< RGBA in [0, 1]
+  /// Folder for the STL files that meshes MuJoCo cannot read (COLLADA, ASCII STL, PLY, ...) are
+  /// converted to at export time, through Assimp (created if missing); empty: $TMPDIR/
+  /// colloco-meshes. A converted file is named after its source's stem and a hash of its bytes
+  /// and reused by later exports; the MJCF names it by its absolute path.
+  std::string meshFolder;
   double visualRadius = 0.0;  ///< capsule radius [m]; <= 0: 1.5 % of the model's extent
   int offscreenWidth = 640;   ///< <visual><global offwidth offheight>, pixels
   int offscreenHeight = 480;
 };
 
 /// The MJCF document for `model` as described at the top of this file. Deterministic: the same
-/// model and options give the same string. Throws std::invalid_argument when an option names an
-/// unknown frame, a name collides, a value is not finite or positive where it must be, or a
-/// floating base does not have the six-virtual-body form of model.hpp.
+/// model, options and mesh files give the same string. Throws std::invalid_argument when an
+/// option names an unknown frame, a name collides, a value is not finite or positive where it
+/// must be, a floating base does not have the six-virtual-body form of model.hpp, or a mesh
+/// cannot be read or converted (the message names the mesh file and its link); OutputError when
+/// a converted mesh cannot be written.
 std::string exportMjcf(const Model& model, const MjcfOptions& options = {});
 
 /// Writes `content` to `path` atomically: a temporary file in the same folder, then a rename, so

@@ -6,6 +6,8 @@
 // merged: the child's inertia is added to its parent body and the child becomes a frame.
 // A floating base is six virtual one-dof bodies above the root link: translations along world
 // x, y, z, then rotations about z, y, x (yaw, pitch, roll), the last carrying the root link.
+// The links' <visual> and <collision> elements are kept for drawing (Model::visuals,
+// Model::collisions); they play no part in the dynamics.
 #pragma once
 
 #include <limits>
@@ -32,6 +34,36 @@ struct Frame {
   int body = -1;       ///< body the frame is attached to, −1 for the world
   SE3 placement;       ///< pose of the frame in the body's frame
   bool isLink = true;  ///< a URDF link (true) or a point added later, e.g. a contact (false)
+};
+
+/// The shape of a URDF <visual> or <collision> element in its own frame, with URDF's
+/// conventions: a box and a sphere centred at the origin, a cylinder centred at the origin along
+/// its z axis, a mesh in its file's coordinates scaled by `meshScale`.
+struct Geometry {
+  enum class Type { Box, Cylinder, Sphere, Mesh };
+  Type type = Type::Box;
+  Vec3 boxSize = Vec3::Zero();    ///< Box: full edge lengths along x, y, z [m], each > 0
+  double radius = 0.0;            ///< Cylinder and Sphere: radius [m], > 0
+  double length = 0.0;            ///< Cylinder: length along its z axis [m], > 0
+  std::string meshFile;           ///< Mesh: absolute, normalized path of an existing file
+  Vec3 meshScale = Vec3::Ones();  ///< Mesh: factors along the mesh's x, y, z, each > 0
+};
+
+/// RGBA colour in [0, 1] of a <visual> without a <material> colour, and of every <collision>.
+extern const Eigen::Vector4d kDefaultVisualRgba;
+
+/// A URDF <visual> or <collision> element, attached to the native body that carries its link.
+struct LinkShape {
+  std::string link;   ///< URDF link the element belongs to
+  std::string name;   ///< the element's name attribute (empty when it has none)
+  int body = -1;      ///< body it moves with, −1 for the world (the root link of a fixed base)
+  SE3 placement;      ///< pose of the geometry's frame in the body's frame: the element's <origin>
+                      ///< composed with its link's placement (through merged fixed joints)
+  Geometry geometry;  ///< the element's <geometry>
+  /// Colour, RGBA in [0, 1]: a <visual>'s <material> <color>, given inline or by the name of a
+  /// top-level <material>; kDefaultVisualRgba without one (a texture alone) and for collisions.
+  Eigen::Vector4d rgba = kDefaultVisualRgba;
+  std::string material;  ///< name of the <visual>'s material (empty when none)
 };
 
 struct Model {
@@ -73,6 +105,12 @@ struct Model {
   std::vector<int> subtreeEnd;  ///< bodies i..subtreeEnd[i]-1 form the subtree of i
 
   std::vector<Frame> frames;  ///< every URDF link, then added frames
+  /// Every link's <visual> elements, in the URDF's order of links (the depth-first walk) and of
+  /// the elements within a link. For drawing only: they change no mass or inertia.
+  std::vector<LinkShape> visuals;
+  /// Every link's <collision> elements, in the same order. Kept for drawing (MjcfOptions::
+  /// collisionGeoms); contact with the floor is the scenario's contact geoms.
+  std::vector<LinkShape> collisions;
   Vec3 gravity = Vec3(0.0, 0.0, -9.81);
   /// v_s of the smoothed Coulomb friction −f tanh(v / v_s) [rad/s or m/s]: the friction torque
   /// reaches 76 % of f at |v| = v_s and 99.5 % at 3 v_s. Smaller is closer to dry friction and
@@ -126,8 +164,16 @@ struct UrdfOptions {
 };
 
 /// Reads a URDF file into a Model. Throws ModelError naming the file, element and reason.
+///
+/// Mesh file names of <visual> and <collision> are resolved to absolute paths: a relative name
+/// against the URDF's folder, "file://PATH" as PATH, and "package://NAME/REST" against the
+/// nearest ancestor folder of the URDF (the URDF's own folder included) whose name is NAME, the
+/// package's root in a ROS layout. A mesh file that does not exist, an extension that is not a
+/// mesh format (stl, obj, dae, ply, off, 3ds, fbx, gltf, glb), a package that is no ancestor, and a
+/// size, radius, length or scale that is not > 0 are ModelErrors naming the file and the link.
 Model loadUrdf(const std::string& path, const UrdfOptions& options = {});
-/// Same from a URDF document in memory; `sourceName` is used in messages.
+/// Same from a URDF document in memory; `sourceName` is used in messages, and relative mesh names
+/// are resolved against its folder (the current directory when it names none).
 Model loadUrdfString(const std::string& xml, const UrdfOptions& options = {},
                      const std::string& sourceName = "<string>");
 
