@@ -9,7 +9,7 @@
      <leg>_foot is the centre of the 0.02 m foot sphere (fixed joint <leg>_foot_fixed). -->
 <robot name="a1_class_quadruped">
   <!-- visual colours; the shapes are drawn only (README.md: Visuals) -->
-  <material name="body"><color rgba="0.18 0.18 0.20 1"/></material>
+  <material name="body"><color rgba="0.32 0.33 0.36 1"/></material>
   <material name="dark"><color rgba="0.12 0.12 0.13 1"/></material>
   <material name="silver"><color rgba="0.70 0.71 0.74 1"/></material>
   <material name="foot"><color rgba="0.05 0.05 0.05 1"/></material>

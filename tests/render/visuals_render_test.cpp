@@ -170,6 +170,17 @@ TEST(RenderVisuals, ShippedModelsDrawEachLinkWhereItIs) {
       }
     }
     expectEachLinkDrawnWhereTheModelPutsIt(model, m.get());
+    // the whole robot with its own colours (saved when COLLOCO_RENDER_DUMP names a folder)
+    if (const char* dir = std::getenv("COLLOCO_RENDER_DUMP")) {
+      mj::DataPtr d = mj::makeData(m.get());
+      VecX q = pose(model);
+      if (model.floatingBase) q.segment<3>(3).setZero();
+      setPose(model, m.get(), d.get(), q);
+      mj::RenderOptions o = mj::RenderOptions::highQuality(480, 360);
+      o.camera.azimuth = 135;
+      mj::Renderer renderer(m.get(), o);
+      mj::writePng(std::string(dir) + "/" + model.name + "_visuals.png", renderer.render(d.get()));
+    }
   }
 }
 
