@@ -363,10 +363,23 @@ class Writer {
     center_ = 0.5 * (lo + hi);
     extent_ = std::max(0.1, 0.5 * (hi - lo).norm());
     radius_ = opt_.visualRadius > 0.0 ? opt_.visualRadius : 0.015 * extent_;
-    // a fixed-base model may hang below z = 0 (e.g. a leg from its pelvis): floor beneath it
+    // a fixed-base model may hang below z = 0 (e.g. a leg from its pelvis): floor beneath it,
+    // and beneath the drawn primitive visuals (their bounding spheres; meshes are not read here)
+    double lowest = lo.z();
+    if (opt_.visualGeoms) {
+      for (const LinkShape& v : model_.visuals) {
+        const Geometry& g = v.geometry;
+        const double r = g.type == Geometry::Type::Box        ? 0.5 * g.boxSize.norm()
+                         : g.type == Geometry::Type::Cylinder ? std::hypot(g.radius, 0.5 * g.length)
+                         : g.type == Geometry::Type::Sphere   ? g.radius
+                                                              : 0.0;
+        const SE3 M = v.body < 0 ? v.placement : data.oMi[v.body] * v.placement;
+        lowest = std::min(lowest, M.p.z() - r);
+      }
+    }
     floorHeight_ = std::isfinite(opt_.floorHeight) ? opt_.floorHeight
                    : model_.floatingBase           ? 0.0
-                                                   : std::min(0.0, lo.z() - 0.05 * extent_);
+                                                   : std::min(0.0, lowest - 0.05 * extent_);
   }
 
   std::string contactAttributes() const {

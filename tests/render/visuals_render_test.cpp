@@ -211,6 +211,28 @@ TEST(RenderVisuals, ExportCarriesTheUrdfColoursAndNoMass) {
   }
 }
 
+TEST(RenderVisuals, FixedBaseFloorIsBelowTheVisuals) {
+  // the kick leg hangs from its pelvis; its foot box reaches 0.07 m below the ankle
+  const Model model = loadUrdf(std::string(COLLOCO_MODELS_DIR) + "/kick_leg/leg.urdf");
+  mj::ModelPtr m = mj::loadXmlString(mj::exportMjcf(model), "leg.xml");
+  mj::DataPtr d = mj::makeData(m.get());
+  mj_kinematics(m.get(), d.get());
+  const int floor = mj_name2id(m.get(), mjOBJ_GEOM, "floor");
+  ASSERT_GE(floor, 0);
+  const int foot = mj_name2id(m.get(), mjOBJ_GEOM, "ankle/visual0");
+  ASSERT_GE(foot, 0);
+  // the box is axis-aligned at q = 0: its bottom face is half its height below its centre
+  const double bottom = d->geom_xpos[3 * foot + 2] - m->geom_size[3 * foot + 2];
+  EXPECT_NEAR(bottom, -0.4365 - 0.449 - 0.07, 1e-9);
+  EXPECT_LT(d->geom_xpos[3 * floor + 2], bottom);
+  for (int g = 0; g < m->ngeom; ++g) {
+    const char* name = mj_id2name(m.get(), mjOBJ_GEOM, g);
+    if (name && std::strstr(name, "/visual")) {
+      EXPECT_LT(d->geom_xpos[3 * floor + 2], d->geom_xpos[3 * g + 2] - m->geom_rbound[g]) << name;
+    }
+  }
+}
+
 TEST(RenderVisuals, StlObjAndColladaMeshesLoadAndShowTheirColours) {
   const Model model = loadUrdf(kMeshRobot, {true});
   const std::string folder = test::makeTempDir("colloco-meshes") + "/converted";

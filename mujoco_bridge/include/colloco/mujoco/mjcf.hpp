@@ -67,7 +67,8 @@ struct MjcfOptions {
   bool floor = true;                     ///< a plane z = 0 that the contact geoms touch
   std::string floorName = "floor";       ///< geom name of the floor
   /// Height of the floor plane [m]; NaN: 0 with a floating base, and with a fixed base just below
-  /// the model's lowest point at q = 0 (or 0 if that is higher).
+  /// the model's lowest point at q = 0, its drawn box, cylinder and sphere visuals included (or 0
+  /// if that is higher).
   double floorHeight = std::numeric_limits<double>::quiet_NaN();
   /// > 0: the floor is a height field "terrain" of terrainCells × terrainCells points over
   /// [−terrainHalfSize, terrainHalfSize]² (x, y) instead of a plane, its surface at
