@@ -149,6 +149,28 @@ TEST(Visuals, MeshPathsAreResolvedToAbsoluteFiles) {
   EXPECT_EQ(m.collisions[0].geometry.type, Geometry::Type::Sphere);
 }
 
+TEST(Visuals, FileUrlsAndLoadingFromAStringResolveMeshes) {
+  const std::string meshes = std::string(COLLOCO_TEST_DATA_DIR) + "/mesh_robot/meshes";
+  const std::string absolute =
+      std::filesystem::absolute(meshes + "/cube.obj").lexically_normal().string();
+  const std::string urdf = R"(<robot name="one"><link name="base"/>
+    <link name="a"><inertial><mass value="1"/>
+      <inertia ixx="0.01" ixy="0" ixz="0" iyy="0.01" iyz="0" izz="0.01"/></inertial>
+      <visual><geometry><mesh filename="file://)" +
+                           absolute + R"("/></geometry></visual>
+      <visual><geometry><mesh filename="tetrahedron.stl"/></geometry></visual></link>
+    <joint name="j" type="continuous"><parent link="base"/><child link="a"/>
+      <axis xyz="0 1 0"/></joint></robot>)";
+  // relative names against the folder of the source name given
+  const Model m = loadUrdfString(urdf, {}, meshes + "/in_memory.urdf");
+  ASSERT_EQ(m.visuals.size(), 2u);
+  EXPECT_EQ(m.visuals[0].geometry.meshFile, absolute);
+  EXPECT_EQ(m.visuals[1].geometry.meshFile,
+            std::filesystem::absolute(meshes + "/tetrahedron.stl").lexically_normal().string());
+  // from another folder the relative name is missing
+  EXPECT_THROW(loadUrdfString(urdf, {}, "/nonexistent/in_memory.urdf"), ModelError);
+}
+
 void expectModelError(const std::string& text, const std::string& source,
                       const std::string& expected) {
   try {

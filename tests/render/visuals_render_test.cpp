@@ -385,6 +385,39 @@ TEST(RenderVisuals, CollisionShapesAreAnOptionTranslucentInGroupTwo) {
   EXPECT_GT(differing, 500);
 }
 
+TEST(RenderVisuals, AsciiStlIsConvertedForMuJoCo) {
+  // MuJoCo 2.2.2 reads binary STL only: an ASCII one goes through Assimp
+  const std::string dir = test::makeTempDir("colloco-ascii-stl");
+  std::string stl = "solid tetrahedron\n";
+  const double v[4][3] = {
+      {0.05, 0.05, 0.05}, {0.05, -0.05, -0.05}, {-0.05, 0.05, -0.05}, {-0.05, -0.05, 0.05}};
+  const int faces[4][3] = {{0, 1, 2}, {0, 3, 1}, {0, 2, 3}, {1, 3, 2}};
+  for (const auto& f : faces) {
+    stl += " facet normal 0 0 0\n  outer loop\n";
+    for (int k : f)
+      stl += "   vertex " + std::to_string(v[k][0]) + " " + std::to_string(v[k][1]) + " " +
+             std::to_string(v[k][2]) + "\n";
+    stl += "  endloop\n endfacet\n";
+  }
+  stl += "endsolid tetrahedron\n";
+  test::writeFile(dir + "/ascii.stl", stl);
+  test::writeFile(dir + "/robot.urdf", R"(<robot name="ascii"><link name="base"/>
+    <link name="arm"><inertial><mass value="1"/>
+      <inertia ixx="0.01" ixy="0" ixz="0" iyy="0.01" iyz="0" izz="0.01"/></inertial>
+      <visual><geometry><mesh filename="ascii.stl"/></geometry></visual></link>
+    <joint name="j" type="continuous"><parent link="base"/><child link="arm"/>
+      <axis xyz="0 1 0"/></joint></robot>)");
+  const Model model = loadUrdf(dir + "/robot.urdf");
+  mj::MjcfOptions mo;
+  mo.meshFolder = dir + "/converted";
+  const std::string xml = mj::exportMjcf(model, mo);
+  EXPECT_EQ(xml.find("file=\"" + dir + "/ascii.stl\""), std::string::npos) << "not as it is";
+  EXPECT_NE(xml.find("file=\"" + dir + "/converted/ascii-"), std::string::npos) << xml;
+  mj::ModelPtr m = mj::loadXmlString(xml, "ascii.xml");
+  ASSERT_EQ(m->nmesh, 1);
+  EXPECT_EQ(m->mesh_facenum[0], 4);
+}
+
 TEST(RenderVisuals, UnreadableMeshIsAnExportErrorNamingTheLinkAndFile) {
   // a file with a mesh extension that Assimp cannot read
   const std::string dir = test::makeTempDir("colloco-bad-mesh");
