@@ -177,6 +177,7 @@ def test_saved_solution_is_the_cli_file(bryson, cli, tmp_path):
     for key in ("objective", "iterations", "status"):
         assert ours["solve"][key] == theirs["solve"][key]
     ours.pop("solve"), theirs.pop("solve")  # the rest of "solve" is timing
+    assert isinstance(theirs.pop("run_id"), str)  # the CLI stamps the command's run id
     assert ours == theirs  # the same document, paths relative to each file's folder
 
 

@@ -500,6 +500,9 @@ TEST_F(RobustnessCli, TerrainIsSeededNoiseOnAHeightField) {
     ASSERT_TRUE(r.exitCode == 0 || r.exitCode == 1) << r.err;
     runs[k] = readJson(out + "/robustness.json");
   }
+  EXPECT_NE(runs[0]["run_id"], runs[1]["run_id"]);
+  runs[0].erase("run_id");
+  runs[1].erase("run_id");
   EXPECT_EQ(runs[0].dump(), runs[1].dump());
   const json& s = runs[0];
   ASSERT_EQ(s["sample_results"].size(), 3u);
