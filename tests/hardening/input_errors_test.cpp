@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "support/run_command.hpp"
+#include "support/scenario_copy.hpp"
 
 namespace colloco {
 namespace {
@@ -20,18 +21,8 @@ namespace fs = std::filesystem;
 const std::string kModels = COLLOCO_MODELS_DIR;
 const std::string kSource = COLLOCO_SOURCE_DIR;
 
-std::string readText(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  std::stringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
-
-std::string replaced(std::string text, const std::string& from, const std::string& to) {
-  const size_t at = text.find(from);
-  if (at == std::string::npos) throw std::runtime_error("test set-up: '" + from + "' not found");
-  return text.replace(at, from.size(), to);
-}
+using test::readText;
+using test::replaced;
 
 // The Bryson-Denham scenario (a slider, solved in milliseconds) with absolute model paths.
 std::string brysonDenham() {

@@ -10,6 +10,7 @@
 #include <string>
 
 #include "support/run_command.hpp"
+#include "support/scenario_copy.hpp"
 
 namespace colloco {
 namespace {
@@ -19,18 +20,8 @@ namespace fs = std::filesystem;
 const std::string kModels = COLLOCO_MODELS_DIR;
 const std::string kSource = COLLOCO_SOURCE_DIR;
 
-std::string readText(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  std::stringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
-
-std::string replaced(std::string text, const std::string& from, const std::string& to) {
-  const size_t at = text.find(from);
-  if (at == std::string::npos) throw std::runtime_error("test set-up: '" + from + "' not found");
-  return text.replace(at, from.size(), to);
-}
+using test::readText;
+using test::replaced;
 
 test::CommandResult colloco(const std::string& args) {
   return test::runCommand(test::collocoBinary() + " " + args);

@@ -6,16 +6,25 @@
 #include <filesystem>
 #include <fstream>
 #include <sstream>
+#include <stdexcept>
 #include <string>
 
 namespace colloco::test {
 
 /// The whole text of a file.
 inline std::string readText(const std::string& path) {
-  std::ifstream in(path);
+  std::ifstream in(path, std::ios::binary);
   std::stringstream s;
   s << in.rdbuf();
   return s.str();
+}
+
+/// `text` with the first `from` replaced by `to`; throws when `from` is not in it (the test's
+/// set-up no longer matches the file it edits).
+inline std::string replaced(std::string text, const std::string& from, const std::string& to) {
+  const size_t at = text.find(from);
+  if (at == std::string::npos) throw std::runtime_error("test set-up: '" + from + "' not found");
+  return text.replace(at, from.size(), to);
 }
 
 /// The scenario as a YAML tree whose model files (urdf, actuators, muscles) are absolute, so that
