@@ -207,14 +207,19 @@ struct Builder {
   // The link's <visual> and <collision> elements, placed on body `body` at bodyMlink.
   void addShapes(const urdf::Link& link, int body, const SE3& bodyMlink) {
     const std::string where = "link '" + link.name + "'";
-    for (const auto& visual : link.visual_array) {
-      if (!visual) continue;
+    // what a <visual> and a <collision> have in common: name, pose and geometry
+    const auto placed = [&](const auto& element, const char* kind) {
       LinkShape shape;
       shape.link = link.name;
-      shape.name = visual->name;
+      shape.name = element.name;
       shape.body = body;
-      shape.placement = bodyMlink * toSE3(visual->origin);
-      shape.geometry = geometry(visual->geometry.get(), where + " <visual>");
+      shape.placement = bodyMlink * toSE3(element.origin);
+      shape.geometry = geometry(element.geometry.get(), where + " " + kind);
+      return shape;
+    };
+    for (const auto& visual : link.visual_array) {
+      if (!visual) continue;
+      LinkShape shape = placed(*visual, "<visual>");
       shape.material = visual->material_name;
       if (visual->material && coloredMaterials.count(visual->material_name)) {
         const urdf::Color& c = visual->material->color;
@@ -224,16 +229,8 @@ struct Builder {
       }
       model.visuals.push_back(shape);
     }
-    for (const auto& collision : link.collision_array) {
-      if (!collision) continue;
-      LinkShape shape;
-      shape.link = link.name;
-      shape.name = collision->name;
-      shape.body = body;
-      shape.placement = bodyMlink * toSE3(collision->origin);
-      shape.geometry = geometry(collision->geometry.get(), where + " <collision>");
-      model.collisions.push_back(shape);
-    }
+    for (const auto& collision : link.collision_array)
+      if (collision) model.collisions.push_back(placed(*collision, "<collision>"));
   }
 
   // One step of the depth-first walk over the URDF tree: a link to add as part of body `body`
