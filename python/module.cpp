@@ -838,9 +838,10 @@ The replay at every control instant: {"t": (n,), "joints": names, "q", "q_plan",
                 run::renderSettings(r.scenario->run.render, r.scenario->run.file);
             py::gil_scoped_release release;
             auto mjm = mj::loadXmlString(r.replay.replay.mjcf, "model.xml");
-            const auto frames = mj::replayFrames(r.replay.replay.result, render.fps / render.speed);
-            return mj::writeReplayVideo(path, *r.replay.input.model, mjm.get(), frames,
-                                        run::videoOptions(render));
+            const auto frames = run::videoFrames(r.replay, render.fps / render.speed);
+            return mj::writeReplayVideo(
+                path, *r.replay.input.model, mjm.get(), frames,
+                run::videoOptions(render, !r.replay.replay.result.metrics.feet.empty()));
           },
           py::arg("path"), R"doc(
 Renders the replay (MuJoCo offscreen, the plan as a ghost) to an MP4 file with the scenario's
@@ -932,10 +933,11 @@ the GIL.)doc");
           const run::RenderSettings rs = run::renderSettings(sc->run.render, sc->run.file);
           py::gil_scoped_release release;
           auto mjm = mj::loadXmlString(report->replay.replay.mjcf, "model.xml");
-          const auto frames = mj::replayFrames(report->replay.replay.result, rs.fps / rs.speed);
-          mj::writeReplayVideo((std::filesystem::path(report->outDir) / "video.mp4").string(),
-                               *report->replay.input.model, mjm.get(), frames,
-                               run::videoOptions(rs));
+          const auto frames = run::videoFrames(report->replay, rs.fps / rs.speed);
+          mj::writeReplayVideo(
+              (std::filesystem::path(report->outDir) / "video.mp4").string(),
+              *report->replay.input.model, mjm.get(), frames,
+              run::videoOptions(rs, !report->replay.replay.result.metrics.feet.empty()));
         }
         return py::make_tuple(sol, report);
       },

@@ -42,12 +42,16 @@ replay:
   control_rate: 2000          # references at every MuJoCo step: the kick moves 0.01 rad in 0.5 ms
   gains: {frequency: 30, damping_ratio: 1}
   muscles: in_loop
+  # a size-5 football rests where the shoe ends the kick; MuJoCo follows the strike for 50 ms with
+  # the leg's last torques held and reports the ball's launch speed against the shoe's speed
+  ball: {striker: ankle, radius: 0.11, mass: 0.43, follow_through: 0.05}
 validation:
   joint_rms_rad: {max: 0.01}
   fell: {equals: false}
   reserve_to_muscle_ratio: {max: 0.1}
   feedforward_beyond_drive_fraction: {max: 0.0}   # the drives can give the planned torques
+  ball_hit: {equals: true}                         # the simulated shoe reaches the ball
 render:
   speed: 0.1          # the kick lasts about 0.23 s: show it ten times slower
   snapshots: 6
-  camera: {azimuth: 90, elevation: -8, distance: 2.2}
+  camera: {azimuth: 90, elevation: -8}

@@ -61,6 +61,8 @@ endforeach()
 # The robustness tests also summarize hand-made sweep documents (colloco::run), and the bench
 # test expects `colloco bench` to refuse Debug builds.
 target_link_libraries(robustness_tests PRIVATE colloco::run)
+# the render tests check the video frames and filmstrip times that colloco::run makes
+target_link_libraries(render_tests PRIVATE colloco::run)
 target_compile_definitions(robustness_tests PRIVATE COLLOCO_BUILD_TYPE="${CMAKE_BUILD_TYPE}")
 
 # `cmake --install` into a scratch prefix, then an out-of-tree consumer built against it (and

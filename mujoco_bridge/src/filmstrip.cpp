@@ -162,20 +162,30 @@ Image renderReplayFilmstrip(const Model& model, const mjModel* m,
   if (frames.empty()) throw std::invalid_argument("filmstrip: no replay frames");
   if (options.snapshots < 1) throw std::invalid_argument("filmstrip: snapshots must be >= 1");
   FramePoser poser(model, m);
-  Renderer renderer(m, options.render);
+  RenderOptions ro = options.render;
+  ro.camera = framedCamera(model, m, frames, ro.camera, double(ro.width) / ro.height);
+  Renderer renderer(m, ro);
   DataPtr sim = makeData(m), plan = makeData(m);
-  const int n = options.snapshots;
   const int last = static_cast<int>(frames.size()) - 1;
-  std::vector<Image> shots;
-  char label[64];
-  for (int k = 0; k < n; ++k) {
-    const int index = n == 1 ? 0 : static_cast<int>(std::lround(double(k) * last / (n - 1)));
-    const ReplayFrame& f = frames[index];
-    const bool hasPlan = poser.pose(f, sim.get(), options.ghost ? plan.get() : nullptr);
-    if (options.timeLabel) std::snprintf(label, sizeof(label), "t = %.2f s", f.t);
-    shots.push_back(
-        renderer.render(sim.get(), hasPlan ? plan.get() : nullptr, options.timeLabel ? label : ""));
+  std::vector<int> indices;
+  if (options.times.empty()) {
+    const int n = options.snapshots;
+    for (int k = 0; k < n; ++k)
+      indices.push_back(n == 1 ? 0 : static_cast<int>(std::lround(double(k) * last / (n - 1))));
+  } else {
+    for (double t : options.times) {
+      if (!std::isfinite(t)) throw std::invalid_argument("filmstrip: snapshot time not finite");
+      // the frame nearest to t (frames are in increasing time)
+      int best = 0;
+      for (int i = 1; i <= last; ++i)
+        if (std::abs(frames[i].t - t) < std::abs(frames[best].t - t)) best = i;
+      indices.push_back(best);
+    }
   }
+  std::vector<Image> shots;
+  for (int index : indices)
+    shots.push_back(poser.render(renderer, frames[index], sim.get(), plan.get(), options.ghost,
+                                 options.timeLabel));
   return composeFilmstrip(shots, options.strip);
 }
 

@@ -172,12 +172,21 @@ class Writer {
     if (opt_.noslipIterations > 0) o << " noslip_iterations=\"" << opt_.noslipIterations << "\"";
     o << "/>\n";
     o << "  <visual>\n    <global offwidth=\"" << opt_.offscreenWidth << "\" offheight=\""
-      << opt_.offscreenHeight << "\"/>\n    <headlight ambient=\"0.3 0.3 0.3\"/>\n  </visual>\n";
+      << opt_.offscreenHeight << "\"/>\n"
+      << "    <headlight ambient=\"0.25 0.25 0.25\" diffuse=\"0.35 0.35 0.35\" "
+         "specular=\"0.05 0.05 0.05\"/>\n"
+      << "    <quality shadowsize=\"2048\"/>\n  </visual>\n";
     o << "  <asset>\n"
       << "    <texture name=\"grid\" type=\"2d\" builtin=\"checker\" rgb1=\"0.2 0.3 0.4\" "
          "rgb2=\"0.1 0.15 0.2\" width=\"512\" height=\"512\"/>\n"
       << "    <material name=\"grid\" texture=\"grid\" texrepeat=\"8 8\" texuniform=\"true\" "
-         "reflectance=\"0.1\"/>\n";
+         "reflectance=\"0.1\"/>\n"
+      << "    <texture name=\"sky\" type=\"skybox\" builtin=\"gradient\" rgb1=\"0.62 0.76 0.92\" "
+         "rgb2=\"0.16 0.2 0.28\" width=\"256\" height=\"256\"/>\n";
+    if (opt_.ball.enabled)
+      o << "    <texture name=\"ball\" type=\"cube\" builtin=\"checker\" rgb1=\"0.95 0.95 0.95\" "
+           "rgb2=\"0.12 0.12 0.14\" width=\"64\" height=\"64\"/>\n"
+        << "    <material name=\"ball\" texture=\"ball\" specular=\"0.3\"/>\n";
     if (opt_.floor && opt_.terrainCells > 0)
       o << "    <hfield name=\"terrain\" nrow=\"" << opt_.terrainCells << "\" ncol=\""
         << opt_.terrainCells << "\" size=\"" << num(opt_.terrainHalfSize) << " "
@@ -186,8 +195,12 @@ class Writer {
     o << meshAssets_;
     o << "  </asset>\n";
     o << "  <worldbody>\n";
-    o << "    <light name=\"sun\" directional=\"true\" pos=\"0 0 " << num(center_.z() + 4 * extent_)
-      << "\" dir=\"0 0 -1\"/>\n";
+    // the key light from above the camera's side (−y), a little ahead: shadows fall behind and
+    // to the right of the robot
+    const Vec3 keyDir = Vec3(-0.3, 0.6, -1.0).normalized();
+    o << "    <light name=\"sun\" directional=\"true\" castshadow=\"true\" pos=\""
+      << vec(center_ - 4 * extent_ * keyDir) << "\" dir=\"" << vec(keyDir)
+      << "\" diffuse=\"0.75 0.75 0.72\" specular=\"0.2 0.2 0.2\"/>\n";
     if (opt_.floor && opt_.terrainCells > 0) {
       // data 1/2 everywhere is the flat floor: the surface is at pos_z + d · elevation
       o << "    <geom name=\"" << escape(opt_.floorName) << "\" type=\"hfield\" hfield=\"terrain\""
@@ -203,7 +216,9 @@ class Writer {
     }
     if (!model_.floatingBase) writeCamera("    ", "fixed");
     writeRootBody();
+    if (opt_.ball.enabled) writeBall();
     o << "  </worldbody>\n";
+    writeTendons();
     if (opt_.actuators) writeActuators();
     o << "</mujoco>\n";
     return o.str();
@@ -277,6 +292,54 @@ class Writer {
     collisionNames_ = shapeNames(model_.collisions, "collision");
     if (opt_.floor && geomNames.count(opt_.floorName))
       fail("floor name '" + opt_.floorName + "' collides with a contact geom");
+    std::set<std::string> tendonNames;
+    for (const TendonPath& t : opt_.tendons) {
+      if (t.name.empty()) fail("a drawn tendon has no name");
+      if (!tendonNames.insert(t.name).second) fail("two drawn tendons named '" + t.name + "'");
+      if (t.points.size() < 2) fail("tendon '" + t.name + "' needs at least two points");
+      if (!(t.width > 0.0) || !std::isfinite(t.width))
+        fail("tendon '" + t.name + "': width must be > 0");
+      if (!t.rgba.allFinite() || t.rgba.minCoeff() < 0.0 || t.rgba.maxCoeff() > 1.0)
+        fail("tendon '" + t.name + "': colour outside [0, 1]");
+      for (const TendonPoint& p : t.points) {
+        if (model_.frameIndex(p.frame) < 0)
+          fail("tendon '" + t.name + "' on unknown frame '" + p.frame + "'");
+        if (onMergedBody(p.frame))
+          fail("tendon '" + t.name + "' on frame '" + p.frame + "' of a massless body");
+        if (!p.point.allFinite()) fail("tendon '" + t.name + "': point not finite");
+      }
+    }
+    if (opt_.ball.enabled) {
+      const BallOptions& b = opt_.ball;
+      if (!(b.radius > 0.0) || !std::isfinite(b.radius)) fail("ball radius must be > 0");
+      if (!(b.mass > 0.0) || !std::isfinite(b.mass)) fail("ball mass must be > 0");
+      if (!b.position.allFinite()) fail("ball position not finite");
+      if (!(b.solref[0] > 0.0) || !(b.solref[1] > 0.0) || !b.solref.allFinite())
+        fail("ball solref must be two positive numbers");
+      const int f = model_.frameIndex(b.striker);
+      if (f < 0) fail("ball striker: unknown frame '" + b.striker + "'");
+      if (onMergedBody(b.striker)) fail("ball striker '" + b.striker + "' is on a massless body");
+      if (strikerShapes().empty())
+        fail("ball striker '" + b.striker +
+             "' has no <collision> or <visual> shape to strike with");
+      for (const LinkShape* shape : strikerShapes())
+        if (shape->geometry.type == Geometry::Type::Mesh)
+          fail("ball striker '" + b.striker +
+               "': a mesh cannot strike the ball; give the link a box, cylinder or sphere "
+               "<collision>");
+    }
+  }
+
+  // The shapes that strike the ball: the striker link's <collision> elements, else its <visual>
+  // ones.
+  std::vector<const LinkShape*> strikerShapes() const {
+    std::vector<const LinkShape*> out;
+    for (const auto* shapes : {&model_.collisions, &model_.visuals}) {
+      for (const LinkShape& s : *shapes)
+        if (s.link == opt_.ball.striker) out.push_back(&s);
+      if (!out.empty()) break;
+    }
+    return out;
   }
 
   // Whether the shapes of native body b are drawn: not on a merged massless body, whose frame
@@ -319,7 +382,8 @@ class Writer {
 
   // A non-colliding, massless geom of a URDF <visual> or <collision> on its body.
   std::string shapeGeom(const LinkShape& shape, const std::string& name,
-                        const Eigen::Vector4d& rgba, int group) const {
+                        const Eigen::Vector4d& rgba, int group,
+                        const std::string& contact = " contype=\"0\" conaffinity=\"0\"") const {
     const Geometry& g = shape.geometry;
     std::string out = "<geom name=\"" + escape(name) + "\" type=\"";
     switch (g.type) {
@@ -339,8 +403,8 @@ class Writer {
     if (!rgba.allFinite() || rgba.minCoeff() < 0.0 || rgba.maxCoeff() > 1.0)
       fail("link '" + shape.link + "': colour outside [0, 1]");
     return out + poseAttributes(shape.placement) + " rgba=\"" + num(rgba[0]) + " " + num(rgba[1]) +
-           " " + num(rgba[2]) + " " + num(rgba[3]) + "\" group=\"" + std::to_string(group) +
-           "\" contype=\"0\" conaffinity=\"0\"/>";
+           " " + num(rgba[2]) + " " + num(rgba[3]) + "\" group=\"" + std::to_string(group) + "\"" +
+           contact + "/>";
   }
 
   bool hasVisual(int b) const {
@@ -472,6 +536,26 @@ class Writer {
           out_ << indent << shapeGeom(shape, collisionNames_[k], opt_.collisionRgba, 2) << "\n";
       }
     }
+    for (const TendonPath& t : opt_.tendons) {
+      for (size_t k = 0; k < t.points.size(); ++k) {
+        const Frame& f = model_.frames[model_.frameIndex(t.points[k].frame)];
+        if (attachedTo(f) != b) continue;
+        out_ << indent << "<site name=\"" << escape(tendonSite(t, k)) << "\" pos=\""
+             << vec(f.placement.actPoint(t.points[k].point)) << "\" size=\"" << num(t.width)
+             << "\" group=\"3\"/>\n";
+      }
+    }
+    if (opt_.ball.enabled) {
+      const Frame& f = model_.frames[model_.frameIndex(opt_.ball.striker)];
+      if (attachedTo(f) == b) {
+        int k = 0;
+        for (const LinkShape* shape : strikerShapes())
+          out_ << indent
+               << shapeGeom(*shape, "ball_striker/" + std::to_string(k++), shape->rgba, 4,
+                            " contype=\"2\" conaffinity=\"2\" condim=\"3\"" + ballContact())
+               << "\n";
+      }
+    }
     for (size_t k = 0; k < model_.frames.size(); ++k) {
       const Frame& f = model_.frames[k];
       if (attachedTo(f) != b) continue;
@@ -505,6 +589,55 @@ class Writer {
   int attachedTo(const Frame& f) const {
     if (f.body >= 0 && merged(f.body)) return -2;
     return f.body;
+  }
+
+  static std::string tendonSite(const TendonPath& t, size_t k) {
+    return "tendon:" + t.name + ":" + std::to_string(k);
+  }
+
+  std::string ballContact() const {
+    return " friction=\"" + vec(opt_.friction) + "\" solref=\"" + num(opt_.ball.solref[0]) + " " +
+           num(opt_.ball.solref[1]) + "\"";
+  }
+
+  // The ball on its tee (BallOptions).
+  void writeBall() {
+    const BallOptions& b = opt_.ball;
+    const double bottom = b.position.z() - b.radius;
+    if (opt_.floor && bottom < floorHeight_ - 1e-9)
+      fail("the ball (centre z = " + num(b.position.z()) + ", radius " + num(b.radius) +
+           ") reaches below the floor (z = " + num(floorHeight_) + ")");
+    if (opt_.floor && bottom > floorHeight_ + 1e-3) {
+      const double r = std::min(0.015, 0.2 * b.radius);
+      out_ << "    <geom name=\"ball_tee\" type=\"cylinder\" fromto=\"" << num(b.position.x())
+           << " " << num(b.position.y()) << " " << num(floorHeight_) << " " << num(b.position.x())
+           << " " << num(b.position.y()) << " " << num(bottom) << "\" size=\"" << num(r)
+           << "\" rgba=\"0.85 0.55 0.2 1\" contype=\"1\" conaffinity=\"0\" condim=\"3\""
+           << contactAttributes() << "/>\n";
+    }
+    const double I = 2.0 / 3.0 * b.mass * b.radius * b.radius;
+    out_ << "    <body name=\"ball\" pos=\"" << vec(b.position) << "\">\n"
+         << "      <freejoint name=\"ball\"/>\n"
+         << "      <inertial pos=\"0 0 0\" mass=\"" << num(b.mass) << "\" diaginertia=\"" << num(I)
+         << " " << num(I) << " " << num(I) << "\"/>\n"
+         << "      <geom name=\"ball\" type=\"sphere\" size=\"" << num(b.radius)
+         << "\" material=\"ball\" contype=\"2\" conaffinity=\"3\" condim=\"3\"" << ballContact()
+         << "/>\n"
+         << "    </body>\n";
+  }
+
+  void writeTendons() {
+    if (opt_.tendons.empty()) return;
+    out_ << "  <tendon>\n";
+    for (const TendonPath& t : opt_.tendons) {
+      out_ << "    <spatial name=\"" << escape(t.name) << "\" width=\"" << num(t.width)
+           << "\" rgba=\"" << num(t.rgba[0]) << " " << num(t.rgba[1]) << " " << num(t.rgba[2])
+           << " " << num(t.rgba[3]) << "\">\n";
+      for (size_t k = 0; k < t.points.size(); ++k)
+        out_ << "      <site site=\"" << escape(tendonSite(t, k)) << "\"/>\n";
+      out_ << "    </spatial>\n";
+    }
+    out_ << "  </tendon>\n";
   }
 
   void writeRootBody() {

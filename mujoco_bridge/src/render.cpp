@@ -146,6 +146,17 @@ void Renderer::resetCamera() {
   impl_->autoDistance = -1;
 }
 
+void Renderer::setTendonColor(int tendon, const std::array<float, 4>& rgba) {
+  mjModel* m = impl_->model.get();
+  if (tendon < 0 || tendon >= m->ntendon)
+    throw std::out_of_range("render: tendon " + std::to_string(tendon) + " of " +
+                            std::to_string(m->ntendon));
+  for (float c : rgba)
+    if (!(c >= 0.0f && c <= 1.0f))
+      throw std::invalid_argument("render: tendon colour outside [0, 1]");
+  std::copy(rgba.begin(), rgba.end(), m->tendon_rgba + 4 * tendon);
+}
+
 namespace {
 // Radius of the sphere about `center` that holds the robot's geoms (not the world's: floor, ...).
 double robotRadius(const mjModel* m, const mjData* d, const double center[3]) {
@@ -164,7 +175,8 @@ double robotRadius(const mjModel* m, const mjData* d, const double center[3]) {
 }
 }  // namespace
 
-const Image& Renderer::render(mjData* d, mjData* ghost, const std::string& label) {
+const Image& Renderer::render(mjData* d, mjData* ghost, const std::string& label,
+                              const std::vector<Arrow>& arrows) {
   if (!d) throw std::invalid_argument("render: null mjData");
   Impl& r = *impl_;
   const mjModel* m = r.model.get();
@@ -222,6 +234,19 @@ const Image& Renderer::render(mjData* d, mjData* ghost, const std::string& label
       g.reflectance = 0;
       for (int k = 0; k < 3; ++k) g.pos[k] += static_cast<float>(options_.ghostOffset[k]);
     }
+  }
+
+  for (const Arrow& a : arrows) {
+    const double len = std::hypot(a.to[0] - a.from[0], a.to[1] - a.from[1], a.to[2] - a.from[2]);
+    if (!(len > 1e-6) || r.scene.ngeom >= r.scene.maxgeom) continue;
+    mjvGeom& g = r.scene.geoms[r.scene.ngeom];
+    const mjtNum size[3] = {0, 0, 0};
+    mjv_initGeom(&g, mjGEOM_ARROW, size, nullptr, nullptr, a.rgba.data());
+    const double width = a.width > 0 ? a.width : m->vis.scale.forcewidth * m->stat.meansize;
+    mjv_makeConnector(&g, mjGEOM_ARROW, width, a.from[0], a.from[1], a.from[2], a.to[0], a.to[1],
+                      a.to[2]);
+    g.category = mjCAT_DECOR;
+    ++r.scene.ngeom;
   }
 
   const mjrRect viewport = {0, 0, w, h};

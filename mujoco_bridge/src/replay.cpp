@@ -76,7 +76,8 @@ void Replayer::readState(const mjData* d, VecX& q, VecX& v) const {
 void Replayer::writeState(mjData* d, const VecX& q, const VecX& v) const {
   if (q.size() != model_.nv || v.size() != model_.nv)
     throw std::invalid_argument("replay: state of wrong dimension");
-  mju_zero(d->qpos, m_->nq);
+  // coordinates of other bodies (e.g. a free ball) at their rest pose, at rest
+  mju_copy(d->qpos, m_->qpos0, m_->nq);
   mju_zero(d->qvel, m_->nv);
   for (int i = 0; i < model_.nv; ++i) {
     d->qpos[qposAdr_[i]] = q[i];
@@ -104,6 +105,7 @@ ReplayResult Replayer::run(const Reference& reference, const ReplayOptions& opt)
     return g[i];
   };
   const int floor = mj_name2id(m_, mjOBJ_GEOM, opt.floorGeom.c_str());
+  const int ballBody = mj_name2id(m_, mjOBJ_BODY, "ball");  // MjcfOptions::ball, -1 if none
   std::vector<int> feet;
   for (const std::string& name : opt.footGeoms) {
     const int g = mj_name2id(m_, mjOBJ_GEOM, name.c_str());
@@ -161,7 +163,7 @@ ReplayResult Replayer::run(const Reference& reference, const ReplayOptions& opt)
   VecX qPlan(nv), vPlan(nv), uff(nv), q(nv), v(nv), tau(nv), ff(nv);
   // the command the drives act on: the plan at t − commandLatency (the plan itself without one)
   VecX qCmd(nv), vCmd(nv), uCmd(nv);
-  VecX qs(nv), vs(nv), qm(nv), vm(nv), qHeld(nv), tauAct = VecX::Zero(nv);
+  VecX qs(nv), vs(nv), qm(nv), vm(nv), qHeld(nv), tauAct = VecX::Zero(nv), activation;
   reference(opt.startTime, qPlan, vPlan, uff);
   if (qPlan.size() != nv || vPlan.size() != nv)
     throw std::invalid_argument("replay: the reference returned vectors of wrong dimension");
@@ -234,12 +236,14 @@ ReplayResult Replayer::run(const Reference& reference, const ReplayOptions& opt)
   met.hasContactSchedule = static_cast<bool>(opt.plannedStance);
   const size_t nFeet = feet.size();
   // set-up: every buffer the loop writes is sized here, so that the loop does not allocate
+  if (opt.actuatorModel) opt.actuatorModel->activations(activation);  // sized once
   if (opt.recordSamples) {
     const VecX zero = VecX::Zero(nv);
     result.samples.assign(
         static_cast<size_t>(controls + 1),
-        ReplaySample{0.0, zero, zero, zero, zero, zero, zero, zero, std::vector<bool>(nFeet, false),
-                     std::vector<bool>(nFeet, false), std::vector<Vec3>(nFeet, Vec3::Zero()),
+        ReplaySample{0.0, zero, zero, zero, zero, zero, zero, zero, activation,
+                     std::vector<bool>(nFeet, false), std::vector<bool>(nFeet, false),
+                     std::vector<Vec3>(nFeet, Vec3::Zero()),
                      std::vector<Vec3>(nFeet, Vec3::Zero())});
   }
   std::vector<bool> touching(nFeet, false), planned(nFeet, false), prevOk(nFeet, false);
@@ -303,6 +307,7 @@ ReplayResult Replayer::run(const Reference& reference, const ReplayOptions& opt)
       const int g1 = d->contact[c].geom1, g2 = d->contact[c].geom2;
       if (floor < 0 || (g1 != floor && g2 != floor)) continue;
       const int other = g1 == floor ? g2 : g1;
+      if (m_->geom_bodyid[other] == ballBody) continue;  // a struck ball may land: not the robot
       const auto it = std::find(feet.begin(), feet.end(), other);
       if (it != feet.end()) {
         touching[it - feet.begin()] = true;
@@ -338,6 +343,7 @@ ReplayResult Replayer::run(const Reference& reference, const ReplayOptions& opt)
 
     // the actuator model's forces over the coming period (computed in the step loop below);
     // the last sample keeps the previous period's value
+    if (opt.actuatorModel && opt.recordSamples) opt.actuatorModel->activations(activation);
     if (opt.actuatorModel && k < controls) {
       opt.actuatorModel->step(t, dt, q, v, tauAct);
       for (int i = 0; i < nv; ++i) d->qfrc_applied[dofAdr_[i]] = tauAct[i];
@@ -361,6 +367,7 @@ ReplayResult Replayer::run(const Reference& reference, const ReplayOptions& opt)
       s.tauFeedforward = ff;
       s.tauApplied = tau;
       s.tauActuatorModel = tauAct;
+      s.activation = activation;
       s.footContact = touching;
       s.footPlanned = planned;
       s.footForce = footForce;

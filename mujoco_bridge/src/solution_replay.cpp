@@ -216,6 +216,11 @@ void MuscleActuator::reset(double t0, const VecX&, const VecX&) {
   maxGammaDev_ = 0.0;
 }
 
+void MuscleActuator::activations(VecX& a) const {
+  a.resize(muscles_->size());
+  for (int m = 0; m < muscles_->size(); ++m) a[m] = activationFactor(gamma_[m], muscles_->b1);
+}
+
 void MuscleActuator::step(double t, double dt, const VecX& q, const VecX& v, VecX& tau) {
   muscleTorques(*muscles_, md_, q, v, gamma_, false);
   tau = md_.torque;
@@ -448,7 +453,7 @@ ReplaySetup replaySetup(const SolutionReplayInput& input, const SolutionReplayOp
                   "foot_radius", "foot_boxes",        "fall_height",
                   "contact",     "compare_open_loop", "servo",
                   "latency",     "command_latency",   "sensor_noise",
-                  "model",       "muscle_strength"});
+                  "model",       "muscle_strength",   "ball"});
     s.replay.servo = r.boolean("servo", true);
     s.replay.latency = r.number("latency", 0.0);
     if (!(s.replay.latency >= 0.0) || !std::isfinite(s.replay.latency))
@@ -591,6 +596,34 @@ ReplaySetup replaySetup(const SolutionReplayInput& input, const SolutionReplayOp
       vec("solimp", s.mjcf.solimp, 5);
     }
     s.compareOpenLoop = r.boolean("compare_open_loop", true);
+    if (r.has("ball")) {
+      const YamlNode b = r.at("ball");
+      b.expectKeys({"striker", "radius", "mass", "follow_through", "gap", "solref"});
+      BallSpec spec;
+      spec.striker = b.string("striker");
+      if (model.frameIndex(spec.striker) < 0)
+        b.at("striker").fail("unknown frame '" + spec.striker + "' in model " + model.name);
+      spec.radius = b.number("radius", spec.radius);
+      if (!(spec.radius > 0) || !std::isfinite(spec.radius))
+        b.at("radius").fail("expected a radius > 0 [m]");
+      spec.mass = b.number("mass", spec.mass);
+      if (!(spec.mass > 0) || !std::isfinite(spec.mass))
+        b.at("mass").fail("expected a mass > 0 [kg]");
+      spec.followThrough = b.number("follow_through", spec.followThrough);
+      if (!(spec.followThrough > 0) || !(spec.followThrough <= 1.0))
+        b.at("follow_through").fail("expected a time in (0, 1] [s]");
+      spec.gap = b.number("gap", spec.gap);
+      if (!(spec.gap >= 0) || !(spec.gap < spec.radius))
+        b.at("gap").fail("expected a distance in [0, radius) [m]");
+      if (b.has("solref")) {
+        const std::vector<double> x = b.at("solref").asNumbers();
+        if (x.size() != 2 || !(x[0] > 0) || !(x[1] > 0) || !std::isfinite(x[0] + x[1]))
+          b.at("solref").fail("expected two positive numbers: time constant [s], damping ratio");
+        spec.solref = Eigen::Vector2d(x[0], x[1]);
+      }
+      s.ball = spec;
+      s.ballKey = b.path();
+    }
   } else {
     s.replay.controlRate = 1.0 / s.mjcf.timestep;
   }
@@ -974,6 +1007,23 @@ void cycleMetrics(const ReplayMetrics& met, const ReplayResult& res, double peri
 
 }  // namespace
 
+std::vector<TendonPath> drawnMuscles(const MuscleModel& muscles) {
+  std::vector<TendonPath> out;
+  for (const MuscleParameters& mu : muscles.muscles) {
+    if (mu.path.empty()) continue;
+    TendonPath t;
+    t.name = mu.name;
+    for (const MusclePathPoint& p : mu.path) t.points.push_back({p.frame, p.point});
+    t.width = 0.016;
+    out.push_back(t);
+  }
+  return out;
+}
+
+Vec3 plannedContactForce(const SolutionReplayInput& input, const std::string& contact, double t) {
+  return plannedForce(input, contact, t);
+}
+
 void checkReplayInput(const SolutionReplayInput& input) {
   if (!input.model) throw SolutionError("replay: no model");
   const Model& model = *input.model;
@@ -1047,7 +1097,30 @@ SolutionReplay replaySolution(const SolutionReplayInput& input,
     setup.mjcf.terrainHalfSize = options.terrainHalfSize;
     setup.mjcf.terrainMaxHeight = options.terrainMaxHeight;
   }
-  out.mjcf = exportMjcf(*plant, setup.mjcf);
+  // the muscles drawn along their paths, coloured per frame by activation
+  if (muscles) setup.mjcf.tendons = drawnMuscles(*input.muscles);
+  // the ball rests where the plan's striker ends, just ahead of it
+  BallPlacement ballPlacement;
+  if (setup.ball) {
+    const TrajectoryPhase& last = traj.phases.back();
+    const TrajectoryLayout layout = trajectoryLayout(model, input.muscles.get(), last);
+    Eigen::VectorXd x(last.nx());
+    last.state(last.endTime(), x);
+    VecX qEnd(model.nv), vEnd(model.nv);
+    for (int i = 0; i < model.nv; ++i) qEnd[i] = x[layout.q[i]], vEnd[i] = x[layout.v[i]];
+    try {
+      ballPlacement = placeBall(model, *setup.ball, qEnd, vEnd);
+    } catch (const std::invalid_argument& e) {
+      throw InputFileError(input.configFile + ": " + setup.ballKey + ": " + e.what());
+    }
+    setup.mjcf.ball = ballOptions(*setup.ball, ballPlacement);
+  }
+  try {
+    out.mjcf = exportMjcf(*plant, setup.mjcf);
+  } catch (const std::invalid_argument& e) {
+    if (!setup.ball) throw;
+    throw InputFileError(input.configFile + ": " + setup.ballKey + ": " + e.what());
+  }
   const ModelPtr m = loadXmlString(out.mjcf, "model.xml");
   // a height-field floor starts flat at the floor's height (MjcfOptions::terrainCells)
   for (int i = 0; i < m->nhfielddata; ++i) m->hfield_data[i] = 0.5f;
@@ -1177,6 +1250,27 @@ SolutionReplay replaySolution(const SolutionReplayInput& input,
     r["open_loop_joint_rms_rad"] = number(om.jointRms);
     r["open_loop_joint_max_rad"] = number(om.jointMax);
     r["open_loop_fell"] = om.fell;
+  }
+  if (setup.ball && !out.result.samples.empty()) {
+    const BallSpec& b = *setup.ball;
+    out.strike = simulateStrike(*plant, m.get(), out.result.samples.back(), ballPlacement,
+                                b.striker, b.followThrough, 1.0 / 600);
+    const StrikeResult& st = out.strike;
+    r["ball"] = {{"striker", b.striker},
+                 {"radius_m", b.radius},
+                 {"mass_kg", b.mass},
+                 {"position_m",
+                  {ballPlacement.centre.x(), ballPlacement.centre.y(), ballPlacement.centre.z()}},
+                 {"follow_through_s", b.followThrough},
+                 {"hit", st.hit},
+                 {"contact_start_s", st.hit ? json(st.contactStart) : json(nullptr)},
+                 {"contact_end_s", st.hit ? json(st.contactEnd) : json(nullptr)},
+                 {"planned_foot_speed_m_s", number(ballPlacement.strikerVelocity.norm())}};
+    r["ball_hit"] = st.hit;
+    r["ball_speed_m_s"] = number(st.ballSpeed);
+    r["foot_speed_at_impact_m_s"] = number(st.footSpeed);
+    r["ball_to_foot_speed_ratio"] =
+        st.hit && st.footSpeed > 0 ? number(st.ballSpeed / st.footSpeed) : json(nullptr);
   }
   out.report["scenario"] = input.name;
   out.report["model"] = {{"name", model.name},

@@ -4,6 +4,7 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <atomic>
 #include <cerrno>
 #include <cmath>
@@ -186,6 +187,15 @@ std::vector<ReplayFrame> replayFrames(const ReplayResult& replay, double fps) {
     f.vSim = s[j].v;
     f.tauSim = s[j].tauApplied;
     f.qPlan = s[j].qPlan;
+    f.activation = s[j].activation;
+    const auto& feet = replay.metrics.feet;
+    if (!feet.empty() && s[j].footContact.size() == feet.size()) {
+      f.overlay = "stance:";
+      bool any = false;
+      for (size_t k = 0; k < feet.size(); ++k)
+        if (s[j].footContact[k]) f.overlay += " " + feet[k].geom, any = true;
+      if (!any) f.overlay += " none";
+    }
     frames.push_back(std::move(f));
   }
   return frames;
@@ -211,6 +221,13 @@ bool FramePoser::pose(const ReplayFrame& frame, mjData* sim, mjData* plan) const
   if (frame.tauSim.size())
     for (int i = 0; i < nv; ++i)
       if (actuatorOf_[i] >= 0) sim->ctrl[actuatorOf_[i]] = frame.tauSim[i];
+  if (!frame.qposMuJoCo.empty()) {
+    if (frame.qposMuJoCo.size() != static_cast<size_t>(m_->nq))
+      throw std::invalid_argument(
+          "video: replay frame at t = " + std::to_string(frame.t) + " has a MuJoCo qpos of size " +
+          std::to_string(frame.qposMuJoCo.size()) + ", the model nq = " + std::to_string(m_->nq));
+    std::copy(frame.qposMuJoCo.begin(), frame.qposMuJoCo.end(), sim->qpos);
+  }
   sim->time = frame.t;
   mj_forward(m_, sim);
   if (!plan || frame.qPlan.size() == 0) return false;
@@ -220,20 +237,131 @@ bool FramePoser::pose(const ReplayFrame& frame, mjData* sim, mjData* plan) const
   return true;
 }
 
+std::array<float, 4> activationColor(double a) {
+  const float x = static_cast<float>(std::clamp(std::isfinite(a) ? a : 0.0, 0.0, 1.0));
+  const float rest[3] = {0.15f, 0.3f, 0.95f}, full[3] = {0.95f, 0.1f, 0.08f};
+  return {rest[0] + x * (full[0] - rest[0]), rest[1] + x * (full[1] - rest[1]),
+          rest[2] + x * (full[2] - rest[2]), 1.0f};
+}
+
+const Image& FramePoser::render(Renderer& renderer, const ReplayFrame& frame, mjData* sim,
+                                mjData* plan, bool ghost, bool label) const {
+  if (frame.activation.size() != 0) {
+    if (frame.activation.size() != m_->ntendon)
+      throw std::invalid_argument("video: replay frame at t = " + std::to_string(frame.t) +
+                                  " has " + std::to_string(frame.activation.size()) +
+                                  " activations for " + std::to_string(m_->ntendon) + " tendons");
+    for (int i = 0; i < m_->ntendon; ++i)
+      renderer.setTendonColor(i, activationColor(frame.activation[i]));
+  }
+  const bool hasPlan = pose(frame, sim, ghost ? plan : nullptr);
+  std::string text;
+  if (label) {
+    char t[32];
+    std::snprintf(t, sizeof(t), "t = %.2f s", frame.t);
+    text = t;
+    if (!frame.overlay.empty()) text += "\n" + frame.overlay;
+  }
+  // the plan's contact forces from its feet, scaled as MuJoCo scales its own force arrows
+  std::vector<Arrow> arrows;
+  if (hasPlan && renderer.options().contactForces) {
+    const mjModel* rm = renderer.model();
+    const double scale = rm->vis.map.force / std::max(rm->stat.meanmass, 1e-9);
+    const auto& offset = renderer.options().ghostOffset;
+    for (const auto& [geom, force] : frame.planForces) {
+      const int g = mj_name2id(m_, mjOBJ_GEOM, geom.c_str());
+      if (g < 0) continue;
+      Arrow a;
+      for (int k = 0; k < 3; ++k) a.from[k] = plan->geom_xpos[3 * g + k] + offset[k];
+      a.from[2] -= m_->geom_type[g] == mjGEOM_SPHERE ? m_->geom_size[3 * g] : 0.0;
+      for (int k = 0; k < 3; ++k) a.to[k] = a.from[k] + scale * force[k];
+      const auto& tint = renderer.options().ghostTint;
+      a.rgba = {tint[0], tint[1], tint[2], 0.9f};
+      arrows.push_back(a);
+    }
+  }
+  return renderer.render(sim, hasPlan ? plan : nullptr, text, arrows);
+}
+
+CameraOptions framedCamera(const Model& model, const mjModel* m,
+                           const std::vector<ReplayFrame>& frames, const CameraOptions& camera,
+                           double aspect) {
+  if (camera.distance > 0 || frames.empty() || !(aspect > 0)) return camera;
+  FramePoser poser(model, m);
+  DataPtr d = makeData(m);
+  const int root =
+      camera.body.empty() ? (m->nbody > 1 ? 1 : 0) : mj_name2id(m, mjOBJ_BODY, camera.body.c_str());
+  if (root < 0) return camera;
+  const bool fixed = m->body_weldid[root] == 0;
+  const int ball = mj_name2id(m, mjOBJ_BODY, "ball");
+  // the robot's drawn geoms (bounding spheres) over the frames, relative to the tracked point
+  struct Sphere {
+    Vec3 p;
+    double r;
+  };
+  std::vector<Sphere> spheres;
+  const size_t stride = std::max<size_t>(1, frames.size() / 60);
+  Vec3 lo = Vec3::Constant(HUGE_VAL), hi = Vec3::Constant(-HUGE_VAL);
+  for (size_t k = 0; k < frames.size(); k += stride) {
+    poser.pose(frames[k], d.get(), nullptr);
+    const Vec3 c = fixed ? Vec3::Zero() : Vec3(Eigen::Map<const Vec3>(d->subtree_com + 3 * root));
+    for (int g = 0; g < m->ngeom; ++g) {
+      const int b = m->geom_bodyid[g];
+      // a ball to strike is framed where it rests, not where it flies
+      if (b == 0 || (b == ball && k > 0) || m->geom_type[g] == mjGEOM_PLANE ||
+          m->geom_rbound[g] <= 0)
+        continue;
+      if (m->geom_group[g] > 2) continue;  // not drawn (sites, the joints' hidden capsules)
+      const Vec3 p = Eigen::Map<const Vec3>(d->geom_xpos + 3 * g) - c;
+      const double r = m->geom_rbound[g];
+      spheres.push_back({p, r});
+      lo = lo.cwiseMin(p - Vec3::Constant(r));
+      hi = hi.cwiseMax(p + Vec3::Constant(r));
+    }
+  }
+  if (spheres.empty()) return camera;
+  CameraOptions out = camera;
+  Vec3 centre = Vec3::Zero();  // look-at, relative to the tracked point
+  if (fixed) {
+    centre = 0.5 * (lo + hi);
+    out.target = CameraOptions::Target::Fixed;
+    for (int i = 0; i < 3; ++i) out.lookat[i] = centre[i] + camera.offset[i];
+    out.offset = {0, 0, 0};
+  } else {
+    centre = Vec3(camera.offset[0], camera.offset[1], camera.offset[2]);
+  }
+  // MuJoCo's camera axes (mjvCamera): forward from azimuth and elevation, right and up
+  const double deg = 3.14159265358979323846 / 180.0;
+  const double az = camera.azimuth * deg, el = camera.elevation * deg;
+  const Vec3 forward(std::cos(el) * std::cos(az), std::cos(el) * std::sin(az), std::sin(el));
+  const Vec3 right = forward.cross(Vec3::UnitZ()).normalized();
+  const Vec3 up = right.cross(forward);
+  // every sphere inside 90 % of the vertical and horizontal half fields of view
+  const double tanY = 0.9 * std::tan(0.5 * m->vis.global.fovy * deg), tanX = aspect * tanY;
+  double distance = 0.1;
+  for (const Sphere& s : spheres) {
+    const Vec3 rel = s.p - centre;
+    const double depth = forward.dot(rel);  // along the view, beyond the look-at point
+    distance = std::max({distance, (std::abs(up.dot(rel)) + s.r) / tanY - depth + s.r,
+                         (std::abs(right.dot(rel)) + s.r) / tanX - depth + s.r});
+  }
+  out.distance = distance;
+  return out;
+}
+
 int writeReplayVideo(const std::string& path, const Model& model, const mjModel* m,
                      const std::vector<ReplayFrame>& frames, const ReplayVideoOptions& options) {
   if (frames.empty()) throw std::invalid_argument(path + ": no frames to encode");
   FramePoser poser(model, m);
-  Renderer renderer(m, options.render);
+  RenderOptions ro = options.render;
+  ro.camera = framedCamera(model, m, frames, ro.camera, double(ro.width) / ro.height);
+  Renderer renderer(m, ro);
   DataPtr sim = makeData(m), plan = makeData(m);
   VideoWriter video(path, options.render.width, options.render.height, options.video);
   const int total = static_cast<int>(frames.size());
-  char label[64];
   for (int k = 0; k < total; ++k) {
-    const bool hasPlan = poser.pose(frames[k], sim.get(), options.ghost ? plan.get() : nullptr);
-    if (options.timeLabel) std::snprintf(label, sizeof(label), "t = %.2f s", frames[k].t);
     video.write(
-        renderer.render(sim.get(), hasPlan ? plan.get() : nullptr, options.timeLabel ? label : ""));
+        poser.render(renderer, frames[k], sim.get(), plan.get(), options.ghost, options.timeLabel));
     if (options.progress) options.progress(k + 1, total);
   }
   video.finish();

@@ -38,6 +38,28 @@ MomentArm readArm(const Model& model, const YamlNode& node, const std::string& j
   return a;
 }
 
+// A drawn path: a sequence of at least two {frame, point: [x, y, z]}.
+std::vector<MusclePathPoint> readPath(const Model& model, const YamlNode& node) {
+  if (!node.isSequence())
+    node.fail("expected a list of points {frame: <link or frame>, point: [x, y, z]}");
+  std::vector<MusclePathPoint> path;
+  for (const YamlNode& e : node.elements()) {
+    if (!e.isMap()) e.fail("expected {frame: <link or frame>, point: [x, y, z]}");
+    e.expectKeys({"frame", "point"});
+    MusclePathPoint pp;
+    pp.frame = e.string("frame");
+    if (model.frameIndex(pp.frame) < 0)
+      e.at("frame").fail("unknown frame '" + pp.frame + "' in model " + model.name);
+    const std::vector<double> x = e.at("point").asNumbers();
+    if (x.size() != 3 || !std::isfinite(x[0]) || !std::isfinite(x[1]) || !std::isfinite(x[2]))
+      e.at("point").fail("expected three finite coordinates [m]");
+    pp.point = Vec3(x[0], x[1], x[2]);
+    path.push_back(pp);
+  }
+  if (path.size() < 2) node.fail("a path needs at least two points (origin and insertion)");
+  return path;
+}
+
 MuscleModel musclesOf(const YamlNode& root, const std::string& path, const Model& model) {
   root.expectKeys({"activation", "tension_length", "muscles", "passive_torques"});
   MuscleModel mm;
@@ -60,7 +82,7 @@ MuscleModel musclesOf(const YamlNode& root, const std::string& path, const Model
   for (const std::string& name : muscles.keys()) {
     const YamlNode m = muscles.at(name);
     m.expectKeys({"max_isometric_force", "optimal_fibre_length", "max_contraction_velocity",
-                  "force_velocity", "fibre_fraction", "moment_arms"});
+                  "force_velocity", "fibre_fraction", "moment_arms", "path"});
     MuscleParameters p;
     p.name = name;
     p.maxIsometricForce = m.number("max_isometric_force");
@@ -87,6 +109,7 @@ MuscleModel musclesOf(const YamlNode& root, const std::string& path, const Model
     for (const std::string& joint : arms.keys())
       p.arms.push_back(readArm(model, arms.at(joint), joint));
     if (p.arms.empty()) arms.fail("a muscle needs at least one moment arm");
+    if (m.has("path")) p.path = readPath(model, m.at("path"));
     mm.muscles.push_back(p);
   }
   if (mm.muscles.empty()) muscles.fail("expected at least one muscle");

@@ -338,8 +338,8 @@ int replayValidateRender(const RunArgs& args, Progress& progress, const RunScena
   // 4. render
   if (!args.noRender && render.enabled) {
     auto m = mj::loadXmlString(replay.mjcf, "model.xml");
-    const auto frames = mj::replayFrames(replay.result, render.fps / render.speed);
-    mj::ReplayVideoOptions vo = run::videoOptions(render);
+    const auto frames = run::videoFrames(validated, render.fps / render.speed);
+    mj::ReplayVideoOptions vo = run::videoOptions(render, !replay.result.metrics.feet.empty());
     vo.progress = [&](int done, int total) {
       progress.update(sc.name + ": rendering frame " + std::to_string(done) + " / " +
                       std::to_string(total));
@@ -348,6 +348,9 @@ int replayValidateRender(const RunArgs& args, Progress& progress, const RunScena
         mj::writeReplayVideo((outDir / "video.mp4").string(), *input.model, m.get(), frames, vo);
     mj::ReplayFilmstripOptions fo;
     fo.snapshots = render.snapshots;
+    fo.times = run::phaseSnapshotTimes(
+        doc.trajectory, rep.value("periodic", false) ? rep.value("period_s", 0.0) : 0.0,
+        frames.back().t);
     fo.ghost = render.ghost;
     fo.render.camera = vo.render.camera;
     mj::writeReplayFilmstrip((outDir / "filmstrip.png").string(), *input.model, m.get(), frames,

@@ -1,5 +1,8 @@
 #include "colloco/run/run.hpp"
 
+#include <algorithm>
+#include <cmath>
+
 #include "colloco/run/robustness.hpp"
 
 namespace colloco::run {
@@ -19,6 +22,7 @@ RenderSettings renderSettings(const YAML::Node& render, const std::string& file)
   if (!(s.speed > 0.0 && s.speed <= 10.0))
     r.at("speed").fail("expected a playback speed in (0, 10]");
   s.ghost = r.boolean("ghost", s.ghost);
+  s.contactForcesGiven = r.has("contact_forces");
   s.contactForces = r.boolean("contact_forces", s.contactForces);
   if (s.width < 16 || s.width > 4096 || s.width % 2)
     r.at("width").fail("expected an even width in 16..4096");
@@ -37,17 +41,82 @@ RenderSettings renderSettings(const YAML::Node& render, const std::string& file)
   return s;
 }
 
-mj::ReplayVideoOptions videoOptions(const RenderSettings& render) {
+mj::ReplayVideoOptions videoOptions(const RenderSettings& render, bool hasContacts) {
   mj::ReplayVideoOptions vo;
   vo.render.width = render.width;
   vo.render.height = render.height;
-  vo.render.contactForces = render.contactForces;
+  vo.render.contactForces = render.contactForcesGiven ? render.contactForces : hasContacts;
   vo.render.camera.azimuth = render.azimuth;
   vo.render.camera.elevation = render.elevation;
   if (render.distance > 0) vo.render.camera.distance = render.distance;
   vo.video.fps = render.fps;
   vo.ghost = render.ghost;
   return vo;
+}
+
+namespace {
+// The plan time of replay time t: within the cycle for a periodic replay.
+double planTime(const Trajectory& plan, double period, double t) {
+  const double t0 = plan.startTime();
+  return period > 0 ? t0 + std::fmod(std::max(0.0, t - t0), period) : t;
+}
+}  // namespace
+
+std::vector<mj::ReplayFrame> videoFrames(const ValidatedReplay& validated, double rate) {
+  const mj::SolutionReplay& replay = validated.replay;
+  const Trajectory& plan = validated.document.trajectory;
+  std::vector<mj::ReplayFrame> frames = mj::replayFrames(replay.result, rate);
+  // the drawn muscles (MuJoCo's tendons, in order) are those with a path
+  std::vector<int> drawn;
+  if (validated.input.muscles)
+    for (int i = 0; i < validated.input.muscles->size(); ++i)
+      if (!validated.input.muscles->muscles[i].path.empty()) drawn.push_back(i);
+  const auto drawnActivations = [&](mj::ReplayFrame& f) {
+    if (f.activation.size() == 0) return;
+    VecX a(static_cast<int>(drawn.size()));
+    for (size_t k = 0; k < drawn.size(); ++k) a[static_cast<int>(k)] = f.activation[drawn[k]];
+    f.activation = a;
+  };
+  for (mj::ReplayFrame& f : frames) drawnActivations(f);
+  const nlohmann::json& r = replay.report.value("replay", nlohmann::json::object());
+  const double period = r.value("periodic", false) ? r.value("period_s", 0.0) : 0.0;
+  for (mj::ReplayFrame& f : frames) {
+    if (plan.phases.empty()) break;
+    const int p = std::clamp(plan.phaseAt(planTime(plan, period, f.t)), 0,
+                             static_cast<int>(plan.phases.size()) - 1);
+    const std::string phase = "phase: " + plan.phases[p].name;
+    f.overlay = f.overlay.empty() ? phase : phase + "\n" + f.overlay;
+    if (f.qPlan.size() == 0) continue;
+    for (const auto& foot : replay.result.metrics.feet) {
+      const Vec3 force =
+          mj::plannedContactForce(validated.input, foot.geom, planTime(plan, period, f.t));
+      if (force.norm() > 0) f.planForces.push_back({foot.geom, force});
+    }
+  }
+  // the struck ball's follow-through, from the replay's last frame on, at the same rate
+  double next = frames.back().t + 1.0 / rate;
+  for (const mj::ReplayFrame& f : replay.strike.frames) {
+    if (f.t < next - 1e-9) continue;
+    frames.push_back(f);
+    frames.back().overlay = "follow-through";
+    drawnActivations(frames.back());
+    next += 1.0 / rate;
+  }
+  return frames;
+}
+
+std::vector<double> phaseSnapshotTimes(const Trajectory& plan, double period, double end) {
+  if (plan.phases.size() < 2) return {};
+  const double t0 = plan.startTime();
+  const double cycleEnd = period > 0 ? t0 + period : plan.endTime();
+  std::vector<double> times{t0};
+  for (const TrajectoryPhase& ph : plan.phases) {
+    const double a = ph.times.front(), b = std::min(ph.times.back(), cycleEnd);
+    if (b <= a || a >= cycleEnd) continue;
+    times.push_back(0.5 * (a + b));
+  }
+  if (end > times.back()) times.push_back(end);
+  return times;
 }
 
 RunScenario runScenarioOf(const scenario::Scenario& s) {

@@ -1,5 +1,6 @@
 // Rendering plus H.264 encoding throughput at 640×480 (the product's video path): the kick leg
-// with the plan ghost, frames piped to ffmpeg (libx264 veryfast), for several quality settings.
+// with its muscles and the plan ghost, frames piped to ffmpeg (libx264 veryfast), for the
+// default quality against the previous default and other settings, in the same run.
 //
 //   render_bench [--frames N] [--width W] [--height H]
 //
@@ -18,7 +19,9 @@
 #include "colloco/mujoco/handle.hpp"
 #include "colloco/mujoco/mjcf.hpp"
 #include "colloco/mujoco/render.hpp"
+#include "colloco/mujoco/solution_replay.hpp"
 #include "colloco/mujoco/video.hpp"
+#include "colloco/muscle/muscle.hpp"
 
 namespace {
 
@@ -71,6 +74,10 @@ int main(int argc, char** argv) {
   const Model model = loadUrdf(std::string(COLLOCO_MODELS_DIR) + "/kick_leg/leg.urdf");
   mj::MjcfOptions mo;
   mo.visualRadius = 0.03;
+  // the muscles drawn, as the kick's video draws them
+  const MuscleModel muscles =
+      loadMuscles(std::string(COLLOCO_MODELS_DIR) + "/kick_leg/muscles.yaml", model);
+  mo.tendons = mj::drawnMuscles(muscles);
   mo.offscreenWidth = width;
   mo.offscreenHeight = height;
   const mj::ModelPtr m = mj::loadXmlString(mj::exportMjcf(model, mo), "leg.xml");
@@ -85,18 +92,22 @@ int main(int argc, char** argv) {
     mj_kinematics(m.get(), plan.get());
   };
 
+  // The product's default (RenderOptions{}) against the settings it replaced (no multisampling,
+  // shadows or reflections) and against MuJoCo's own quality, in the same run.
+  const mj::RenderOptions def;
   const Config configs[] = {
+      {"previous default: no MSAA, shadows, reflections", 0, 1024, false, false},
+      {"default (RenderOptions)", def.offsamples, def.shadowSize, def.shadows, def.reflections},
       {"highQuality: 4x MSAA, 4096 shadow, reflections", 4, 4096, true, true},
-      {"offsamples 4, shadow 1024", 4, 1024, true, true},
-      {"offsamples 0, shadow 1024", 0, 1024, true, true},
+      {"offsamples 4, shadow 1024, no reflections", 4, 1024, true, false},
+      {"offsamples 2, shadow 1024, no reflections", 2, 1024, true, false},
       {"offsamples 0, shadow 1024, no reflections", 0, 1024, true, false},
-      {"offsamples 0, shadow 512, no reflections", 0, 512, true, false},
-      {"defaults: offsamples 0, no shadows/reflections", 0, 1024, false, false},
   };
   const std::string out =
       (std::filesystem::temp_directory_path() / "colloco_render_bench.mp4").string();
   std::printf("%-48s %12s %14s %16s\n", "settings", "context [s]", "render [fps]",
               "render+h264 [fps]");
+  double encoded[2] = {0, 0};  // render + h264 fps of the previous and the current default
   for (const Config& c : configs) {
     mj::RenderOptions ro;
     ro.width = width;
@@ -130,7 +141,12 @@ int main(int argc, char** argv) {
     std::printf("%-48s %12.2f %14.1f %16.1f\n", c.name, seconds(t0, t1), frames / seconds(t1, t2),
                 frames / seconds(t2, t3));
     std::fflush(stdout);
+    const size_t index = static_cast<size_t>(&c - configs);
+    if (index < 2) encoded[index] = frames / seconds(t2, t3);
   }
+  std::printf(
+      "default: %.1f fps render + h264 (%s 30 fps), %.2f x the previous default's %.1f fps\n",
+      encoded[1], encoded[1] >= 30 ? ">=" : "BELOW", encoded[1] / encoded[0], encoded[0]);
   std::filesystem::remove(out);
   return 0;
 }

@@ -84,6 +84,43 @@ TEST(RunCommand, KickEndToEnd) {
   EXPECT_EQ(report["nlp"]["grid_points"], 20);
   EXPECT_EQ(report["solve"]["status"], "optimal");
   EXPECT_LE(report["replay"]["joint_rms_rad"].get<double>(), 0.01);
+  // the ball rests where the shoe ends the swing; MuJoCo strikes it after the replay
+  const auto& rep = report["replay"];
+  EXPECT_TRUE(rep["ball_hit"].get<bool>());
+  const double ball = rep["ball_speed_m_s"].get<double>();
+  const double foot = rep["foot_speed_at_impact_m_s"].get<double>();
+  EXPECT_GT(foot, 2.0) << "the shoe arrives fast";
+  // momentum and restitution bound the launch speed by the shoe's (see Ball tests)
+  EXPECT_GT(ball, 0.5 * foot);
+  EXPECT_LT(ball, 2.0 * foot);
+  EXPECT_NEAR(rep["ball_to_foot_speed_ratio"].get<double>(), ball / foot, 1e-9);
+  const std::string xml = fileText(fs::path(out) / "model.xml");
+  EXPECT_NE(xml.find("<freejoint name=\"ball\"/>"), std::string::npos);
+  // the five muscles drawn as tendons along their paths
+  size_t tendons = 0;
+  for (size_t at = xml.find("<spatial "); at != std::string::npos;
+       at = xml.find("<spatial ", at + 1))
+    ++tendons;
+  EXPECT_EQ(tendons, 5u);
+  // the video's first frame shows the muscles at rest, in their blue (sky and floor are paler or
+  // darker: a strongly saturated blue is a muscle)
+  const std::string firstFrame = out + "/first_frame.png";
+  ASSERT_EQ(test::runCommand("ffmpeg -v error -i " + out + "/video.mp4 -frames:v 1 " + firstFrame)
+                .exitCode,
+            0);
+  const std::string rgb =
+      test::runCommand("ffmpeg -v error -i " + firstFrame + " -f rawvideo -pix_fmt rgb24 -").out;
+  int muscleBlue = 0;
+  for (size_t i = 0; i + 2 < rgb.size(); i += 3) {
+    const int r = static_cast<unsigned char>(rgb[i]), g = static_cast<unsigned char>(rgb[i + 1]),
+              b = static_cast<unsigned char>(rgb[i + 2]);
+    muscleBlue += b - r > 110 && b - g > 90;
+  }
+  EXPECT_GT(muscleBlue, 200);
+  fs::remove(firstFrame);
+  // the follow-through of the strike is in the video, after the plan's frames
+  const double planEnd = rep["plan_duration_s"].get<double>();
+  EXPECT_GT(report["render"]["frames"].get<int>(), planEnd * 30 / 0.1 + 5);
   // the video: H.264 at the scenario's size, as many frames as the report says
   const auto probe = test::runCommand(
       "ffprobe -v error -select_streams v:0 -count_frames -show_entries "

@@ -50,6 +50,9 @@ Image readPng(const std::string& path, const std::string& ffmpeg = "ffmpeg");
 
 struct ReplayFilmstripOptions {
   int snapshots = 6;  ///< evenly spaced in time, first and last frame included
+  /// The snapshots' times [s] (each the nearest frame), in place of `snapshots` evenly spaced
+  /// ones when not empty: e.g. the phases of one gait cycle.
+  std::vector<double> times;
   /// Stills: MuJoCo's full quality (multisampling, shadows, reflections) at 320×240.
   RenderOptions render = [] {
     RenderOptions o = RenderOptions::highQuality(320, 240);

@@ -31,7 +31,10 @@
 //   as its frames are. With MjcfOptions::collisionGeoms, the URDF <collision> elements as geoms
 //   "LINK/collisionK" in group 2, translucent. Motors (gear 1) on the actuated joints, named like
 //   the joint, ctrlrange = MjcfOptions::ctrlLower/ctrlUpper or ±effort limit when finite; the
-//   joints' armature (reflected rotor inertia), damping and frictionloss; a light and a camera.
+//   joints' armature (reflected rotor inertia), damping and frictionloss.
+// - For pictures: a sky gradient, a directional key light that casts shadows from the camera's
+//   side, a dimmer fill headlight and a camera; drawn tendons (MjcfOptions::tendons) and a ball
+//   to strike (MjcfOptions::ball).
 #pragma once
 
 #include <limits>
@@ -57,6 +60,39 @@ struct ContactBox {
   std::string frame;
   Vec3 halfSize = Vec3(0.05, 0.03, 0.005);  ///< half extents along the box axes [m]
   SE3 placement;                            ///< pose of the box centre in the frame
+};
+
+/// A point of a drawn tendon, fixed in a native frame.
+struct TendonPoint {
+  std::string frame;          ///< a frame of the model (every URDF link is one)
+  Vec3 point = Vec3::Zero();  ///< in that frame [m]
+};
+
+/// A drawn line through points on the bodies (e.g. a muscle from origin to insertion): a MuJoCo
+/// spatial tendon through sites "tendon:NAME:K". It has no stiffness, damping, limit or actuator,
+/// so it does not change the dynamics. Colour it per frame with Renderer::setTendonColor.
+struct TendonPath {
+  std::string name;  ///< the tendon's name
+  std::vector<TendonPoint> points;
+  double width = 0.01;  ///< drawn radius [m]
+  Eigen::Vector4d rgba = Eigen::Vector4d(0.7, 0.2, 0.2, 1.0);
+};
+
+/// A free ball: a hollow sphere (inertia 2/3 m r²) body "ball" with a free joint "ball", resting
+/// on a thin tee "ball_tee" that stands on the floor (none when the ball is within a millimetre
+/// of the floor). The striker frame's body gets copies of that link's shapes (its <collision>
+/// elements, else its <visual> ones) as geoms "ball_striker/K" that collide with the ball only
+/// (contype = conaffinity = 2, group 4: not drawn, no mass); the ball also collides with the
+/// floor, the tee and the robot's contact geoms.
+struct BallOptions {
+  bool enabled = false;
+  Vec3 position = Vec3::Zero();  ///< ball centre at rest, world [m]
+  double radius = 0.11;          ///< [m]
+  double mass = 0.43;            ///< [kg]
+  std::string striker;           ///< frame (link) whose shapes strike the ball
+  /// MuJoCo solref of the ball's contacts: time constant [s] and damping ratio (below 1: the
+  /// contact rebounds, the ball leaves faster than a plastic impact would give it).
+  Eigen::Vector2d solref = Eigen::Vector2d(0.002, 0.3);
 };
 
 struct MjcfOptions {
@@ -108,6 +144,9 @@ struct MjcfOptions {
   /// colloco-meshes. A converted file is named after its source's stem and a hash of its bytes
   /// and reused by later exports; the MJCF names it by its absolute path.
   std::string meshFolder;
+  /// drawn tendons (muscles), see TendonPath
+  std::vector<TendonPath> tendons;
+  BallOptions ball;           ///< a free ball to strike (ball.enabled)
   double visualRadius = 0.0;  ///< capsule radius [m]; <= 0: 1.5 % of the model's extent
   int offscreenWidth = 640;   ///< <visual><global offwidth offheight>, pixels
   int offscreenHeight = 480;

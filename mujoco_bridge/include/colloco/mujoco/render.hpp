@@ -113,6 +113,13 @@ struct RenderOptions {
   }
 };
 
+/// An arrow drawn into the scene (e.g. a planned contact force), world coordinates [m].
+struct Arrow {
+  std::array<double, 3> from = {0, 0, 0}, to = {0, 0, 0};
+  std::array<float, 4> rgba = {0.3f, 0.6f, 1.0f, 0.8f};
+  double width = 0.0;  ///< shaft radius [m]; <= 0: MuJoCo's contact-force arrow width
+};
+
 /// An OSMesa context, a MuJoCo render context and a scene for one model. Not copyable; not
 /// thread-safe (one Renderer per thread). Several Renderers may coexist: each call makes its own
 /// context current.
@@ -131,11 +138,18 @@ class Renderer {
   /// as a translucent ghost. `label` is written in the top-left corner (e.g. "t = 0.50 s").
   /// Returns the frame, valid until the next call. Both mjData must belong to the model given to
   /// the constructor (or one of the same sizes).
-  const Image& render(mjData* d, mjData* ghost = nullptr, const std::string& label = "");
+  /// `arrows` are drawn too (arrows shorter than 1e-6 m are skipped).
+  const Image& render(mjData* d, mjData* ghost = nullptr, const std::string& label = "",
+                      const std::vector<Arrow>& arrows = {});
 
   /// Forgets the held look-at point or height and the automatic distance: the next frame sets
   /// them again (e.g. before rendering another motion).
   void resetCamera();
+
+  /// Sets the colour of tendon `tendon` (0 … ntendon − 1; e.g. a drawn muscle, MjcfOptions::
+  /// tendons) in the renderer's copy of the model, for the following frames. Throws
+  /// std::out_of_range for another index and std::invalid_argument for a component outside [0, 1].
+  void setTendonColor(int tendon, const std::array<float, 4>& rgba);
 
   const RenderOptions& options() const { return options_; }
   /// The renderer's own copy of the model (its vis settings adjusted).

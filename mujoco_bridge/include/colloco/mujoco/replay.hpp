@@ -49,6 +49,9 @@ class ActuatorModel {
   /// The forces for the step [t, t + dt] from the state at t (dims nv); tau is already of dim nv.
   /// The model advances its internal state (e.g. calcium) to t + dt.
   virtual void step(double t, double dt, const VecX& q, const VecX& v, VecX& tau) = 0;
+  /// The current activation of each of the model's actuators in [0, 1], for drawing (e.g. a
+  /// muscle's f_AD(γ)); resizes `a`. The default has none (size 0).
+  virtual void activations(VecX& a) const { a.resize(0); }
 };
 
 /// The planned contact state of foot k (index into ReplayOptions::footGeoms) at time t: true
@@ -116,9 +119,10 @@ struct ReplayOptions {
 struct ReplaySample {
   double t = 0.0;
   VecX qPlan, vPlan, q, v;
-  VecX tauFeedforward;            ///< u_ff on actuated joints, 0 elsewhere
-  VecX tauApplied;                ///< after saturation; τ_fb = tauApplied − tauFeedforward
-  VecX tauActuatorModel;          ///< τ_act of the actuator model at t (0 without one)
+  VecX tauFeedforward;    ///< u_ff on actuated joints, 0 elsewhere
+  VecX tauApplied;        ///< after saturation; τ_fb = tauApplied − tauFeedforward
+  VecX tauActuatorModel;  ///< τ_act of the actuator model at t (0 without one)
+  VecX activation;        ///< the actuator model's activations at t (ActuatorModel::activations)
   std::vector<bool> footContact;  ///< per ReplayOptions::footGeoms: touching the floor
   std::vector<bool> footPlanned;  ///< per foot: planned stance (false without a schedule)
   /// per foot: the floor's force on the foot geom, summed over its contacts, world axes [N]
@@ -193,7 +197,8 @@ class Replayer {
 
   /// MuJoCo's state in native order (dims nv).
   void readState(const mjData* d, VecX& q, VecX& v) const;
-  /// Sets MuJoCo's qpos, qvel from a native state (dims nv); other coordinates are zeroed.
+  /// Sets MuJoCo's qpos, qvel from a native state (dims nv); other coordinates (e.g. a free ball)
+  /// get their rest pose m->qpos0 and zero velocity.
   void writeState(mjData* d, const VecX& q, const VecX& v) const;
 
  private:

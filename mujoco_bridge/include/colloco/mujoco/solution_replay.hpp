@@ -55,12 +55,14 @@
 #include <map>
 #include <memory>
 #include <nlohmann/json.hpp>
+#include <optional>
 #include <stdexcept>
 #include <string>
 #include <vector>
 
 #include "colloco/model/actuators.hpp"
 #include "colloco/model/model.hpp"
+#include "colloco/mujoco/ball.hpp"
 #include "colloco/mujoco/mjcf.hpp"
 #include "colloco/mujoco/replay.hpp"
 #include "colloco/muscle/muscle.hpp"
@@ -113,6 +115,8 @@ class MuscleActuator : public ActuatorModel {
                  const Trajectory& trajectory);
   void reset(double t0, const VecX& q, const VecX& v) override;
   void step(double t, double dt, const VecX& q, const VecX& v, VecX& tau) override;
+  /// Each muscle's activation f_AD(γ) (dim nm).
+  void activations(VecX& a) const override;
   /// Current calcium concentrations (dim nm).
   const VecX& gamma() const { return gamma_; }
   /// Largest |γ − γ*(t)| seen since reset (after each step, against the plan at t + dt).
@@ -216,6 +220,8 @@ struct SolutionReplay {
   std::string mjcf;       ///< the exported model.xml
   std::string timeseriesCsv;
   ReplayResult result;  ///< the run behind the report
+  /// With replay.ball: the follow-through after the replay's end (frames for the video).
+  StrikeResult strike;
 };
 
 /// The MJCF options and replay options that `input.replay` describes (InputFileError naming the
@@ -230,8 +236,20 @@ struct ReplaySetup {
   int cycles = 1;
   double period = 0.0;  ///< > 0: periodic plan of this period
   VecX shift;           ///< per-cycle shift of q (dim nv)
+  /// replay.ball: a ball at the plan's end, struck in a follow-through after the replay
+  std::optional<BallSpec> ball;
+  std::string ballKey;  ///< its key in the scenario, for messages
 };
 ReplaySetup replaySetup(const SolutionReplayInput& input, const SolutionReplayOptions& options);
+
+/// The muscles that have a drawn path (MuscleParameters::path), in the muscle file's order, as
+/// MJCF tendons of the same names (drawn 16 mm thick).
+std::vector<TendonPath> drawnMuscles(const MuscleModel& muscles);
+
+/// The plan's force on contact `contact` at plan time t, world axes [N]: the solution's
+/// "contact_forces", linear between grid points; zero where the plan has that contact in swing or
+/// gives no forces.
+Vec3 plannedContactForce(const SolutionReplayInput& input, const std::string& contact, double t);
 
 /// The checks replaySolution makes before it simulates: a model, the solution's joint names
 /// against it, the trajectory (increasing times, finite values, at least one phase) and every
@@ -254,12 +272,12 @@ void checkReplayInput(const SolutionReplayInput& input);
 /// sim_friction and friction_ratio (μ_sim / μ_plan), and per foot "contact_forces"; null without
 /// contacts. For soles, cop_error_rms_m and cop_error_max_m (also per foot): the distance between
 /// MuJoCo's centre of pressure and the plan's, each in the sole's frame at its own state, over
-/// the samples where both bear load. Gait events, per foot against the plan's schedule (null without one):
-/// touchdown_timing_error_rms_s / _max_s and liftoff_timing_error_rms_s / _max_s (MuJoCo's event
-/// of the same kind nearest to each planned one, within halfway to the foot's neighbouring planned
-/// events), gait_events_planned and gait_events_missed (planned events MuJoCo does not show).
-/// Cycle by cycle, for periodic floating-base plans: cycle_forward_speed_error_relative (per
-/// completed cycle, |Δx − Δx*| / |Δx*| of base_x), its mean
+/// the samples where both bear load. Gait events, per foot against the plan's schedule (null
+/// without one): touchdown_timing_error_rms_s / _max_s and liftoff_timing_error_rms_s / _max_s
+/// (MuJoCo's event of the same kind nearest to each planned one, within halfway to the foot's
+/// neighbouring planned events), gait_events_planned and gait_events_missed (planned events MuJoCo
+/// does not show). Cycle by cycle, for periodic floating-base plans:
+/// cycle_forward_speed_error_relative (per completed cycle, |Δx − Δx*| / |Δx*| of base_x), its mean
 /// forward_speed_error_cycle_mean_relative and max forward_speed_error_cycle_max_relative, and
 /// base_drift_per_cycle_mean_m / _max_m (the change over a cycle of the horizontal base position
 /// error). Saturation: saturated_fraction, feedforward_beyond_drive_fraction, and

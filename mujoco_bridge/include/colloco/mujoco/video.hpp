@@ -7,11 +7,13 @@
 // status 0, so a reader never sees a half-written video.
 #pragma once
 
+#include <array>
 #include <cstdint>
 #include <functional>
 #include <memory>
 #include <stdexcept>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "colloco/dynamics/spatial.hpp"
@@ -75,10 +77,27 @@ struct ReplayFrame {
   VecX qSim, vSim;  ///< vSim may be empty (then zero)
   VecX tauSim;      ///< applied joint forces (may be empty): reproduces the contact forces
   VecX qPlan;       ///< may be empty: no ghost in this frame
+  /// The whole MuJoCo qpos (dim m->nq), or empty. When given it replaces the pose set from qSim:
+  /// frames of a simulation with bodies the native model does not have (a struck ball).
+  std::vector<double> qposMuJoCo;
+  /// Activation in [0, 1] of each MuJoCo tendon in order (the drawn muscles), or empty (the
+  /// model's colours): drawn from blue (0) to red (1).
+  VecX activation;
+  /// Lines under the time label (e.g. the phase and the stance feet); may be empty.
+  std::string overlay;
+  /// The plan's contact forces, drawn as arrows at the ghost's geom of that name (its lowest
+  /// point) when the renderer draws contact forces: (geom, world force [N]).
+  std::vector<std::pair<std::string, Vec3>> planForces;
 };
 
+/// The colour of a drawn muscle at activation a ∈ [0, 1] (clamped): blue at rest to red at full
+/// activation, as OpenSim draws muscles.
+std::array<float, 4> activationColor(double a);
+
 /// Frames at t_k = t_0 + k / fps, k = 0, 1, … while t_k ≤ t_end (+ half a sample), each the replay
-/// sample nearest to t_k. Throws std::invalid_argument if fps <= 0 or there are no samples.
+/// sample nearest to t_k, with its actuator activations and, when the replay tracked feet, the
+/// feet in MuJoCo contact as the overlay ("stance: LF RH", or "stance: none"). Throws
+/// std::invalid_argument if fps <= 0 or there are no samples.
 std::vector<ReplayFrame> replayFrames(const ReplayResult& replay, double fps);
 
 /// Poses MuJoCo data for a replay frame: `sim` from qSim, vSim and tauSim (as actuator controls
@@ -90,12 +109,29 @@ class FramePoser {
   FramePoser(const Model& model, const mjModel* m);
   /// Returns whether the frame has a plan pose (and `plan` was set).
   bool pose(const ReplayFrame& frame, mjData* sim, mjData* plan) const;
+  /// Poses the frame (pose()), colours the renderer's tendons by frame.activation and renders it
+  /// with the label "t = 0.53 s" and frame.overlay (when `label`), the plan as a ghost when
+  /// `ghost` and the frame has one. Throws std::invalid_argument when frame.activation is neither
+  /// empty nor of the model's tendon count.
+  const Image& render(Renderer& renderer, const ReplayFrame& frame, mjData* sim, mjData* plan,
+                      bool ghost, bool label) const;
 
  private:
   const mjModel* m_;
   Replayer replayer_;
   std::vector<int> actuatorOf_;  ///< per native joint, −1 if none
 };
+
+/// `camera` with what it leaves automatic (distance <= 0) set to frame the robot over all
+/// `frames` (every frame posed as FramePoser does; the robot's geoms, not the floor, and a ball
+/// to strike where it rests): a robot welded to the world gets a fixed look-at point at the centre
+/// of the space its geoms sweep and the distance that fits that space in the picture; a floating
+/// robot keeps the tracking camera, at the distance that fits the largest reach of its geoms around
+/// the tracked point. `aspect` is the picture's width / height. A camera with distance > 0 is
+/// returned as it is.
+CameraOptions framedCamera(const Model& model, const mjModel* m,
+                           const std::vector<ReplayFrame>& frames, const CameraOptions& camera,
+                           double aspect);
 
 struct ReplayVideoOptions {
   RenderOptions render;   ///< size, quality, camera, ghost, contact forces

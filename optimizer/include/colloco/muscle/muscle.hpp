@@ -75,6 +75,12 @@ struct MomentArm {
   void cacheConstants();
 };
 
+/// A point of a muscle's drawn path, fixed in a model frame.
+struct MusclePathPoint {
+  std::string frame;          ///< name of a frame of the model (every URDF link is one)
+  Vec3 point = Vec3::Zero();  ///< position in that frame [m]
+};
+
 struct MuscleParameters {
   std::string name;
   double maxIsometricForce = 0.0;  ///< F_iso [N]
@@ -83,6 +89,10 @@ struct MuscleParameters {
   double c3 = 0.25, c4 = 0.05;     ///< force–velocity shape
   double fibreFraction = 1.0;      ///< ρ: share of the musculotendon length change in the fibres
   std::vector<MomentArm> arms;
+  /// Where the muscle is drawn: origin, via points and insertion, each a point in a model frame
+  /// (a URDF link or an added frame). For pictures only: the dynamics use the moment arms.
+  /// Empty: the muscle is not drawn.
+  std::vector<MusclePathPoint> path;
 };
 
 /// Passive joint torque τ_p(q, q̇) = k1 e^{−k2 (q − qLow)} − k3 e^{−k4 (qUp − q)} − damping q̇:

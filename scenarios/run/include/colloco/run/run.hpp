@@ -33,7 +33,8 @@ RunScenario runScenarioOf(const scenario::Scenario& scenario);
 /// The scenario's `render` map (all keys optional).
 struct RenderSettings {
   int width = 640, height = 480, fps = 30, snapshots = 6;
-  bool ghost = true, contactForces = false;
+  bool ghost = true;
+  bool contactForces = false, contactForcesGiven = false;  ///< default: on with contacts
   double distance = 0.0, azimuth = 90.0, elevation = -15.0;
   double speed = 1.0;  ///< playback speed: 0.1 shows a fast motion ten times slower
   bool enabled = true;
@@ -42,8 +43,14 @@ struct RenderSettings {
 /// Reads a `render` map (null: defaults). InputFileError naming `file` and the key.
 RenderSettings renderSettings(const YAML::Node& render, const std::string& file);
 
-/// Video options (size, camera, fps, ghost) of `render`; `progress` is left unset.
-mj::ReplayVideoOptions videoOptions(const RenderSettings& render);
+/// Video options (size, camera, fps, ghost) of `render`; `progress` is left unset. Contact-force
+/// arrows are drawn when the scenario asks for them, and by default when `hasContacts`.
+mj::ReplayVideoOptions videoOptions(const RenderSettings& render, bool hasContacts = false);
+
+/// The filmstrip's snapshot times for a plan of several phases: t_0, the middle of each phase of
+/// the first cycle (of length `period`; <= 0: the whole plan), and `end` (the last frame's time).
+/// Empty for a plan of one phase (the filmstrip then spaces its snapshots evenly).
+std::vector<double> phaseSnapshotTimes(const Trajectory& plan, double period, double end);
 
 /// Judges a replay report against a scenario's thresholds. The scenario's `validation` map names
 /// metrics of the report's "replay" object, each with a bound:
@@ -78,7 +85,6 @@ YAML::Node recommendedValidation(const nlohmann::json& replay);
 nlohmann::json validateScenarioReplay(const nlohmann::json& replay, const YAML::Node& validation,
                                       const std::string& file);
 
-
 /// A solution replayed in MuJoCo and judged.
 struct ValidatedReplay {
   mj::SolutionDocument document;  ///< the solution file as read
@@ -89,6 +95,13 @@ struct ValidatedReplay {
   mj::SolutionReplay replay;
   bool passed = true;
 };
+
+/// The frames of a replay's video: mj::replayFrames at `rate` frames per second of plan time,
+/// each labelled with its plan phase ("phase: NAME"; a periodic replay's phase within its cycle)
+/// above the stance feet, with the activations of the drawn muscles (those with a path), then
+/// the follow-through of a struck ball (replay.ball) at the same rate. Throws
+/// std::invalid_argument if rate <= 0 or the replay has no samples.
+std::vector<mj::ReplayFrame> videoFrames(const ValidatedReplay& replay, double rate);
 
 /// Reads the solution file `solutionPath` (as `colloco optimize` writes it), replays it in MuJoCo
 /// with the scenario's `replay` settings, copies the keys of `header` into the report and
