@@ -62,6 +62,8 @@ endforeach()
 # test expects `colloco bench` to refuse Debug builds.
 target_link_libraries(robustness_tests PRIVATE colloco::run)
 target_compile_definitions(robustness_tests PRIVATE COLLOCO_BUILD_TYPE="${CMAKE_BUILD_TYPE}")
+# The render tests also build the run's figures (scenarios/cli/run_figures.hpp).
+target_link_libraries(render_tests PRIVATE colloco_cli)
 
 # `cmake --install` into a scratch prefix, then an out-of-tree consumer built against it (and
 # the installed Python package imported).

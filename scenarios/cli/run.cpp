@@ -28,6 +28,7 @@
 #include "colloco/scenario/solution_paths.hpp"
 #include "commands.hpp"
 #include "robustness_cli.hpp"
+#include "run_figures.hpp"
 #include "run_scenario.hpp"
 #include "validation.hpp"
 
@@ -82,105 +83,6 @@ std::string fmt(const char* format, double a) {
 
 using run::RenderSettings;
 using run::renderSettings;
-
-/// Figures of the replay (and, for muscle models, the paper's Figs. 1–3, 10, 11) into DIR/figures.
-std::vector<report::FigureRef> writeFigures(const fs::path& dir, const Model& model,
-                                            const MuscleModel* muscles,
-                                            const mj::ReplayResult& replay,
-                                            const Trajectory& plan) {
-  createDirectories(dir.string());
-  std::vector<report::FigureRef> refs;
-  auto add = [&](const std::string& name, const report::Figure& fig, const std::string& caption) {
-    report::plotFigure((dir / name).string(), fig);
-    refs.push_back({"figures/" + name + ".png", caption});
-  };
-  // joint angles and tracking error from the replay samples
-  std::vector<std::string> joints;
-  std::vector<int> index;
-  for (int i = 0; i < model.nv; ++i) {
-    if (model.actuated[i]) {
-      joints.push_back(model.jointName[i]);
-      index.push_back(i);
-    }
-  }
-  std::vector<double> t;
-  std::vector<std::vector<double>> qPlan(joints.size()), qSim(joints.size()), err(joints.size());
-  for (const auto& s : replay.samples) {
-    t.push_back(s.t);
-    for (size_t k = 0; k < joints.size(); ++k) {
-      qPlan[k].push_back(s.qPlan[index[k]]);
-      qSim[k].push_back(s.q[index[k]]);
-      err[k].push_back(s.qPlan[index[k]] - s.q[index[k]]);
-    }
-  }
-  if (!t.empty() && !joints.empty()) {
-    add("joints",
-        report::planVersusSimulation("Joint positions: plan (dashed) and MuJoCo", joints, t, qPlan,
-                                     t, qSim, "rad or m"),
-        "Joint positions, plan against the MuJoCo replay");
-    add("tracking_error",
-        report::timeSeries("Tracking error q* − q", joints, t, err, "error [rad or m]"),
-        "Tracking error over time");
-  }
-  // controls of the plan
-  std::vector<double> pt;
-  std::vector<std::string> controlNames;
-  std::vector<std::vector<double>> controls;
-  for (const auto& ph : plan.phases) {
-    if (controlNames.empty()) {
-      controlNames = ph.controlNames;
-      controls.resize(ph.nu());
-    }
-    if (ph.nu() != static_cast<int>(controls.size())) continue;
-    for (int j = 0; j < ph.gridPoints(); ++j) {
-      pt.push_back(ph.times[j]);
-      for (int c = 0; c < ph.nu(); ++c) controls[c].push_back(ph.controls(c, j));
-    }
-  }
-  if (!pt.empty() && !controls.empty()) {
-    if (controlNames.size() != controls.size()) {
-      controlNames.clear();
-      for (size_t c = 0; c < controls.size(); ++c) controlNames.push_back("u" + std::to_string(c));
-    }
-    add("controls", report::timeSeries("Planned controls", controlNames, pt, controls, "u"),
-        "Planned controls");
-  }
-  if (muscles && !plan.phases.empty()) {
-    const auto& ph = plan.phases.front();
-    add("fig1_force_velocity", report::paperForceVelocity(), "Fig. 1: force–velocity relation");
-    add("fig2_tension_length", report::paperTensionLength(muscles->c1, muscles->c2),
-        "Fig. 2: tension–length relation");
-    add("fig3_activation", report::paperActivationDynamics(muscles->b1, muscles->b2, muscles->b3),
-        "Fig. 3: activation dynamics");
-    const int hip = model.jointIndex("hip"), knee = model.jointIndex("knee");
-    if (hip >= 0 && knee >= 0 && ph.nx() >= 2 * model.nv + muscles->size()) {
-      std::vector<double> hipPlan, kneePlan, hipSim, kneeSim;
-      for (int j = 0; j < ph.gridPoints(); ++j) {
-        hipPlan.push_back(ph.states(hip, j));
-        kneePlan.push_back(ph.states(knee, j));
-      }
-      for (const auto& s : replay.samples) {
-        hipSim.push_back(s.q[hip]);
-        kneeSim.push_back(s.q[knee]);
-      }
-      add("fig10_kick_angles",
-          report::paperKickAngles(ph.times, hipPlan, kneePlan, t, hipSim, kneeSim),
-          "Fig. 10: hip and knee angles of the kick");
-      std::vector<std::string> names;
-      std::vector<std::vector<double>> u(muscles->size()), gamma(muscles->size());
-      for (int m = 0; m < muscles->size(); ++m) {
-        names.push_back(muscles->muscles[m].name);
-        for (int j = 0; j < ph.gridPoints(); ++j) {
-          u[m].push_back(ph.controls(m, j));
-          gamma[m].push_back(ph.states(2 * model.nv + m, j));
-        }
-      }
-      add("fig11_excitation_calcium", report::paperExcitationCalcium(names, ph.times, u, gamma),
-          "Fig. 11: muscle excitations and calcium concentrations");
-    }
-  }
-  return refs;
-}
 
 /// Metrics table of the report page from the validation checks.
 std::vector<report::MetricRow> metricRows(const nlohmann::json& validation) {
@@ -288,7 +190,6 @@ int replayValidateRender(const RunArgs& args, Progress& progress, const RunScena
   // 2. replay in MuJoCo, 3. validate
   progress.update(sc.name + ": replaying in MuJoCo…");
   run::ValidatedReplay validated = run::replayAndValidate(sc, solutionPath.string(), report);
-  const mj::SolutionDocument& doc = validated.document;
   const mj::SolutionReplayInput& input = validated.input;
   mj::SolutionReplay& replay = validated.replay;
   const nlohmann::json& rep = replay.report["replay"];
@@ -353,8 +254,8 @@ int replayValidateRender(const RunArgs& args, Progress& progress, const RunScena
     mj::writeReplayFilmstrip((outDir / "filmstrip.png").string(), *input.model, m.get(), frames,
                              fo);
     progress.update(sc.name + ": drawing figures…");
-    const auto figures = writeFigures(outDir / "figures", *input.model, input.muscles.get(),
-                                      replay.result, doc.trajectory);
+    const auto figures =
+        writeRunFigures(outDir / "figures", runFigureData(input, replay, m.get(), sc.file));
     report::ReportPage page;
     page.title = "colloco: " + sc.name;
     page.subtitle = sc.description.empty() ? sc.file : sc.description + " (" + sc.file + ")";

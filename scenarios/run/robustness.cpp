@@ -1244,6 +1244,25 @@ std::string factorAxisLabel(const std::string& name) {
   return it != labels.end() ? it->second : name;
 }
 
+// A metric of the replay report with its unit, from the name's suffix (joint_rms_rad → [rad]).
+std::string metricAxisLabel(const std::string& name) {
+  static const std::vector<std::pair<std::string, std::string>> units = {{"_rad", "rad"},
+                                                                         {"_m", "m"},
+                                                                         {"_s", "s"},
+                                                                         {"_bw", "body weights"},
+                                                                         {"_relative", "fraction"},
+                                                                         {"_fraction", "fraction"},
+                                                                         {"_ratio", "ratio"},
+                                                                         {"_kg", "kg"}};
+  for (const auto& [suffix, unit] : units)
+    if (name.size() > suffix.size() &&
+        name.compare(name.size() - suffix.size(), suffix.size(), suffix) == 0)
+      return name + " [" + unit + "]";
+  if (name == "cycles") return "cycles [count]";
+  if (name == "contact_agreement") return "contact_agreement [fraction]";
+  return name;
+}
+
 }  // namespace
 
 std::vector<std::string> writeRobustnessFigures(const std::string& dir, const json& summary) {
@@ -1283,7 +1302,7 @@ std::vector<std::string> writeRobustnessFigures(const std::string& dir, const js
     Panel p;
     p.title = name;
     p.xLabel = factorAxisLabel(name);
-    p.yLabel = "pass rate";
+    p.yLabel = "pass rate [fraction]";
     p.yMin = 0.0;
     p.yMax = 1.05;
     p.legend = "off";
@@ -1326,8 +1345,8 @@ std::vector<std::string> writeRobustnessFigures(const std::string& dir, const js
     }
     Panel p;
     p.title = it.key();
-    p.xLabel = it.key();
-    p.yLabel = "samples";
+    p.xLabel = metricAxisLabel(it.key());
+    p.yLabel = "samples [count]";
     p.legend = "off";
     p.yMin = 0.0;
     p.series.push_back(h);
@@ -1345,9 +1364,9 @@ std::vector<std::string> writeRobustnessFigures(const std::string& dir, const js
   // margins, as multiples of the sampled range on each side of the nominal value
   Panel mp;
   mp.title = "One-at-a-time margins (|limit − nominal| / |sampled bound − nominal|)";
-  mp.xLabel = "margin / sampled range (down < 0 < up); ±1: the sampled bounds";
+  mp.xLabel = "margin / sampled range [ratio] (down < 0 < up); ±1: the sampled bounds";
   mp.yLabel = "factor";
-  mp.legend = "outside right";
+  mp.legend = "outside right top";
   int row = 0;
   double reach = 1.0;
   for (const json& f : summary.at("factors")) {
@@ -1361,6 +1380,7 @@ std::vector<std::string> writeRobustnessFigures(const std::string& dir, const js
       (m["direction"] == "up" ? up : down) = m["direction"] == "up" ? rel : -rel;
     }
     ++row;
+    mp.yTics.push_back({double(row), name});
     if (!any) continue;
     reach = std::max({reach, up, -down});
     Series s(name, {down, 0.0, up}, {double(row), double(row), double(row)});

@@ -30,6 +30,9 @@ nlohmann::json readJson(const fs::path& p) {
 struct Motion {
   const char* file;              ///< under scenarios/
   std::set<std::string> checks;  ///< the validation checks the file must carry
+  /// the figures report.json lists, beside those of every replay, when the run also renders
+  /// (empty: the run is not rendered, to keep the suite short)
+  std::set<std::string> figures = {};
 };
 
 std::ostream& operator<<(std::ostream& os, const Motion& m) {
@@ -85,8 +88,10 @@ TEST_P(Gait, RunFromAnotherDirectoryPassesInMujoco) {
   const std::string cwd = test::makeTempDir("colloco-gait-cwd");
   const std::string out = test::makeTempDir("colloco-gait-out");
   // the nominal verdict; the scenario's robustness sweep is tested in tests/robustness
-  const auto r = test::runCommand("cd " + cwd + " && " + test::collocoBinary() + " run " + path() +
-                                  " --out " + out + " --no-render --no-robustness --quiet");
+  const bool render = !GetParam().figures.empty();
+  const auto r =
+      test::runCommand("cd " + cwd + " && " + test::collocoBinary() + " run " + path() + " --out " +
+                       out + (render ? "" : " --no-render") + " --no-robustness --quiet");
   EXPECT_EQ(r.exitCode, 0) << r.err;
   ASSERT_TRUE(fs::is_regular_file(fs::path(out) / "report.json")) << r.err;
   const auto report = readJson(fs::path(out) / "report.json");
@@ -119,6 +124,23 @@ TEST_P(Gait, RunFromAnotherDirectoryPassesInMujoco) {
   EXPECT_EQ(rep["cycle_forward_speed_error_relative"].size(),
             static_cast<size_t>(rep["cycles"].get<double>()));
   EXPECT_TRUE(fs::is_empty(cwd)) << "nothing is written to the working directory";
+  if (!render) return;
+  // the figures that compare the plan with MuJoCo: listed in report.json, PNG and SVG written
+  std::set<std::string> expected = {
+      "joints",       "joint_velocities", "tracking_error", "torques", "ground_reaction_forces",
+      "gait_diagram", "foot_heights",     "base_drift"};
+  expected.insert(GetParam().figures.begin(), GetParam().figures.end());
+  std::set<std::string> listed;
+  for (const auto& f : report["render"]["figures"]) {
+    const fs::path png = f.get<std::string>();
+    listed.insert(png.stem().string());
+    EXPECT_GT(fs::file_size(fs::path(out) / png), 1000u) << png;
+    EXPECT_TRUE(report["outputs"].contains(png.string())) << png;
+    fs::path svg = fs::path(out) / png;
+    EXPECT_TRUE(fs::is_regular_file(svg.replace_extension(".svg"))) << svg;
+  }
+  for (const auto& name : expected) EXPECT_TRUE(listed.count(name)) << name;
+  EXPECT_EQ(listed.count("cop"), GetParam().figures.count("cop")) << "CoP figures for soles only";
 }
 
 // Every contact motion checks its tracking, its base orientation, and the mismatches a plan for
@@ -150,9 +172,10 @@ const std::set<std::string> kBipedChecks = kContactChecks;
 
 INSTANTIATE_TEST_SUITE_P(
     Shipped, Gait,
-    ::testing::Values(Motion{"trot.yaml", kTrotChecks}, Motion{"pace.yaml", kQuadrupedChecks},
-                      Motion{"bound.yaml", kQuadrupedChecks}, Motion{"a1_trot.yaml", kA1Checks},
-                      Motion{"a1_jump.yaml", kA1Checks}, Motion{"humanoid_walk.yaml", kWalkChecks},
+    ::testing::Values(Motion{"trot.yaml", kTrotChecks, {"controls"}},
+                      Motion{"pace.yaml", kQuadrupedChecks}, Motion{"bound.yaml", kQuadrupedChecks},
+                      Motion{"a1_trot.yaml", kA1Checks}, Motion{"a1_jump.yaml", kA1Checks},
+                      Motion{"humanoid_walk.yaml", kWalkChecks, {"cop"}},
                       Motion{"humanoid_walk_double_support.yaml", kBipedChecks},
                       Motion{"biped_walk.yaml", kBipedChecks}),
     [](const ::testing::TestParamInfo<Motion>& info) {

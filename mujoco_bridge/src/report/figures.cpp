@@ -22,9 +22,11 @@ namespace {
 
 namespace fs = std::filesystem;
 
-const char* const kPalette[] = {"#1f77b4", "#d62728", "#2ca02c", "#ff7f0e", "#9467bd",
-                                "#8c564b", "#e377c2", "#7f7f7f", "#bcbd22", "#17becf"};
+// twelve hues that stay apart on white (the ten of matplotlib's "tab10", black and goldenrod)
+const char* const kPalette[] = {"#1f77b4", "#d62728", "#2ca02c", "#ff7f0e", "#9467bd", "#8c564b",
+                                "#e377c2", "#7f7f7f", "#bcbd22", "#17becf", "#000000", "#b8860b"};
 constexpr int kPaletteSize = sizeof(kPalette) / sizeof(kPalette[0]);
+static_assert(kPaletteSize == kSeriesColors, "the palette has kSeriesColors colours");
 
 using mj::detail::shellQuote;
 using mj::detail::uniqueSuffix;
@@ -107,19 +109,36 @@ std::string plotBody(const Figure& f) {
     o << "set title " << gpQuote(panel.title) << "\n";
     o << "set xlabel " << gpQuote(panel.xLabel) << "\nset ylabel " << gpQuote(panel.yLabel) << "\n";
     o << (panel.grid ? "set grid\n" : "unset grid\n");
+    if (panel.yTics.empty()) {
+      o << "set ytics autofreq\n";
+    } else {
+      o << "set ytics (";
+      for (size_t k = 0; k < panel.yTics.size(); ++k)
+        o << (k ? ", " : "") << gpQuote(panel.yTics[k].second) << " " << num(panel.yTics[k].first);
+      o << ")\n";
+    }
     if (panel.legend == "off")
       o << "unset key\n";
     else
       o << "set key " << panel.legend << " noautotitle opaque\n";
+    // a little room above and below autoscaled data, so that a line at the data's extreme
+    // (e.g. a limit) is not hidden by the border
+    o << "set offsets 0, 0, graph 0.05, graph 0.05\n";
     o << "set xrange " << range(panel.xMin, panel.xMax) << "\n";
     o << "set yrange " << range(panel.yMin, panel.yMax) << "\n";
     o << "plot ";
     for (size_t s = 0; s < panel.series.size(); ++s) {
       const Series& series = panel.series[s];
       const std::string color = series.color.empty() ? kPalette[s % kPaletteSize] : series.color;
+      // past the palette, the colours come round again with another dash pattern
+      const size_t round = series.color.empty() ? s / kPaletteSize : 0;
+      const size_t dash = series.dashType > 0 ? static_cast<size_t>(series.dashType)
+                          : series.dashed     ? 2
+                          : round             ? 2 + round
+                                              : 1;
       if (s) o << ", \\\n     ";
       o << "'d" << p << "_" << s << ".dat' using 1:2 with " << styleName(series.style) << " lw "
-        << num(series.width) << " dt " << (series.dashed ? 2 : 1) << " lc rgb " << gpQuote(color);
+        << num(series.width) << " dt " << dash << " lc rgb " << gpQuote(color);
       if (!series.label.empty()) o << " title " << gpQuote(series.label);
     }
     o << "\n";
@@ -225,6 +244,38 @@ FigureFiles plotFigure(const std::string& basePath, const Figure& figure,
   return files;
 }
 
+std::string seriesColor(int i) {
+  return kPalette[((i % kPaletteSize) + kPaletteSize) % kPaletteSize];
+}
+
+std::string planColor(int i) {
+  const std::string c = seriesColor(i);
+  char out[8];
+  unsigned rgb[3];
+  for (int k = 0; k < 3; ++k) {
+    rgb[k] = static_cast<unsigned>(std::stoul(c.substr(1 + 2 * k, 2), nullptr, 16));
+    rgb[k] = static_cast<unsigned>(std::lround(0.55 * rgb[k]));
+  }
+  std::snprintf(out, sizeof(out), "#%02x%02x%02x", rgb[0], rgb[1], rgb[2]);
+  return out;
+}
+
+Series planSeries(std::string label, std::vector<double> x, std::vector<double> y, int colorIndex) {
+  Series s{std::move(label), std::move(x), std::move(y)};
+  s.dashed = true;
+  s.width = 1.5;
+  s.color = colorIndex < 0 ? std::string("#000000") : planColor(colorIndex);
+  return s;
+}
+
+Series simulationSeries(std::string label, std::vector<double> x, std::vector<double> y,
+                        int colorIndex) {
+  Series s{std::move(label), std::move(x), std::move(y)};
+  s.width = 2.5;
+  s.color = colorIndex < 0 ? std::string("#d62728") : seriesColor(colorIndex);
+  return s;
+}
+
 Figure planVersusSimulation(const std::string& title, const std::vector<std::string>& names,
                             const std::vector<double>& planTime,
                             const std::vector<std::vector<double>>& plan,
@@ -241,15 +292,8 @@ Figure planVersusSimulation(const std::string& title, const std::vector<std::str
     Panel p;
     p.title = names[i];
     p.yLabel = names[i] + (unit.empty() ? "" : " [" + unit + "]");
-    Series planSeries{"plan", planTime, plan[i]};
-    planSeries.dashed = true;
-    planSeries.color = kPalette[0];
-    p.series.push_back(planSeries);
-    if (!sim.empty()) {
-      Series simSeries{"MuJoCo", simTime, sim[i]};
-      simSeries.color = kPalette[1];
-      p.series.push_back(simSeries);
-    }
+    p.series.push_back(report::planSeries("plan", planTime, plan[i]));
+    if (!sim.empty()) p.series.push_back(simulationSeries("MuJoCo", simTime, sim[i]));
     f.panels.push_back(std::move(p));
   }
   return f;
@@ -331,7 +375,7 @@ Figure paperActivationDynamics(double b1, double b2, double b3, double stepOff, 
   Panel response;
   response.title = "Response to an excitation step";
   response.yLabel = "u, gamma, f_AD";
-  response.legend = "center right";
+  response.legend = "below";
   response.yMin = 0.0;
   response.yMax = 1.05;
   Series u{"excitation u", {}, {}}, gamma{"calcium gamma", {}, {}}, fad{"f_AD(gamma)", {}, {}};
@@ -387,16 +431,9 @@ Figure paperKickAngles(const std::vector<double>& planTime, const std::vector<do
     Panel p;
     p.title = name;
     p.yLabel = name + " angle [deg]";
-    p.legend = "top left";
-    Series ps{"optimal plan", planTime, degrees(plan)};
-    ps.color = kPalette[0];
-    p.series.push_back(std::move(ps));
-    if (!sim.empty()) {
-      Series ss{"MuJoCo replay", simTime, degrees(sim)};
-      ss.color = kPalette[1];
-      ss.dashed = true;
-      p.series.push_back(std::move(ss));
-    }
+    p.legend = "below";
+    p.series.push_back(planSeries("optimal plan", planTime, degrees(plan)));
+    if (!sim.empty()) p.series.push_back(simulationSeries("MuJoCo replay", simTime, degrees(sim)));
     return p;
   };
   f.panels.push_back(panel("Hip", hipPlan, hipSim));

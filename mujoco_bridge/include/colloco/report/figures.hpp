@@ -28,6 +28,7 @@ struct Series {
   std::vector<double> x, y;
   enum class Style { Lines, Points, LinesPoints, Steps } style = Style::Lines;
   bool dashed = false;  ///< e.g. the plan, with the simulation solid
+  int dashType = 0;     ///< > 0: this gnuplot dash type (3: dotted), in place of `dashed`
   std::string color;    ///< gnuplot colour ("#1f77b4", "red"); empty: the default sequence
   double width = 2.0;   ///< line width
 
@@ -48,7 +49,11 @@ struct Panel {
   double yMin = std::numeric_limits<double>::quiet_NaN();
   double yMax = std::numeric_limits<double>::quiet_NaN();
   bool grid = true;
-  std::string legend = "top right";  ///< gnuplot key position; "off" hides the legend
+  /// gnuplot key position; "off" hides the legend. The default puts the legend outside the data
+  /// area, right of the axes, so that it never covers a curve.
+  std::string legend = "outside right top";
+  /// Named tick marks on the y axis (value, label), e.g. one row per foot; empty: automatic.
+  std::vector<std::pair<double, std::string>> yTics;
 };
 
 /// Panels laid out in a grid (rows × columns, row by row), sharing one title.
@@ -80,7 +85,25 @@ FigureFiles plotFigure(const std::string& basePath, const Figure& figure,
 
 // ---- helpers for the product's standard figures ---------------------------------------------
 
-/// One panel per named signal: plan (dashed) against simulation (solid), e.g. joint angles.
+/// Colours of the series drawn without one: 12 distinct hues (gnuplot "#rrggbb"), so that a
+/// panel of up to 12 series repeats none; plotFigure dashes the series past the 12th.
+constexpr int kSeriesColors = 12;
+/// Colour i (modulo kSeriesColors) of that sequence.
+std::string seriesColor(int i);
+/// The same hue darkened (each channel × 0.55): the plan's tone beside MuJoCo's seriesColor(i).
+std::string planColor(int i);
+
+/// The plan's look in figures that compare it with MuJoCo: dashed, thin (width 1.5) and dark:
+/// planColor(colorIndex), or black when colorIndex < 0 (a panel with one compared signal).
+Series planSeries(std::string label, std::vector<double> x, std::vector<double> y,
+                  int colorIndex = -1);
+/// MuJoCo's look beside planSeries: solid, thick (width 2.5), seriesColor(colorIndex), or red
+/// when colorIndex < 0.
+Series simulationSeries(std::string label, std::vector<double> x, std::vector<double> y,
+                        int colorIndex = -1);
+
+/// One panel per named signal: plan (planSeries) against simulation (simulationSeries), e.g.
+/// joint angles.
 /// plan[i] and sim[i] are the time series of names[i]; sim may be empty (plan only) and
 /// planTime / simTime are their times [s]. `unit` goes into the y labels, e.g. "rad".
 Figure planVersusSimulation(const std::string& title, const std::vector<std::string>& names,
