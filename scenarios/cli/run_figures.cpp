@@ -133,8 +133,9 @@ std::optional<Figure> perJointComparison(const RunFigureData& d, const std::stri
     }
     const std::string unit = velocity ? velocityUnit(model, i) : positionUnit(model, i);
     Panel p = panel(model.jointName[i], (velocity ? "v [" : "q [") + unit + "]");
-    p.series.push_back(report::planSeries("plan", t, yp));
+    // the plan drawn last: its thin dashed line stays visible on MuJoCo's
     p.series.push_back(report::simulationSeries("MuJoCo", t, ys));
+    p.series.push_back(report::planSeries("plan", t, yp));
     f.panels.push_back(std::move(p));
   }
   return legendsBelow(std::move(f));
@@ -254,7 +255,6 @@ std::optional<Figure> torqueFigure(const RunFigureData& d) {
       act.push_back(s.tauActuatorModel.size() ? s.tauActuatorModel[i] : 0.0);
     }
     Panel p = panel(model.jointName[i], "τ [" + forceUnit(model, i) + "]");
-    p.series.push_back(report::planSeries("feedforward (plan)", t, ff));
     p.series.push_back(report::simulationSeries("applied (MuJoCo)", t, applied, 0));
     Series feedback{"feedback", t, fb};
     feedback.color = report::seriesColor(2);
@@ -266,6 +266,7 @@ std::optional<Figure> torqueFigure(const RunFigureData& d) {
       a.width = 1.5;
       p.series.push_back(std::move(a));
     }
+    p.series.push_back(report::planSeries("feedforward (plan)", t, ff));
     if (d.torqueLower.size() == model.nv) {
       bool first = true;
       for (const double limit : {d.torqueLower[i], d.torqueUpper[i]}) {
@@ -338,10 +339,10 @@ std::optional<Figure> groundReactionFigure(const RunFigureData& d) {
       simT.push_back(fs.head<2>().norm());
     }
     Panel p = panel(d.feet[k].name, "force [N]");
-    p.series.push_back(report::planSeries("normal f_z, plan", t, planN, 0));
     p.series.push_back(report::simulationSeries("normal f_z, MuJoCo", t, simN, 0));
-    p.series.push_back(report::planSeries("tangential |f_xy|, plan", t, planT, 3));
     p.series.push_back(report::simulationSeries("tangential |f_xy|, MuJoCo", t, simT, 3));
+    p.series.push_back(report::planSeries("normal f_z, plan", t, planN, 0));
+    p.series.push_back(report::planSeries("tangential |f_xy|, plan", t, planT, 3));
     f.panels.push_back(std::move(p));
   }
   return legendsBelow(std::move(f));
@@ -426,15 +427,17 @@ std::optional<Figure> footHeightFigure(const RunFigureData& d) {
   for (size_t k = 0; k < n; ++k) {
     Panel p =
         panel(d.feet[k].name, d.feet[k].flat ? "sole height [m]" : "sphere bottom height [m]");
-    p.series.push_back(report::planSeries("plan", t, plan[k]));
-    p.series.push_back(report::simulationSeries("MuJoCo", t, sim[k]));
+    // the bound first, then MuJoCo, and the plan on top (it rides on the bound where the
+    // clearance is active)
     if (std::any_of(bound[k].begin(), bound[k].end(), [](double y) { return std::isfinite(y); })) {
       Series b{"clearance bound", t, bound[k]};
-      b.color = report::seriesColor(2);
+      b.color = report::seriesColor(3);
       b.dashType = 3;
-      b.width = 1.5;
+      b.width = 3.0;
       p.series.push_back(std::move(b));
     }
+    p.series.push_back(report::simulationSeries("MuJoCo", t, sim[k]));
+    p.series.push_back(report::planSeries("plan", t, plan[k]));
     f.panels.push_back(std::move(p));
   }
   return legendsBelow(std::move(f));

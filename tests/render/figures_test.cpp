@@ -7,6 +7,7 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <set>
 #include <sstream>
 
 #include "colloco/mujoco/filmstrip.hpp"
@@ -153,6 +154,57 @@ TEST(Figures, ErrorsLeaveNoFile) {
   }
   EXPECT_THROW(report::plotFigure(dir + "/no/such/folder/fig", ok), report::FigureError);
   EXPECT_TRUE(fs::is_empty(dir));
+}
+
+TEST(Figures, PlanAndSimulationStylesAndTwelveDistinctColours) {
+  const report::Series plan = report::planSeries("plan", {0, 1}, {0, 1});
+  const report::Series sim = report::simulationSeries("MuJoCo", {0, 1}, {0, 1});
+  EXPECT_TRUE(plan.dashed);
+  EXPECT_FALSE(sim.dashed);
+  EXPECT_LT(plan.width, sim.width);
+  EXPECT_NE(plan.color, sim.color);
+  std::set<std::string> colours;
+  for (int i = 0; i < report::kSeriesColors; ++i) {
+    colours.insert(report::seriesColor(i));
+    // the plan's tone of a colour is darker in every channel that is not already black
+    const std::string c = report::seriesColor(i), d = report::planColor(i);
+    ASSERT_EQ(d.size(), 7u);
+    for (int k = 0; k < 3; ++k) {
+      const int a = std::stoi(c.substr(1 + 2 * k, 2), nullptr, 16);
+      const int b = std::stoi(d.substr(1 + 2 * k, 2), nullptr, 16);
+      EXPECT_LE(b, a);
+      if (a > 0) {
+        EXPECT_LT(b, a) << c << " " << d;
+      }
+    }
+  }
+  EXPECT_EQ(colours.size(), static_cast<size_t>(report::kSeriesColors));
+  EXPECT_EQ(report::seriesColor(report::kSeriesColors), report::seriesColor(0));
+  EXPECT_EQ(report::planSeries("p", {0}, {0}, 2).color, report::planColor(2));
+  EXPECT_EQ(report::simulationSeries("s", {0}, {0}, 2).color, report::seriesColor(2));
+  // the default legend is outside the data area
+  EXPECT_EQ(report::Panel().legend.rfind("outside", 0), 0u);
+}
+
+TEST(Figures, NamedYTicksAreDrawn) {
+  report::Figure f;
+  report::Panel p;
+  p.yLabel = "foot";
+  p.yTics = {{1.0, "hind_left_foot"}, {2.0, "front_right_foot"}};
+  p.series.push_back(report::Series("stance", {0, 1}, {1, 1}));
+  p.series.push_back(report::Series("", {0, 1}, {2, NAN}));
+  p.series.push_back(report::Series("", {0.5, 1}, {2, 2}));
+  f.panels.push_back(p);
+  const std::string dir = test::makeTempDir("figures");
+  report::FigureOptions o;
+  o.png = false;
+  const std::string svg = slurp(report::plotFigure(dir + "/tics", f, o).svg);
+  EXPECT_NE(svg.find("hind_left_foot"), std::string::npos);
+  EXPECT_NE(svg.find("front_right_foot"), std::string::npos);
+  // without named ticks the axis is numbered
+  f.panels[0].yTics.clear();
+  const std::string plain = slurp(report::plotFigure(dir + "/plain", f, o).svg);
+  EXPECT_EQ(plain.find("hind_left_foot"), std::string::npos);
 }
 
 }  // namespace

@@ -73,6 +73,13 @@ const char* styleName(Series::Style s) {
   return "lines";
 }
 
+// a gnuplot key position outside the axes (in a margin)
+bool outsideLegend(const std::string& legend) {
+  for (const char* word : {"outside", "below", "above", "margin"})
+    if (legend.find(word) != std::string::npos) return true;
+  return false;
+}
+
 void checkFigure(const Figure& f) {
   if (f.panels.empty()) throw std::invalid_argument("figure '" + f.title + "': no panels");
   if (f.columns < 1) throw std::invalid_argument("figure '" + f.title + "': columns must be >= 1");
@@ -120,7 +127,10 @@ std::string plotBody(const Figure& f) {
     if (panel.legend == "off")
       o << "unset key\n";
     else
-      o << "set key " << panel.legend << " noautotitle opaque\n";
+      // an inside key covers the data behind it; an outside one is left transparent, so that
+      // its box does not cover the axis label next to it
+      o << "set key " << panel.legend << " noautotitle"
+        << (outsideLegend(panel.legend) ? "" : " opaque") << "\n";
     // a little room above and below autoscaled data, so that a line at the data's extreme
     // (e.g. a limit) is not hidden by the border
     o << "set offsets 0, 0, graph 0.05, graph 0.05\n";
@@ -292,8 +302,9 @@ Figure planVersusSimulation(const std::string& title, const std::vector<std::str
     Panel p;
     p.title = names[i];
     p.yLabel = names[i] + (unit.empty() ? "" : " [" + unit + "]");
-    p.series.push_back(report::planSeries("plan", planTime, plan[i]));
+    // the plan drawn last: its thin dashed line stays visible on MuJoCo's
     if (!sim.empty()) p.series.push_back(simulationSeries("MuJoCo", simTime, sim[i]));
+    p.series.push_back(report::planSeries("plan", planTime, plan[i]));
     f.panels.push_back(std::move(p));
   }
   return f;
@@ -432,8 +443,8 @@ Figure paperKickAngles(const std::vector<double>& planTime, const std::vector<do
     p.title = name;
     p.yLabel = name + " angle [deg]";
     p.legend = "below";
-    p.series.push_back(planSeries("optimal plan", planTime, degrees(plan)));
     if (!sim.empty()) p.series.push_back(simulationSeries("MuJoCo replay", simTime, degrees(sim)));
+    p.series.push_back(planSeries("optimal plan", planTime, degrees(plan)));
     return p;
   };
   f.panels.push_back(panel("Hip", hipPlan, hipSim));
