@@ -1349,6 +1349,9 @@ std::vector<std::string> writeRobustnessFigures(const std::string& dir, const js
     p.yLabel = "samples [count]";
     p.legend = "off";
     p.yMin = 0.0;
+    // room on both sides, so that a limit at the end of the range is not hidden by the border
+    p.xMin = lo - 0.05 * (hi - lo);
+    p.xMax = hi + 0.05 * (hi - lo);
     p.series.push_back(h);
     if (lim != limits.end()) {
       const double top = *std::max_element(count.begin(), count.end());
