@@ -318,6 +318,20 @@ TEST_F(RobustnessCli, ReportHasEveryKeyAndFigure) {
     }
     EXPECT_TRUE(contains(s["figures"], std::string("figures/") + f + ".png")) << f;
   }
+  // axes with units, and the margins' rows named by factor
+  const std::string metrics = test::readText(out + "/figures/robustness_metrics.svg");
+  EXPECT_NE(metrics.find("joint_rms_rad [rad]"), std::string::npos);
+  EXPECT_NE(metrics.find("samples [count]"), std::string::npos);
+  EXPECT_NE(test::readText(out + "/figures/robustness_pass_rate.svg").find("pass rate [fraction]"),
+            std::string::npos);
+  const std::string margins = test::readText(out + "/figures/robustness_margins.svg");
+  for (const auto& f : kSweepFactors) {
+    // the factor's tick label and its legend entry
+    const std::string text = ">" + f + "<";
+    const size_t first = margins.find(text);
+    ASSERT_NE(first, std::string::npos) << f;
+    EXPECT_NE(margins.find(text, first + 1), std::string::npos) << f;
+  }
 }
 
 TEST_F(RobustnessCli, IcyFloorFailsTheVerdict) {
