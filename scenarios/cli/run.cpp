@@ -250,8 +250,8 @@ int replayValidateRender(const RunArgs& args, Progress& progress, const RunScena
     mj::ReplayFilmstripOptions fo;
     fo.snapshots = render.snapshots;
     fo.times = run::phaseSnapshotTimes(
-        doc.trajectory, rep.value("periodic", false) ? rep.value("period_s", 0.0) : 0.0,
-        frames.back().t);
+        validated.document.trajectory,
+        rep.value("periodic", false) ? rep.value("period_s", 0.0) : 0.0, frames.back().t);
     fo.ghost = render.ghost;
     fo.render.camera = vo.render.camera;
     mj::writeReplayFilmstrip((outDir / "filmstrip.png").string(), *input.model, m.get(), frames,
