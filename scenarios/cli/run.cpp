@@ -15,7 +15,6 @@
 #include <cstdio>
 #include <filesystem>
 #include <iostream>
-#include <map>
 
 #include "colloco/mujoco/filmstrip.hpp"
 #include "colloco/mujoco/solution_replay.hpp"
@@ -28,6 +27,7 @@
 #include "colloco/scenario/solution_paths.hpp"
 #include "commands.hpp"
 #include "robustness_cli.hpp"
+#include "run_page.hpp"
 #include "run_scenario.hpp"
 #include "validation.hpp"
 
@@ -182,35 +182,6 @@ std::vector<report::FigureRef> writeFigures(const fs::path& dir, const Model& mo
   return refs;
 }
 
-/// Metrics table of the report page from the validation checks.
-std::vector<report::MetricRow> metricRows(const nlohmann::json& validation) {
-  std::vector<report::MetricRow> rows;
-  for (const auto& c : validation.value("checks", nlohmann::json::array())) {
-    report::MetricRow row;
-    row.name = c["name"].get<std::string>();
-    row.passed = c["passed"].get<bool>();
-    const auto& v = c["value"];
-    if (v.is_number()) row.value = v.get<double>();
-    if (v.is_boolean()) row.value = v.get<bool>() ? 1.0 : 0.0;
-    const auto& lim = c["limit"];
-    if (lim.contains("max")) {
-      row.limit = lim["max"].get<double>();
-      row.comparison = "≤";
-    } else if (lim.contains("min")) {
-      row.limit = lim["min"].get<double>();
-      row.comparison = "≥";
-    } else if (lim.contains("max_abs")) {
-      row.limit = lim["max_abs"].get<double>();
-      row.comparison = "|·| ≤";
-    } else if (lim.contains("equals")) {
-      row.limit = lim["equals"].get<bool>() ? 1.0 : 0.0;
-      row.comparison = "=";
-    }
-    rows.push_back(row);
-  }
-  return rows;
-}
-
 /// Writes `solution` — a solution document in its stored form, its paths relative to `outDir`
 /// (scenario::relativeSolutionPaths) — to outDir/solution.json, then replays, validates, renders.
 int replayValidateRender(const RunArgs& args, Progress& progress, const RunScenario& sc,
@@ -355,69 +326,9 @@ int replayValidateRender(const RunArgs& args, Progress& progress, const RunScena
     progress.update(sc.name + ": drawing figures…");
     const auto figures = writeFigures(outDir / "figures", *input.model, input.muscles.get(),
                                       replay.result, doc.trajectory);
-    report::ReportPage page;
-    page.title = "colloco: " + sc.name;
-    page.subtitle = sc.description.empty() ? sc.file : sc.description + " (" + sc.file + ")";
-    page.passed = passed;
-    page.metrics = metricRows(replay.report["validation"]);
-    page.facts = {{"NLP variables", std::to_string(r.sizes.variables)},
-                  {"equality constraints", std::to_string(r.sizes.equalityConstraints)},
-                  {"inequality constraints", std::to_string(r.sizes.inequalityConstraints)},
-                  {"grid points", std::to_string(r.sizes.gridPoints)},
-                  {"Ipopt status", r.status},
-                  {"iterations", std::to_string(r.iterations)},
-                  {"solve time", fmt("%.3f s", r.wallSeconds)},
-                  {"objective", fmt("%.6g", r.objective)},
-                  {"run id", runId}};
-    page.video = "video.mp4";
-    page.filmstrip = "filmstrip.png";
-    page.figures = figures;
-    if (robustness.is_object()) {
-      report::ReportSection sec;
-      sec.title = "Robustness";
-      sec.facts = {
-          {"samples", std::to_string(robustness["samples"].get<int>())},
-          {"pass rate",
-           fmt("%.1f %%", 100 * robustness["pass_rate"].get<double>()) +
-               fmt(" (Wilson 95 %%: %.1f", 100 * robustness["wilson_95"][0].get<double>()) +
-               fmt("–%.1f %%)", 100 * robustness["wilson_95"][1].get<double>())},
-          {"breaks first", robustness["breaks_first"].is_null()
-                               ? std::string("no factor within the searched range")
-                               : robustness["breaks_first"].get<std::string>()}};
-      if (robustness["min_pass_rate"].is_number())
-        sec.facts.push_back(
-            {"required pass rate", fmt("%.1f %%", 100 * robustness["min_pass_rate"].get<double>()) +
-                                       (robust ? " (met)" : " (NOT met)")});
-      for (const auto& m : robustness["margins"]) {
-        if (!m.contains("limit")) continue;
-        sec.facts.push_back(
-            {"margin " + m["factor"].get<std::string>() + " " + m["direction"].get<std::string>(),
-             (m["bracketed"].get<bool>() ? "holds to " : "holds at least to ") +
-                 fmt("%.4g", m["limit"].get<double>()) +
-                 fmt(" (nominal %.4g)", m["nominal"].get<double>())});
-      }
-      if (robustness["long_horizon"].is_object()) {
-        const auto& lh = robustness["long_horizon"];
-        sec.facts.push_back(
-            {"long horizon",
-             fmt("%.0f cycles held", lh["cycles"].get<double>()) +
-                 fmt(" of %.0f", lh["cycles_requested"].get<double>()) +
-                 (lh["base_drift_final_m"].is_number() ? fmt(", base drift %.3g m at the end",
-                                                             lh["base_drift_final_m"].get<double>())
-                                                       : std::string())});
-      }
-      const std::map<std::string, std::string> captions = {
-          {"figures/robustness_pass_rate.png", "Pass rate against each factor's sampled value"},
-          {"figures/robustness_metrics.png", "Checked metrics over the samples, with their limits"},
-          {"figures/robustness_margins.png",
-           "One-at-a-time margins as multiples of the sampled range"}};
-      for (const auto& f : robustness["figures"]) {
-        const auto c = captions.find(f.get<std::string>());
-        sec.figures.push_back(
-            {f.get<std::string>(), c != captions.end() ? c->second : f.get<std::string>()});
-      }
-      page.sections.push_back(sec);
-    }
+    const report::ReportPage page =
+        runReportPage({sc, r, runId, replay.report, passed, robustness, figures, "video.mp4",
+                       "filmstrip.png", *input.model, m.get(), replay.result});
     report::writeReportHtml((outDir / "report.html").string(), page);
     replay.report["render"] = {{"video", "video.mp4"},    {"frames", n},
                                {"fps", render.fps},       {"width", render.width},
