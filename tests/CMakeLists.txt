@@ -50,7 +50,13 @@ function(colloco_test_folder folder)
   if(folder IN_LIST COLLOCO_CLI_TEST_FOLDERS)
     add_dependencies(${target} colloco)  # these tests run the colloco binary
   endif()
-  gtest_discover_tests(${target} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
+  # Tests named *Chromium* start a headless browser (software WebGL, a few seconds of both
+  # cores): they hold the "chromium" lock so that ctest -j runs one at a time, and carry the
+  # label "chromium" (ctest -L chromium / -LE chromium).
+  gtest_discover_tests(${target} DISCOVERY_TIMEOUT 60 TEST_FILTER "-*Chromium*"
+    PROPERTIES TIMEOUT 600)
+  gtest_discover_tests(${target} DISCOVERY_TIMEOUT 60 TEST_FILTER "*Chromium*"
+    PROPERTIES TIMEOUT 600 RESOURCE_LOCK chromium LABELS chromium)
 endfunction()
 
 foreach(folder model dynamics muscle collocation mirror contact cli mujoco scenarios render gaits
@@ -61,6 +67,8 @@ endforeach()
 # The robustness tests also summarize hand-made sweep documents (colloco::run), and the bench
 # test expects `colloco bench` to refuse Debug builds.
 target_link_libraries(robustness_tests PRIVATE colloco::run)
+# The report page tests build report.html as `colloco run` does (scenarios/cli/run_page.hpp).
+target_link_libraries(render_tests PRIVATE colloco_cli)
 target_compile_definitions(robustness_tests PRIVATE COLLOCO_BUILD_TYPE="${CMAKE_BUILD_TYPE}")
 
 # `cmake --install` into a scratch prefix, then an out-of-tree consumer built against it (and

@@ -35,21 +35,21 @@ const char* viewerScript() {
   var scene = new THREE.Scene();
   scene.background = background;
   var r = data.radius, c = new THREE.Vector3(data.center[0], data.center[1], data.center[2]);
-  var hemi = new THREE.HemisphereLight(0xffffff, 0x556070, 0.75);
+  var hemi = new THREE.HemisphereLight(0xffffff, 0x556070, 0.6);
   hemi.position.set(0, 0, 1);
   scene.add(hemi);
-  var key = new THREE.DirectionalLight(0xffffff, 0.65);
+  var key = new THREE.DirectionalLight(0xffffff, 0.55);
   key.position.set(c.x + 2 * r, c.y - 3 * r, c.z + 4 * r);
   scene.add(key);
 
   // the floor: a plane with a grid, in MuJoCo's x-y plane (z up)
   var floorSize = data.floor.size;
   var floor = new THREE.Mesh(new THREE.PlaneBufferGeometry(floorSize, floorSize),
-                             new THREE.MeshLambertMaterial({color: 0xb9c2ca}));
+                             new THREE.MeshLambertMaterial({color: 0x9aa3ab}));
   floor.position.set(data.floor.center[0], data.floor.center[1], data.floor.z);
   scene.add(floor);
   var cells = Math.max(4, Math.min(200, Math.round(floorSize / Math.max(0.05, r / 2))));
-  var grid = new THREE.GridHelper(floorSize, cells, 0x8a949e, 0x9ea8b2);
+  var grid = new THREE.GridHelper(floorSize, cells, 0x6f7880, 0x7d868e);
   grid.rotation.x = Math.PI / 2;
   grid.position.set(data.floor.center[0], data.floor.center[1], data.floor.z + 1e-3 * r);
   scene.add(grid);

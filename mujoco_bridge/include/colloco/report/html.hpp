@@ -29,9 +29,9 @@ struct MetricRow {
   std::string unit;              ///< shown after value and limit, e.g. "rad" (may be empty)
   std::string comparison = "≤";  ///< how value relates to limit when passing: ≤, ≥, |·| ≤, ∈, =
   double lowerLimit = std::numeric_limits<double>::quiet_NaN();  ///< "∈": the lower bound
-  std::string text;       ///< shown instead of `value` when not empty, e.g. "no"
-  std::string limitText;  ///< shown instead of `limit` when not empty, e.g. "did not fall"
-  bool checked = true;    ///< false: reported without a check (no limit, margin, result)
+  std::string text = {};       ///< shown instead of `value` when not empty, e.g. "no"
+  std::string limitText = {};  ///< shown instead of `limit` when not empty, e.g. "did not fall"
+  bool checked = true;         ///< false: reported without a check (no limit, margin, result)
 };
 
 /// The margin of a checked row as described at MetricRow (NaN when it has none).
@@ -49,7 +49,7 @@ struct ReportSection {
   std::string title;
   std::vector<std::pair<std::string, std::string>> facts;
   std::vector<FigureRef> figures;
-  std::vector<MetricRow> metrics;
+  std::vector<MetricRow> metrics = {};
 };
 
 struct ReportPage {
