@@ -187,7 +187,9 @@ const char* integratorName(int integrator) {
 std::string replayMapText(const YAML::Node& replay) {
   if (!replay || replay.IsNull()) return "none (the defaults)";
   YAML::Emitter e;
-  e << YAML::Flow << replay;
+  e.SetMapFormat(YAML::Flow);
+  e.SetSeqFormat(YAML::Flow);
+  e << replay;
   return e.c_str();
 }
 

@@ -233,6 +233,7 @@ std::string renderReportHtml(const ReportPage& page) {
   if (anyChecked(false)) {
     o << "<h2>Replay metrics</h2>\n";
     metricTable(page.metrics, "replay-metrics");
+    o << "<p class=\"subtitle\">—: does not apply to this run (null in report.json).</p>\n";
   }
 
   if (!page.facts.empty()) {
