@@ -107,6 +107,16 @@ TEST(RunCommand, KickEndToEnd) {
   expectOutputsAsRecorded(out, report);
   EXPECT_NE(fileText(fs::path(out) / "report.html").find(report["run_id"].get<std::string>()),
             std::string::npos);
+  // the page: a row for every entry of "replay" (a check's, or the metric's own, or those of its
+  // nested entries), and the 3D replay's data
+  const std::string html = fileText(fs::path(out) / "report.html");
+  for (const auto& [key, v] : report["replay"].items())
+    EXPECT_TRUE(html.find("<tr id=\"check-" + key + "\"") != std::string::npos ||
+                html.find("<tr id=\"metric-" + key + "\"") != std::string::npos ||
+                html.find("<tr id=\"metric-" + key + ".") != std::string::npos)
+        << key;
+  EXPECT_NE(html.find("<script type=\"application/json\" id=\"viewer-data\">{\"geoms\":[{"),
+            std::string::npos);
   // no temporary files left behind
   for (const auto& e : fs::recursive_directory_iterator(out)) {
     EXPECT_EQ(e.path().filename().string().find(".tmp"), std::string::npos) << e.path();
