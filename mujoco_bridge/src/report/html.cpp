@@ -80,7 +80,8 @@ table.metrics { border-collapse: collapse; margin: 8px 0 24px 0; min-width: 60%;
 table.metrics th, table.metrics td { border: 1px solid #bbb; padding: 6px 12px; text-align: left; }
 table.metrics th { background: #37474f; color: #fff; }
 table.metrics tr:nth-child(even) td { background: #f2f4f5; }
-table.metrics td.num { text-align: right; font-family: "DejaVu Sans Mono", monospace; }
+table.metrics td.num { text-align: right; font-family: "DejaVu Sans Mono", monospace;
+                      white-space: nowrap; }
 td.pass { color: #2e7d32; font-weight: bold; }
 td.fail { color: #c62828; font-weight: bold; }
 td.unchecked { color: #666; }
