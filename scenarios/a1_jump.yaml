@@ -75,4 +75,4 @@ validation:
   friction_ratio: {min: 1.0}   # the floor offers the friction the plan assumed
   feedforward_beyond_drive_fraction: {max: 0.0}   # the drives can give the planned torques
 render:
-  camera: {azimuth: 60, elevation: -15, distance: 1.5}
+  camera: {azimuth: 60, elevation: -15}   # distance: framed automatically

@@ -78,4 +78,4 @@ render:
   fps: 30
   snapshots: 6
   ghost: true
-  camera: {azimuth: 60, elevation: -10, distance: 0.7}
+  camera: {azimuth: 60, elevation: -10}   # distance: framed automatically

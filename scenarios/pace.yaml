@@ -82,4 +82,4 @@ render:
   fps: 30
   snapshots: 6
   ghost: true
-  camera: {azimuth: 60, elevation: -15, distance: 0.55}
+  camera: {azimuth: 60, elevation: -15}   # distance: framed automatically

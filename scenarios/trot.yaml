@@ -86,7 +86,7 @@ render:
   fps: 30
   snapshots: 6
   ghost: true
-  camera: {azimuth: 60, elevation: -15, distance: 0.55}
+  camera: {azimuth: 60, elevation: -15}   # distance: framed automatically
 robustness:                  # colloco robustness SOLUTION.json, and colloco run after the replay
   samples: 200
   seed: 1

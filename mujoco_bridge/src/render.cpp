@@ -27,6 +27,7 @@ struct Renderer::Impl {
   double heldLookat[3] = {0, 0, 0};
   double autoDistance = -1;               // CameraOptions::distance <= 0: set from the first frame
   std::vector<unsigned char> readBuffer;  // bottom-up RGB from mjr_readPixels
+  std::vector<std::uint8_t> aaScratch;    // antialiasEdges' copy of the frame
   Image frame;
 
   ~Impl() {
@@ -84,8 +85,17 @@ Renderer::Renderer(const mjModel* m, const RenderOptions& options)
   mm->vis.global.offheight = h;
   mm->vis.quality.offsamples = options_.offsamples;
   mm->vis.quality.shadowsize = options_.shadowSize;
-  if (options_.contactForceScale > 0)
+  if (options_.contactForceScale > 0) {
     mm->vis.map.force = static_cast<float>(options_.contactForceScale);
+  } else {
+    const int ball = mj_name2id(mm, mjOBJ_BODY, "ball");
+    double mass = 0.0;
+    for (int b = 1; b < mm->nbody; ++b)
+      if (mm->body_weldid[b] != 0 && b != ball) mass += mm->body_mass[b];
+    const double weight = mass * std::max(1e-9, std::abs(mm->opt.gravity[2]));
+    if (weight > 0)
+      mm->vis.map.force = static_cast<float>(0.5 * mm->stat.extent * mm->stat.meanmass / weight);
+  }
 
   // tracked body
   if (options_.camera.body.empty()) {
@@ -259,7 +269,39 @@ const Image& Renderer::render(mjData* d, mjData* ghost, const std::string& label
   const size_t row = static_cast<size_t>(3) * w;
   for (int y = 0; y < h; ++y)
     std::memcpy(r.frame.rgb.data() + row * y, r.readBuffer.data() + row * (h - 1 - y), row);
+  if (options_.antialias) antialiasEdges(r.frame, r.aaScratch);
   return r.frame;
+}
+
+void antialiasEdges(Image& image, std::vector<std::uint8_t>& scratch, int threshold) {
+  const int w = image.width, h = image.height;
+  if (w < 3 || h < 3) return;
+  const size_t n = static_cast<size_t>(w) * h;
+  // the frame's copy, then its luminance
+  scratch.resize(4 * n);
+  std::uint8_t* src = scratch.data();
+  std::uint8_t* lum = src + 3 * n;
+  std::memcpy(src, image.rgb.data(), 3 * n);
+  for (size_t i = 0; i < n; ++i)
+    lum[i] = static_cast<std::uint8_t>(
+        (77 * src[3 * i] + 150 * src[3 * i + 1] + 29 * src[3 * i + 2]) >> 8);
+  for (int y = 1; y + 1 < h; ++y) {
+    const std::uint8_t* row = lum + static_cast<size_t>(y) * w;
+    for (int x = 1; x + 1 < w; ++x) {
+      const int c = row[x], no = row[x - w], so = row[x + w], ea = row[x + 1], we = row[x - 1];
+      const int lo = std::min({c, no, so, ea, we}), hi = std::max({c, no, so, ea, we});
+      if (hi - lo < std::max(threshold, hi >> 3)) continue;
+      // an edge across which luminance changes vertically (north–south) or horizontally: blend
+      // with the two neighbours across it
+      const size_t i = static_cast<size_t>(y) * w + x;
+      const bool vertical = std::abs(no + so - 2 * c) >= std::abs(ea + we - 2 * c);
+      const size_t step = vertical ? static_cast<size_t>(w) : 1;
+      const std::uint8_t *p = src + 3 * i, *a = src + 3 * (i - step), *b = src + 3 * (i + step);
+      std::uint8_t* out = image.rgb.data() + 3 * i;
+      for (int k = 0; k < 3; ++k)
+        out[k] = static_cast<std::uint8_t>((2 * p[k] + a[k] + b[k] + 2) >> 2);
+    }
+  }
 }
 
 }  // namespace colloco::mj

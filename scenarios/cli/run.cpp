@@ -225,6 +225,7 @@ int replayValidateRender(const RunArgs& args, Progress& progress, const RunScena
         rep.value("periodic", false) ? rep.value("period_s", 0.0) : 0.0, frames.back().t);
     fo.ghost = render.ghost;
     fo.render.camera = vo.render.camera;
+    fo.render.contactForces = vo.render.contactForces;
     mj::writeReplayFilmstrip((outDir / "filmstrip.png").string(), *input.model, m.get(), frames,
                              fo);
     progress.update(sc.name + ": drawing figures…");

@@ -30,7 +30,7 @@ using Clock = std::chrono::steady_clock;
 struct Config {
   const char* name;
   int offsamples, shadowSize;
-  bool shadows, reflections;
+  bool shadows, reflections, antialias;
 };
 
 double seconds(Clock::time_point a, Clock::time_point b) {
@@ -96,12 +96,14 @@ int main(int argc, char** argv) {
   // shadows or reflections) and against MuJoCo's own quality, in the same run.
   const mj::RenderOptions def;
   const Config configs[] = {
-      {"previous default: no MSAA, shadows, reflections", 0, 1024, false, false},
-      {"default (RenderOptions)", def.offsamples, def.shadowSize, def.shadows, def.reflections},
-      {"highQuality: 4x MSAA, 4096 shadow, reflections", 4, 4096, true, true},
-      {"offsamples 4, shadow 1024, no reflections", 4, 1024, true, false},
-      {"offsamples 2, shadow 1024, no reflections", 2, 1024, true, false},
-      {"offsamples 0, shadow 1024, no reflections", 0, 1024, true, false},
+      {"previous default: no AA, shadows, reflections", 0, 1024, false, false, false},
+      {"default (RenderOptions)", def.offsamples, def.shadowSize, def.shadows, def.reflections,
+       def.antialias},
+      {"highQuality: 4x MSAA, 4096 shadow, reflections", 4, 4096, true, true, false},
+      {"4x MSAA, shadow 1024", 4, 1024, true, false, false},
+      {"2x MSAA, shadow 1024", 2, 1024, true, false, false},
+      {"shadow 1024, no AA", 0, 1024, true, false, false},
+      {"shadow 2048, post-process AA", 0, 2048, true, false, true},
   };
   const std::string out =
       (std::filesystem::temp_directory_path() / "colloco_render_bench.mp4").string();
@@ -116,6 +118,7 @@ int main(int argc, char** argv) {
     ro.shadowSize = c.shadowSize;
     ro.shadows = c.shadows;
     ro.reflections = c.reflections;
+    ro.antialias = c.antialias;
     const auto t0 = Clock::now();
     mj::Renderer renderer(m.get(), ro);
     pose(0);

@@ -285,5 +285,44 @@ TEST(Render, BadOptionsAreErrors) {
   EXPECT_THROW(mj::Renderer(nullptr, {}), std::invalid_argument);
 }
 
+TEST(Antialias, EdgesAreBlendedFlatAreasKept) {
+  // a hard black/white diagonal step and a flat grey patch
+  mj::Image img(40, 20, 128);
+  for (int y = 0; y < 20; ++y)
+    for (int x = 0; x < 20; ++x) {
+      const std::uint8_t v = x > y ? 255 : 0;
+      std::uint8_t* p = img.pixel(x, y);
+      p[0] = p[1] = p[2] = v;
+    }
+  const mj::Image before = img;
+  std::vector<std::uint8_t> scratch;
+  mj::antialiasEdges(img, scratch);
+  int blended = 0;
+  for (int y = 1; y < 19; ++y)
+    for (int x = 1; x < 19; ++x) {
+      const int v = img.pixel(x, y)[0];
+      const bool edge = std::abs(x - y) <= 1;
+      if (!edge) {
+        EXPECT_EQ(v, before.pixel(x, y)[0]) << x << "," << y;  // away from the edge: unchanged
+      } else if (v != 0 && v != 255) {
+        ++blended;
+        EXPECT_TRUE(v == 64 || v == 191 || v == 128) << v;  // half itself, a quarter each side
+      }
+    }
+  EXPECT_GE(blended, 30);  // the staircase's pixels on both sides of the step
+  // the flat patch and the border are unchanged
+  for (int y = 0; y < 20; ++y)
+    for (int x = 22; x < 40; ++x) EXPECT_EQ(img.pixel(x, y)[0], 128) << x << "," << y;
+  for (int x = 0; x < 40; ++x) EXPECT_EQ(img.pixel(x, 0)[0], before.pixel(x, 0)[0]);
+  // a contrast below the threshold is left alone
+  mj::Image faint(10, 10, 100);
+  for (int y = 0; y < 10; ++y)
+    for (int x = 5; x < 10; ++x)
+      faint.pixel(x, y)[0] = faint.pixel(x, y)[1] = faint.pixel(x, y)[2] = 110;
+  const mj::Image faintBefore = faint;
+  mj::antialiasEdges(faint, scratch);
+  EXPECT_EQ(faint.rgb, faintBefore.rgb);
+}
+
 }  // namespace
 }  // namespace colloco

@@ -71,21 +71,26 @@ struct CameraOptions {
   double elevation = -15;  ///< [deg]
 };
 
-/// The defaults are the fast settings that keep rendering plus H.264 encoding of 640×480 above
-/// 30 frames/s on 2 cores (no multisampling, shadows or reflections: ~35–45 fps measured by
-/// render_bench, against ~6 fps with MuJoCo's own defaults); highQuality() is for stills such as
-/// the filmstrip, where time does not matter.
+/// The defaults keep rendering plus H.264 encoding of 640×480 above 30 frames/s on 2 cores
+/// (render_bench measures them against other settings in the same run): the key light's shadows
+/// with a 1024² map, no reflections, and anti-aliasing by a post-process pass (edge-directed
+/// blending, antialiasEdges) rather than multisampling, which llvmpipe pays for with about half
+/// the frame rate. highQuality() is for stills such as the filmstrip, where time does not matter.
 struct RenderOptions {
-  int width = 640;                 ///< pixels (even, for H.264 yuv420p)
-  int height = 480;                ///< pixels
-  int offsamples = 0;              ///< multisampling of the offscreen buffer: 0 (fastest) … 8
-  int shadowSize = 1024;           ///< shadow map size [pixels]; with shadows only
-  bool shadows = false;            ///< mjRND_SHADOW (one extra pass per light: the dominant cost)
-  bool reflections = false;        ///< mjRND_REFLECTION (reflective floor)
-  bool skybox = true;              ///< mjRND_SKYBOX
-  bool contactForces = false;      ///< arrows of the contact forces (mjVIS_CONTACTFORCE)
-  bool contactPoints = false;      ///< markers at the contact points (mjVIS_CONTACTPOINT)
-  double contactForceScale = 0.0;  ///< arrow length per newton (mjModel vis.map.force); 0: MuJoCo's
+  int width = 640;             ///< pixels (even, for H.264 yuv420p)
+  int height = 480;            ///< pixels
+  int offsamples = 0;          ///< multisampling of the offscreen buffer: 0 (fastest) … 8
+  int shadowSize = 1024;       ///< shadow map size [pixels]; with shadows only
+  bool shadows = true;         ///< mjRND_SHADOW (one extra pass per light: the dominant cost)
+  bool antialias = true;       ///< antialiasEdges on every frame
+  bool reflections = false;    ///< mjRND_REFLECTION (reflective floor)
+  bool skybox = true;          ///< mjRND_SKYBOX
+  bool contactForces = false;  ///< arrows of the contact forces (mjVIS_CONTACTFORCE)
+  bool contactPoints = false;  ///< markers at the contact points (mjVIS_CONTACTPOINT)
+  /// mjModel vis.map.force: an arrow is map.force · f / meanmass long (f [N], MuJoCo's mean body
+  /// mass); 0: the robot's weight (the moving bodies but a ball) gives an arrow of 0.5 × the
+  /// model's extent, whatever the robot's size
+  double contactForceScale = 0.0;
   /// Geom groups drawn (0-5); exportMjcf puts visual capsules in group 1 and sites in group 3.
   std::array<bool, 6> geomGroups = {true, true, true, false, false, false};
   /// Ghost (the plan): its geoms' alpha is multiplied by ghostAlpha and their colour mixed with
@@ -106,6 +111,7 @@ struct RenderOptions {
     o.width = width;
     o.height = height;
     o.offsamples = 4;
+    o.antialias = false;  // multisampled
     o.shadowSize = 4096;
     o.shadows = true;
     o.reflections = true;
@@ -119,6 +125,14 @@ struct Arrow {
   std::array<float, 4> rgba = {0.3f, 0.6f, 1.0f, 0.8f};
   double width = 0.0;  ///< shaft radius [m]; <= 0: MuJoCo's contact-force arrow width
 };
+
+/// Post-process anti-aliasing of `image` in place (in the manner of FXAA): where a pixel's
+/// luminance differs from its 4-neighbourhood by more than `threshold` (0–255) and by more than
+/// 1/8 of the local maximum, it is blended with its two neighbours across the edge (the direction
+/// of the larger second difference), half its own colour and a quarter of each. Other pixels and
+/// the border rows and columns are unchanged. `scratch` is resized to the image's size (reuse it
+/// to avoid allocations).
+void antialiasEdges(Image& image, std::vector<std::uint8_t>& scratch, int threshold = 16);
 
 /// An OSMesa context, a MuJoCo render context and a scene for one model. Not copyable; not
 /// thread-safe (one Renderer per thread). Several Renderers may coexist: each call makes its own
