@@ -285,6 +285,40 @@ TEST(Ball, TheReplayStartsWithTheBallAtRest) {
   EXPECT_NEAR(d->qpos[adr + 3], 1.0, 1e-12);  // a unit quaternion, not zeros
 }
 
+TEST(Ball, TheBallIsDrawnWhereItRests) {
+  KickEnd k;
+  mj::MjcfOptions plain, withBall;
+  withBall.ball = mj::ballOptions(k.spec, mj::placeBall(k.model, k.spec, k.q, k.v));
+  const Vec3 at = withBall.ball.position;
+  auto picture = [&](const mj::MjcfOptions& mo) {
+    const mj::ModelPtr m = mj::loadXmlString(mj::exportMjcf(k.model, mo), "leg.xml");
+    mj::RenderOptions ro;
+    ro.width = 160;
+    ro.height = 120;
+    ro.camera.target = mj::CameraOptions::Target::Fixed;
+    ro.camera.lookat = {at.x(), at.y(), at.z()};
+    ro.camera.distance = 1.2;
+    mj::Renderer renderer(m.get(), ro);
+    const mj::Replayer replayer(k.model, m.get());
+    const mj::DataPtr d = mj::makeData(m.get());
+    replayer.writeState(d.get(), VecX::Zero(2), VecX::Zero(2));  // the leg hangs, away
+    mj_forward(m.get(), d.get());
+    return renderer.render(d.get());
+  };
+  const mj::Image without = picture(plain), with = picture(withBall);
+  // the ball (white and black panels) fills the middle of the picture, a 0.11 m sphere seen
+  // from 1.2 m: about 26 pixels across
+  int changed = 0, white = 0;
+  for (int y = 40; y < 80; ++y)
+    for (int x = 60; x < 100; ++x) {
+      const auto *a = without.pixel(x, y), *b = with.pixel(x, y);
+      changed += std::abs(a[0] - b[0]) + std::abs(a[1] - b[1]) + std::abs(a[2] - b[2]) > 60;
+      white += b[0] > 200 && b[1] > 200 && b[2] > 200;
+    }
+  EXPECT_GT(changed, 300);  // of the ~550 pixels the ball covers
+  EXPECT_GT(white, 100);
+}
+
 TEST(Ball, BallBelowTheFloorIsAnError) {
   KickEnd k;
   mj::MjcfOptions mo;
