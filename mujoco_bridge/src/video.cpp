@@ -337,8 +337,8 @@ CameraOptions framedCamera(const Model& model, const mjModel* m,
   const Vec3 right = forward.cross(Vec3::UnitZ()).normalized();
   const Vec3 up = right.cross(forward);
   // every sphere inside 90 % of the vertical and horizontal half fields of view; a robot that
-  // moves about its tracked point gets 65 %: room for its strides and force arrows
-  const double fill = fixed ? 0.9 : 0.65;
+  // moves about its tracked point gets 75 %: room for its strides and force arrows
+  const double fill = fixed ? 0.9 : 0.75;
   const double tanY = fill * std::tan(0.5 * m->vis.global.fovy * deg), tanX = aspect * tanY;
   double distance = 0.1;
   for (const Sphere& s : spheres) {
