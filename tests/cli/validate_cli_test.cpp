@@ -18,9 +18,16 @@ test::CommandResult validate(const std::string& reportText) {
 TEST(ValidateCommand, PassFailAndBadInput) {
   const auto pass = validate(
       R"({"replay": {"joint_rms_rad": 0.005, "fell": false, "reserve_to_muscle_ratio": 0.01,
-                     "feedforward_beyond_drive_fraction": 0}})");
+                     "feedforward_beyond_drive_fraction": 0, "ball_hit": true}})");
   EXPECT_EQ(pass.exitCode, 0) << pass.err << pass.out;
   EXPECT_NE(pass.out.find("validation passed"), std::string::npos);
+
+  // the kick must reach its ball
+  const auto missed = validate(
+      R"({"replay": {"joint_rms_rad": 0.005, "fell": false, "reserve_to_muscle_ratio": 0.01,
+                     "feedforward_beyond_drive_fraction": 0, "ball_hit": false}})");
+  EXPECT_EQ(missed.exitCode, 1) << missed.out;
+  EXPECT_NE(missed.out.find("FAIL  ball_hit"), std::string::npos) << missed.out;
 
   const auto fail = validate(
       R"({"replay": {"joint_rms_rad": 0.5, "fell": false, "reserve_to_muscle_ratio": 0.01}})");
