@@ -19,10 +19,12 @@ std::string fmt(const char* format, double a) {
 }
 
 /// The unit a report.json key names by its suffix ("joint_rms_rad" → "rad"); empty if none.
+/// Compound suffixes come first ("ball_speed_m_s" is in m/s, not s).
 std::string unitOf(const std::string& key) {
   static const std::pair<const char*, const char*> kSuffixes[] = {
-      {"_rad", "rad"}, {"_m", "m"},   {"_s", "s"},     {"_nm", "N·m"},
-      {"_hz", "Hz"},   {"_kg", "kg"}, {"_mps", "m/s"}, {"_bw", "× body weight"}};
+      {"_m_s", "m/s"}, {"_rad_s", "rad/s"},     {"_rad", "rad"}, {"_m", "m"},
+      {"_s", "s"},     {"_nm", "N·m"},          {"_hz", "Hz"},   {"_kg", "kg"},
+      {"_mps", "m/s"}, {"_bw", "× body weight"}};
   for (const auto& [suffix, unit] : kSuffixes) {
     const std::string s = suffix;
     if (key.size() > s.size() && key.compare(key.size() - s.size(), s.size(), s) == 0) return unit;

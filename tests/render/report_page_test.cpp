@@ -322,6 +322,22 @@ TEST(ReportHtml, ViewerDataCannotCloseItsScript) {
   EXPECT_NE(html.find("\\u003c/script>\\u003cscript>alert(1)", data), std::string::npos);
 }
 
+TEST(ReportHtml, UnitsFromTheKeysSuffix) {
+  const LegReplay leg;
+  json report = sampleReport();
+  report["replay"]["ball_speed_m_s"] = 14.4;
+  report["replay"]["knee_speed_rad_s"] = 25.9;
+  report["replay"]["plan_duration_s"] = 0.23;
+  const std::string html = report::renderReportHtml(runPage(report, leg, PageParts{}));
+  // compound suffixes before their last part: a speed in m/s is not a time in s
+  EXPECT_NE(row(html, "metric-ball_speed_m_s").find("14.4 m/s"), std::string::npos)
+      << row(html, "metric-ball_speed_m_s");
+  EXPECT_NE(row(html, "metric-knee_speed_rad_s").find("25.9 rad/s"), std::string::npos)
+      << row(html, "metric-knee_speed_rad_s");
+  EXPECT_NE(row(html, "metric-plan_duration_s").find("0.23 s"), std::string::npos)
+      << row(html, "metric-plan_duration_s");
+}
+
 TEST(ReportHtml, EveryMetricRowIsInTheDomInChromium) {
   const LegReplay leg;
   const json report = sampleReport();
