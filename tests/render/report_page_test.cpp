@@ -21,6 +21,7 @@
 #include "colloco/report/html.hpp"
 #include "colloco/report/viewer.hpp"
 #include "run_page.hpp"
+#include "support/leg_swing.hpp"
 #include "support/run_command.hpp"
 
 namespace colloco {
@@ -62,24 +63,7 @@ struct LegReplay {
   Model model = loadUrdf(std::string(COLLOCO_MODELS_DIR) + "/kick_leg/leg.urdf");
   std::string mjcf = mj::exportMjcf(model, {});
   mj::ModelPtr m = mj::loadXmlString(mjcf, "leg.xml");
-  mj::ReplayResult result = [this] {
-    mj::Replayer replayer(model, m.get());
-    mj::ReplayOptions ro;
-    ro.duration = 0.6;
-    ro.kpDefault = 400;
-    ro.kdDefault = 20;
-    return replayer.run(
-        [](double t, VecX& q, VecX& v, VecX& u) {
-          q = VecX::Zero(2);
-          v = VecX::Zero(2);
-          u = VecX::Zero(2);
-          q[0] = 1.2 * std::sin(2 * t);
-          v[0] = 2.4 * std::cos(2 * t);
-          q[1] = 0.9 * (1 - std::cos(3 * t));
-          v[1] = 2.7 * std::sin(3 * t);
-        },
-        ro);
-  }();
+  mj::ReplayResult result = test::legSwing(model, m.get(), 0.6, 1.2, 0.9);
   /// The same replay with every sample in the first sample's pose (robot and plan).
   mj::ReplayResult frozen() const {
     mj::ReplayResult r = result;

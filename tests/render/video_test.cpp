@@ -11,6 +11,7 @@
 #include "colloco/mujoco/filmstrip.hpp"
 #include "colloco/mujoco/handle.hpp"
 #include "colloco/mujoco/mjcf.hpp"
+#include "support/leg_swing.hpp"
 #include "support/run_command.hpp"
 
 namespace colloco {
@@ -137,24 +138,7 @@ struct LegReplay {
     mo.visualRadius = 0.03;
     return mj::loadXmlString(mj::exportMjcf(model, mo), "leg.xml");
   }();
-  mj::ReplayResult result = [this] {
-    mj::Replayer replayer(model, m.get());
-    mj::ReplayOptions ro;
-    ro.duration = 0.5;
-    ro.kpDefault = 400;
-    ro.kdDefault = 20;
-    return replayer.run(
-        [](double t, VecX& q, VecX& v, VecX& u) {
-          q = VecX::Zero(2);
-          v = VecX::Zero(2);
-          u = VecX::Zero(2);
-          q[0] = 0.8 * std::sin(2 * t);
-          v[0] = 1.6 * std::cos(2 * t);
-          q[1] = 0.6 * (1 - std::cos(3 * t));
-          v[1] = 1.8 * std::sin(3 * t);
-        },
-        ro);
-  }();
+  mj::ReplayResult result = test::legSwing(model, m.get(), 0.5, 0.8, 0.6);
 };
 
 TEST(Video, ReplayFramesAtTheFrameRate) {
