@@ -233,7 +233,7 @@ int replayValidateRender(const RunArgs& args, Progress& progress, const RunScena
         writeRunFigures(outDir / "figures", runFigureData(input, replay, m.get(), sc.file));
     const report::ReportPage page =
         runReportPage({sc, r, runId, replay.report, passed, robustness, figures, "video.mp4",
-                       "filmstrip.png", *input.model, m.get(), replay.result});
+                       "filmstrip.png", *input.model, m.get(), replay.result, &frames});
     report::writeReportHtml((outDir / "report.html").string(), page);
     replay.report["render"] = {{"video", "video.mp4"},    {"frames", n},
                                {"fps", render.fps},       {"width", render.width},

@@ -299,7 +299,9 @@ report::ReportPage runReportPage(const RunPageInput& in, report::ViewerSummary* 
     page.details.push_back(openLoop);
   }
 
-  if (in.m) page.viewer = report::viewerJson(in.model, in.m, in.replay, {}, viewer);
+  if (in.m)
+    page.viewer = in.frames ? report::viewerJson(in.model, in.m, *in.frames, {}, viewer)
+                            : report::viewerJson(in.model, in.m, in.replay, {}, viewer);
   page.video = in.video;
   page.filmstrip = in.filmstrip;
   page.figures = in.figures;

@@ -35,6 +35,9 @@ struct RunPageInput {
   const Model& model;
   const mjModel* m;
   const mj::ReplayResult& replay;
+  /// The video's frames (run::videoFrames), when given the viewer's poses, muscles and ball come
+  /// from them instead of `replay`.
+  const std::vector<mj::ReplayFrame>* frames = nullptr;
 };
 
 /// The report page:

@@ -18,6 +18,8 @@
 #include "colloco/mujoco/filmstrip.hpp"
 #include "colloco/mujoco/handle.hpp"
 #include "colloco/mujoco/mjcf.hpp"
+#include "colloco/mujoco/solution_replay.hpp"
+#include "colloco/muscle/muscle.hpp"
 #include "colloco/report/html.hpp"
 #include "colloco/report/viewer.hpp"
 #include "run_page.hpp"
@@ -240,6 +242,57 @@ TEST(ReportHtml, ViewerDataSubsamplesThePosesOfRobotAndPlan) {
 }
 
 // A dense mesh (a UV sphere of 4800 triangles) is decimated to the triangle budget.
+TEST(ReportHtml, ViewerDrawsTheMusclesAndTheStruckBall) {
+  const Model model = loadUrdf(std::string(COLLOCO_MODELS_DIR) + "/kick_leg/leg.urdf");
+  const MuscleModel muscles =
+      loadMuscles(std::string(COLLOCO_MODELS_DIR) + "/kick_leg/muscles.yaml", model);
+  mj::MjcfOptions mo;
+  mo.tendons = mj::drawnMuscles(muscles);
+  mo.ball.enabled = true;
+  mo.ball.position = Vec3(0.6, 0.0, -0.7);
+  mo.ball.striker = "ankle";
+  const mj::ModelPtr m = mj::loadXmlString(mj::exportMjcf(model, mo), "leg.xml");
+  // frames with rising activations; the last two move the ball, as a follow-through does
+  std::vector<mj::ReplayFrame> frames(6);
+  for (size_t k = 0; k < frames.size(); ++k) {
+    mj::ReplayFrame& f = frames[k];
+    f.t = 0.05 * k;
+    f.qSim = (VecX(2) << 0.2 * k, 0.3).finished();
+    f.qPlan = f.qSim;
+    f.activation = VecX::Constant(5, 0.2 * k);
+    if (k >= 4) {
+      f.qPlan.resize(0);  // past the plan's end
+      f.qposMuJoCo.assign(m->qpos0, m->qpos0 + m->nq);
+      f.qposMuJoCo[m->jnt_qposadr[mj_name2id(m.get(), mjOBJ_JOINT, "ball")]] += 0.5 * (k - 3);
+    }
+  }
+  report::ViewerSummary summary;
+  const json v = json::parse(report::viewerJson(model, m.get(), frames, {}, &summary));
+  ASSERT_EQ(v["tendons"].size(), 5u);
+  for (const auto& t : v["tendons"]) EXPECT_EQ(t["n"], 3);  // origin, via point, insertion
+  ASSERT_EQ(v["ten"].size(), frames.size());
+  EXPECT_EQ(v["ten"][0].size(), 5u * 3 * 3);
+  ASSERT_TRUE(v["act"].is_array());
+  EXPECT_DOUBLE_EQ(v["act"][5][0].get<double>(), 1.0);
+  EXPECT_DOUBLE_EQ(v["act"][0][0].get<double>(), 0.0);
+  // the muscles move with the leg
+  EXPECT_NE(v["ten"][0], v["ten"][3]);
+  // the ghost holds the plan's last pose past its end
+  ASSERT_TRUE(v["plan"].is_array());
+  EXPECT_EQ(v["plan"][4], v["plan"][3]);
+  // the ball is drawn and flies in the last frames: some stored body moves by 0.5 m in x
+  bool flies = false;
+  for (size_t j = 0; 7 * j < v["sim"][5].size(); ++j)
+    flies |=
+        std::abs(v["sim"][5][7 * j].get<double>() - v["sim"][3][7 * j].get<double>() - 1.0) < 1e-3;
+  EXPECT_TRUE(flies);
+  // without activations the muscles keep their colour: no "act"
+  for (auto& f : frames) f.activation.resize(0);
+  EXPECT_TRUE(json::parse(report::viewerJson(model, m.get(), frames))["act"].is_null());
+  EXPECT_THROW(report::viewerJson(model, m.get(), std::vector<mj::ReplayFrame>{}),
+               std::invalid_argument);
+}
+
 TEST(ReportHtml, ViewerDecimatesLargeMeshes) {
   const std::string dir = test::makeTempDir("viewer_mesh");
   std::ostringstream obj;

@@ -139,8 +139,24 @@ std::string viewerJson(const Model& model, const mjModel* m, const mj::ReplayRes
   } else {
     frames = mj::replayFrames(replay, 1.0);
   }
-  const bool ghost = std::all_of(frames.begin(), frames.end(),
-                                 [](const mj::ReplayFrame& f) { return f.qPlan.size() != 0; });
+  return viewerJson(model, m, frames, options, summary);
+}
+
+std::string viewerJson(const Model& model, const mjModel* m,
+                       const std::vector<mj::ReplayFrame>& allFrames, const ViewerOptions& options,
+                       ViewerSummary* summary) {
+  if (options.maxFrames < 2) throw std::invalid_argument("viewer: maxFrames must be at least 2");
+  if (allFrames.empty()) throw std::invalid_argument("viewer: no frames");
+  // at most maxFrames of them, evenly spaced, the first and the last included
+  std::vector<mj::ReplayFrame> frames;
+  const size_t n = allFrames.size(), keep = std::min(n, static_cast<size_t>(options.maxFrames));
+  for (size_t k = 0; k < keep; ++k)
+    frames.push_back(allFrames[keep == 1 ? 0 : (k * (n - 1) + (keep - 1) / 2) / (keep - 1)]);
+  // the plan as a ghost where the frames have it; frames past the plan's end (a struck ball's
+  // follow-through) hold its last pose
+  const bool ghost = frames.front().qPlan.size() != 0;
+  for (size_t k = 1; k < frames.size() && ghost; ++k)
+    if (frames[k].qPlan.size() == 0) frames[k].qPlan = frames[k - 1].qPlan;
 
   // the drawn geoms and the bodies that carry them
   std::vector<int> geoms, storedBody(m->nbody, -1), bodies;
@@ -228,6 +244,27 @@ std::string viewerJson(const Model& model, const mjModel* m, const mj::ReplayRes
   double lo0[3] = {0, 0, 0}, hi0[3] = {0, 0, 0};
   std::string times = "[", simPoses = "[", planPoses = ghost ? "[" : "null";
   // one frame: x y z qw qx qy qz of each stored body, in one flat list
+  // the drawn tendons (muscles): their path points per frame, and the frames' activations
+  std::string tendonPoints = "[", activations = "[";
+  const bool activated =
+      m->ntendon > 0 && std::all_of(frames.begin(), frames.end(), [&](const mj::ReplayFrame& f) {
+        return f.activation.size() == m->ntendon;
+      });
+  std::vector<int> tendonPointCount(m->ntendon, 0);
+  const auto appendTendons = [&](const mjData* d, const mj::ReplayFrame& f) {
+    for (int i = 0; i < m->ntendon; ++i) tendonPointCount[i] = d->ten_wrapnum[i];
+    tendonPoints += '[';
+    bool first = true;
+    for (int i = 0; i < m->ntendon; ++i)
+      for (int w = d->ten_wrapadr[i]; w < d->ten_wrapadr[i] + d->ten_wrapnum[i]; ++w)
+        for (int c = 0; c < 3; ++c) {
+          if (!first) tendonPoints += ',';
+          first = false;
+          appendNumber(tendonPoints, d->wrap_xpos[3 * w + c], 4);
+        }
+    tendonPoints += ']';
+    if (activated) appendArray(activations, f.activation.data(), m->ntendon, 3);
+  };
   const auto appendPoses = [&](std::string& s, const mjData* d) {
     s += '[';
     for (size_t j = 0; j < bodies.size(); ++j) {
@@ -252,6 +289,9 @@ std::string viewerJson(const Model& model, const mjModel* m, const mj::ReplayRes
     appendNumber(times, frames[k].t, 4);
     appendPoses(simPoses, sim.get());
     if (ghost) appendPoses(planPoses, plan.get());
+    if (k) tendonPoints += ',';
+    if (k && activated) activations += ',';
+    appendTendons(sim.get(), frames[k]);
     for (int g : geoms) {
       for (int c = 0; c < 3; ++c) {
         lo[c] = std::min(lo[c], sim->geom_xpos[3 * g + c] - m->geom_rbound[g]);
@@ -291,7 +331,17 @@ std::string viewerJson(const Model& model, const mjModel* m, const mj::ReplayRes
   out += ",\"radius\":";
   appendNumber(out, radius, 4);
   out += ",\"follow\":" + std::to_string(follow);
-  out += ",\"t\":" + times + ",\"sim\":" + simPoses + ",\"plan\":" + planPoses + "}";
+  out += ",\"t\":" + times + ",\"sim\":" + simPoses + ",\"plan\":" + planPoses;
+  // tendons: width and number of path points each (MuJoCo's wrap points of a site path)
+  out += ",\"tendons\":[";
+  for (int i = 0; i < m->ntendon; ++i) {
+    if (i) out += ',';
+    out += "{\"w\":";
+    appendNumber(out, m->tendon_width[i], 4);
+    out += ",\"n\":" + std::to_string(tendonPointCount[i]) + "}";
+  }
+  out += "],\"ten\":" + tendonPoints + "]";
+  out += ",\"act\":" + (activated ? activations + "]" : std::string("null")) + "}";
 
   if (summary) {
     summary->frames = static_cast<int>(frames.size());

@@ -118,6 +118,36 @@ const char* viewerScript() {
   }
   var robot = build(false);
   var ghost = data.plan ? build(true) : null;
+  // the muscles: a cylinder per segment of each tendon's path, coloured by activation from blue
+  // at rest to red (as the video draws them)
+  var tendons = (data.tendons || []).map(function (td) {
+    var material = new THREE.MeshLambertMaterial({color: 0x264cf2});
+    var segments = [];
+    for (var i = 0; i + 1 < td.n; ++i) {
+      var mesh = new THREE.Mesh(new THREE.CylinderGeometry(td.w, td.w, 1, 10), material);
+      scene.add(mesh);
+      segments.push(mesh);
+    }
+    return {material: material, segments: segments};
+  });
+  var yAxis = new THREE.Vector3(0, 1, 0);
+  function poseTendons(k) {
+    var p = data.ten ? data.ten[k] : null, o = 0;
+    if (!p) return;
+    tendons.forEach(function (t, i) {
+      var a = data.act ? Math.max(0, Math.min(1, data.act[k][i])) : 0;
+      t.material.color.setRGB(0.15 + 0.8 * a, 0.3 - 0.2 * a, 0.95 - 0.87 * a);
+      t.segments.forEach(function (mesh) {
+        var from = new THREE.Vector3(p[o], p[o + 1], p[o + 2]);
+        var d = new THREE.Vector3(p[o + 3], p[o + 4], p[o + 5]).sub(from), len = d.length();
+        mesh.position.copy(from).addScaledVector(d, 0.5);
+        mesh.scale.set(1, Math.max(len, 1e-6), 1);
+        if (len > 0) mesh.quaternion.setFromUnitVectors(yAxis, d.divideScalar(len));
+        o += 3;
+      });
+      o += 3;  // the path's last point
+    });
+  }
   function pose(bodies, p) {
     for (var j = 0; j < bodies.length; ++j) {
       var o = 7 * j;
@@ -165,6 +195,7 @@ const char* viewerScript() {
     frame = Math.max(0, Math.min(last, k | 0));
     pose(robot, data.sim[frame]);
     if (ghost) pose(ghost, data.plan[frame]);
+    poseTendons(frame);
     follow();
     slider.value = frame;
     label.textContent = 't = ' + data.t[frame].toFixed(3) + ' s';

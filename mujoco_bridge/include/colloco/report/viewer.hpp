@@ -8,9 +8,11 @@
 
 #include <array>
 #include <string>
+#include <vector>
 
 #include "colloco/model/model.hpp"
 #include "colloco/mujoco/replay.hpp"
+#include "colloco/mujoco/video.hpp"
 
 namespace colloco::report {
 
@@ -51,6 +53,17 @@ struct ViewerSummary {
 /// mj::FramePoser. Throws std::invalid_argument when the replay has no samples or
 /// options.maxFrames < 2.
 std::string viewerJson(const Model& model, const mjModel* m, const mj::ReplayResult& replay,
+                       const ViewerOptions& options = {}, ViewerSummary* summary = nullptr);
+
+/// The same from video frames (e.g. run::videoFrames: with the muscles' activations and a struck
+/// ball's follow-through, posed from ReplayFrame::qposMuJoCo), at most options.maxFrames of them
+/// evenly spaced. Frames past the plan's end hold the ghost at the plan's last pose. The JSON
+/// also has "tendons": [{"w": drawn radius [m], "n": path points}] for MuJoCo's tendons, "ten":
+/// per frame the tendons' path points (x y z each, tendon after tendon, world), and "act": per
+/// frame each tendon's activation in [0, 1] (null unless every frame has one per tendon). Throws
+/// std::invalid_argument when there are no frames or options.maxFrames < 2.
+std::string viewerJson(const Model& model, const mjModel* m,
+                       const std::vector<mj::ReplayFrame>& frames,
                        const ViewerOptions& options = {}, ViewerSummary* summary = nullptr);
 
 /// three.js and its OrbitControls as found when colloco was configured (libjs-three), joined for
