@@ -11,15 +11,10 @@ namespace colloco::mj {
 
 namespace {
 
-// The striker's shapes: its link's <collision> elements, else its <visual> ones (as the MJCF
-// export chooses them), primitives only.
-std::vector<const LinkShape*> strikerShapes(const Model& model, const std::string& striker) {
-  std::vector<const LinkShape*> out;
-  for (const auto* shapes : {&model.collisions, &model.visuals}) {
-    for (const LinkShape& s : *shapes)
-      if (s.link == striker) out.push_back(&s);
-    if (!out.empty()) break;
-  }
+// The striker's shapes (strikerShapes, as the MJCF export chooses them), primitives only.
+std::vector<const LinkShape*> primitiveStrikerShapes(const Model& model,
+                                                     const std::string& striker) {
+  const std::vector<const LinkShape*> out = strikerShapes(model, striker);
   for (const LinkShape* s : out)
     if (s->geometry.type == Geometry::Type::Mesh)
       throw std::invalid_argument("ball striker '" + striker +
@@ -50,7 +45,7 @@ Vec3 supportPoint(const LinkShape& s, const SE3& M, const Vec3& d) {
       local = g.radius * dl;
       break;
     case Geometry::Type::Mesh:
-      break;  // refused by strikerShapes
+      break;  // refused by primitiveStrikerShapes
   }
   return M.actPoint(local);
 }
@@ -70,7 +65,7 @@ BallPlacement placeBall(const Model& model, const BallSpec& spec, const VecX& q,
     throw std::invalid_argument("ball: radius and mass must be > 0 and the gap >= 0");
   const int f = model.frameIndex(spec.striker);
   if (f < 0) throw std::invalid_argument("ball striker: unknown frame '" + spec.striker + "'");
-  const std::vector<const LinkShape*> shapes = strikerShapes(model, spec.striker);
+  const std::vector<const LinkShape*> shapes = primitiveStrikerShapes(model, spec.striker);
   const int body = shapes.front()->body;
   Data data(model);
   // velocity of a body-fixed point: central difference of its position along q + h v (exact
@@ -127,8 +122,10 @@ BallOptions ballOptions(const BallSpec& spec, const BallPlacement& placement) {
 StrikeResult simulateStrike(const Model& model, const mjModel* m, const ReplaySample& start,
                             const BallPlacement& placement, const std::string& strikerFrame,
                             double duration, double frameInterval) {
-  const int ball = mj_name2id(m, mjOBJ_BODY, "ball");
-  if (ball < 0) throw std::invalid_argument("strike: the MuJoCo model has no body 'ball'");
+  const int ball = mj_name2id(m, mjOBJ_BODY, kBallBody);
+  if (ball < 0)
+    throw std::invalid_argument(std::string("strike: the MuJoCo model has no body '") + kBallBody +
+                                "'");
   if (!(duration >= 0) || !(frameInterval > 0))
     throw std::invalid_argument("strike: duration must be >= 0 and the frame interval > 0");
   const int nv = model.nv;

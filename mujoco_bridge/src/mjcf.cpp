@@ -319,27 +319,15 @@ class Writer {
       const int f = model_.frameIndex(b.striker);
       if (f < 0) fail("ball striker: unknown frame '" + b.striker + "'");
       if (onMergedBody(b.striker)) fail("ball striker '" + b.striker + "' is on a massless body");
-      if (strikerShapes().empty())
+      if (strikerShapes(model_, b.striker).empty())
         fail("ball striker '" + b.striker +
              "' has no <collision> or <visual> shape to strike with");
-      for (const LinkShape* shape : strikerShapes())
+      for (const LinkShape* shape : strikerShapes(model_, b.striker))
         if (shape->geometry.type == Geometry::Type::Mesh)
           fail("ball striker '" + b.striker +
                "': a mesh cannot strike the ball; give the link a box, cylinder or sphere "
                "<collision>");
     }
-  }
-
-  // The shapes that strike the ball: the striker link's <collision> elements, else its <visual>
-  // ones.
-  std::vector<const LinkShape*> strikerShapes() const {
-    std::vector<const LinkShape*> out;
-    for (const auto* shapes : {&model_.collisions, &model_.visuals}) {
-      for (const LinkShape& s : *shapes)
-        if (s.link == opt_.ball.striker) out.push_back(&s);
-      if (!out.empty()) break;
-    }
-    return out;
   }
 
   // Whether the shapes of native body b are drawn: not on a merged massless body, whose frame
@@ -549,7 +537,7 @@ class Writer {
       const Frame& f = model_.frames[model_.frameIndex(opt_.ball.striker)];
       if (attachedTo(f) == b) {
         int k = 0;
-        for (const LinkShape* shape : strikerShapes())
+        for (const LinkShape* shape : strikerShapes(model_, opt_.ball.striker))
           out_ << indent
                << shapeGeom(*shape, "ball_striker/" + std::to_string(k++), shape->rgba, 4,
                             " contype=\"2\" conaffinity=\"2\" condim=\"3\"" + ballContact())
@@ -616,8 +604,8 @@ class Writer {
            << contactAttributes() << "/>\n";
     }
     const double I = 2.0 / 3.0 * b.mass * b.radius * b.radius;
-    out_ << "    <body name=\"ball\" pos=\"" << vec(b.position) << "\">\n"
-         << "      <freejoint name=\"ball\"/>\n"
+    out_ << "    <body name=\"" << kBallBody << "\" pos=\"" << vec(b.position) << "\">\n"
+         << "      <freejoint name=\"" << kBallBody << "\"/>\n"
          << "      <inertial pos=\"0 0 0\" mass=\"" << num(b.mass) << "\" diaginertia=\"" << num(I)
          << " " << num(I) << " " << num(I) << "\"/>\n"
          << "      <geom name=\"ball\" type=\"sphere\" size=\"" << num(b.radius)
@@ -724,6 +712,16 @@ class Writer {
 };
 
 }  // namespace
+
+std::vector<const LinkShape*> strikerShapes(const Model& model, const std::string& striker) {
+  std::vector<const LinkShape*> out;
+  for (const auto* shapes : {&model.collisions, &model.visuals}) {
+    for (const LinkShape& s : *shapes)
+      if (s.link == striker) out.push_back(&s);
+    if (!out.empty()) break;
+  }
+  return out;
+}
 
 std::string exportMjcf(const Model& model, const MjcfOptions& options) {
   const auto nv = static_cast<size_t>(model.nv);

@@ -7,6 +7,7 @@
 #include <cstring>
 
 #include "colloco/mujoco/handle.hpp"
+#include "colloco/mujoco/mjcf.hpp"
 
 namespace colloco::mj {
 
@@ -88,7 +89,7 @@ Renderer::Renderer(const mjModel* m, const RenderOptions& options)
   if (options_.contactForceScale > 0) {
     mm->vis.map.force = static_cast<float>(options_.contactForceScale);
   } else {
-    const int ball = mj_name2id(mm, mjOBJ_BODY, "ball");
+    const int ball = mj_name2id(mm, mjOBJ_BODY, kBallBody);
     double mass = 0.0;
     for (int b = 1; b < mm->nbody; ++b)
       if (mm->body_weldid[b] != 0 && b != ball) mass += mm->body_mass[b];

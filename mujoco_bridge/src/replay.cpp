@@ -6,6 +6,7 @@
 #include <stdexcept>
 
 #include "colloco/model/actuators.hpp"
+#include "colloco/mujoco/mjcf.hpp"
 
 namespace colloco::mj {
 
@@ -105,7 +106,7 @@ ReplayResult Replayer::run(const Reference& reference, const ReplayOptions& opt)
     return g[i];
   };
   const int floor = mj_name2id(m_, mjOBJ_GEOM, opt.floorGeom.c_str());
-  const int ballBody = mj_name2id(m_, mjOBJ_BODY, "ball");  // MjcfOptions::ball, -1 if none
+  const int ballBody = mj_name2id(m_, mjOBJ_BODY, kBallBody);  // -1: no ball
   std::vector<int> feet;
   for (const std::string& name : opt.footGeoms) {
     const int g = mj_name2id(m_, mjOBJ_GEOM, name.c_str());

@@ -742,19 +742,10 @@ std::string timeseriesCsv(const Model& model, const ReplayOptions& opt, const Re
   return o.str();
 }
 
-// The plan's force on foot `contact` at time t (linear between grid points; zero when the plan
-// has that contact in swing). Periodic plans: t is taken within the cycle.
+// The plan's force on foot `contact` at time t (plannedContactForce). Periodic plans: t is taken
+// within the cycle.
 Vec3 plannedForce(const SolutionReplayInput& input, const std::string& contact, double t) {
-  const Trajectory& traj = input.trajectory;
-  const int p = std::clamp(traj.phaseAt(t), 0, static_cast<int>(traj.phases.size()) - 1);
-  if (static_cast<size_t>(p) >= input.planForces.size()) return Vec3::Zero();
-  const auto it = input.planForces[p].find(contact);
-  if (it == input.planForces[p].end()) return Vec3::Zero();
-  const TrajectoryPhase& ph = traj.phases[p];
-  const int j = ph.interval(t);
-  const double t0 = ph.times[j], t1 = ph.times[j + 1];
-  const double s = t1 > t0 ? std::clamp((t - t0) / (t1 - t0), 0.0, 1.0) : 0.0;
-  return (1.0 - s) * it->second[j] + s * it->second[j + 1];
+  return plannedContactForce(input.trajectory, input.planForces, contact, t);
 }
 
 // Contact forces, plan against MuJoCo, over the control samples (see replaySolution's header).
@@ -1020,8 +1011,18 @@ std::vector<TendonPath> drawnMuscles(const MuscleModel& muscles) {
   return out;
 }
 
-Vec3 plannedContactForce(const SolutionReplayInput& input, const std::string& contact, double t) {
-  return plannedForce(input, contact, t);
+Vec3 plannedContactForce(const Trajectory& plan,
+                         const std::vector<std::map<std::string, std::vector<Vec3>>>& planForces,
+                         const std::string& contact, double t) {
+  const int p = std::clamp(plan.phaseAt(t), 0, static_cast<int>(plan.phases.size()) - 1);
+  if (static_cast<size_t>(p) >= planForces.size()) return Vec3::Zero();
+  const auto it = planForces[p].find(contact);
+  if (it == planForces[p].end()) return Vec3::Zero();
+  const TrajectoryPhase& ph = plan.phases[p];
+  const int j = ph.interval(t);
+  const double t0 = ph.times[j], t1 = ph.times[j + 1];
+  const double s = t1 > t0 ? std::clamp((t - t0) / (t1 - t0), 0.0, 1.0) : 0.0;
+  return (1.0 - s) * it->second[j] + s * it->second[j + 1];
 }
 
 void checkReplayInput(const SolutionReplayInput& input) {

@@ -14,6 +14,7 @@
 #include <fstream>
 #include <sstream>
 
+#include "colloco/mujoco/mjcf.hpp"
 #include "process_util.hpp"
 
 namespace colloco::mj {
@@ -293,7 +294,7 @@ CameraOptions framedCamera(const Model& model, const mjModel* m,
       camera.body.empty() ? (m->nbody > 1 ? 1 : 0) : mj_name2id(m, mjOBJ_BODY, camera.body.c_str());
   if (root < 0) return camera;
   const bool fixed = m->body_weldid[root] == 0;
-  const int ball = mj_name2id(m, mjOBJ_BODY, "ball");
+  const int ball = mj_name2id(m, mjOBJ_BODY, kBallBody);
   // the robot's drawn geoms (bounding spheres) over the frames, relative to the tracked point
   struct Sphere {
     Vec3 p;

@@ -73,22 +73,9 @@ int phaseIndex(const Trajectory& plan, double t) {
   return std::clamp(plan.phaseAt(t), 0, static_cast<int>(plan.phases.size()) - 1);
 }
 
-// linear between grid points of `phase` at time t
-Vec3 atGrid(const TrajectoryPhase& phase, const std::vector<Vec3>& values, double t) {
-  const int j = phase.interval(t);
-  const double a = phase.times[j], b = phase.times[j + 1];
-  const double s = b > a ? std::clamp((t - a) / (b - a), 0.0, 1.0) : 0.0;
-  return (1.0 - s) * values[j] + s * values[j + 1];
-}
-
 // The plan's force on `foot` at replay time t: zero where the plan has no force for it.
 Vec3 plannedForce(const RunFigureData& d, const std::string& foot, double t) {
-  const double tc = cycleTime(d, t);
-  const int p = phaseIndex(*d.plan, tc);
-  if (static_cast<size_t>(p) >= d.planForces.size()) return Vec3::Zero();
-  const auto it = d.planForces[p].find(foot);
-  if (it == d.planForces[p].end()) return Vec3::Zero();
-  return atGrid(d.plan->phases[p], it->second, tc);
+  return mj::plannedContactForce(*d.plan, d.planForces, foot, cycleTime(d, t));
 }
 
 Panel panel(const std::string& title, const std::string& yLabel) {

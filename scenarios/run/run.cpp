@@ -88,8 +88,8 @@ std::vector<mj::ReplayFrame> videoFrames(const ValidatedReplay& validated, doubl
     f.overlay = f.overlay.empty() ? phase : phase + "\n" + f.overlay;
     if (f.qPlan.size() == 0) continue;
     for (const auto& foot : replay.result.metrics.feet) {
-      const Vec3 force =
-          mj::plannedContactForce(validated.input, foot.geom, planTime(plan, period, f.t));
+      const Vec3 force = mj::plannedContactForce(plan, validated.input.planForces, foot.geom,
+                                                 planTime(plan, period, f.t));
       if (force.norm() > 0) f.planForces.push_back({foot.geom, force});
     }
   }

@@ -84,6 +84,13 @@ struct TendonPath {
 /// elements, else its <visual> ones) as geoms "ball_striker/K" that collide with the ball only
 /// (contype = conaffinity = 2, group 4: not drawn, no mass); the ball also collides with the
 /// floor, the tee and the robot's contact geoms.
+/// The name of the ball's body and free joint (BallOptions) in the exported MJCF.
+inline constexpr const char* kBallBody = "ball";
+
+/// The shapes of `striker` (a URDF link) that strike a ball: the link's <collision> elements,
+/// else its <visual> ones (empty when it has neither).
+std::vector<const LinkShape*> strikerShapes(const Model& model, const std::string& striker);
+
 struct BallOptions {
   bool enabled = false;
   Vec3 position = Vec3::Zero();  ///< ball centre at rest, world [m]

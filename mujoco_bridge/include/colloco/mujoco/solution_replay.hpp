@@ -246,10 +246,12 @@ ReplaySetup replaySetup(const SolutionReplayInput& input, const SolutionReplayOp
 /// MJCF tendons of the same names (drawn 16 mm thick).
 std::vector<TendonPath> drawnMuscles(const MuscleModel& muscles);
 
-/// The plan's force on contact `contact` at plan time t, world axes [N]: the solution's
-/// "contact_forces", linear between grid points; zero where the plan has that contact in swing or
-/// gives no forces.
-Vec3 plannedContactForce(const SolutionReplayInput& input, const std::string& contact, double t);
+/// The plan's force on contact `contact` at plan time t, world axes [N]: `planForces` (per phase
+/// of `plan`, contact → the force at each grid point; SolutionReplayInput::planForces) linear
+/// between grid points; zero where the plan has that contact in swing or gives no forces.
+Vec3 plannedContactForce(const Trajectory& plan,
+                         const std::vector<std::map<std::string, std::vector<Vec3>>>& planForces,
+                         const std::string& contact, double t);
 
 /// The checks replaySolution makes before it simulates: a model, the solution's joint names
 /// against it, the trajectory (increasing times, finite values, at least one phase) and every
