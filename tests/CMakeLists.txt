@@ -60,9 +60,12 @@ function(colloco_test_folder folder)
 endfunction()
 
 foreach(folder model dynamics muscle collocation mirror contact cli mujoco scenarios render gaits
-    hardening robustness)
+    hardening robustness bullet)
   colloco_test_folder(${folder})
 endforeach()
+
+# Bullet's inverse dynamics and mass matrix against colloco's (the peer of bench dynamics).
+target_link_libraries(bullet_tests PRIVATE colloco_bullet)
 
 # The robustness tests also summarize hand-made sweep documents (colloco::run), and the bench
 # test expects `colloco bench` to refuse Debug builds.

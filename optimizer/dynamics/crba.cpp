@@ -4,26 +4,59 @@
 
 namespace colloco {
 
+// The recursion runs in the world frame (as aba does): composite inertias of children add to
+// their parent's without a change of frame, and the force F_i = Ycrb_i S_i that accelerates
+// subtree i along its joint is projected on every ancestor's world-frame axis without being
+// carried up joint by joint. The inertias are kept by their ten parameters (Data::WorldInertia).
+// Massless bodies (the floating base's virtual ones) contribute nothing: their composite inertia
+// is their only child's, so the base block of M comes straight from the root's composite.
 const MatX& crba(const Model& model, Data& data, const Eigen::Ref<const VecX>& q) {
   const int n = model.nbodies;
   for (int i = 0; i < n; ++i) {
-    detail::updatePlacement(model, data, i, q[i]);
-    data.Ycrb[i] = model.inertia[i];
+    detail::placeBody(model, data, i, q[i], data.oS[i]);
+    Data::WorldInertia& Y = data.oYcrb[i];
+    if (data.joint[i].massless) {
+      Y.mass = 0.0;
+      Y.h.setZero();
+      Y.Io.setZero();
+      continue;
+    }
+    // the body's inertia about the world origin: Io = R Ic Rᵀ + m (|c|² 1 − c cᵀ), c = R com + p
+    const SE3& o = data.oMi[i];
+    const Inertia& I = model.inertia[i];
+    Vec3 c;
+    c.noalias() = o.R * I.com;
+    c += o.p;
+    Mat3 RI;
+    RI.noalias() = o.R * I.inertiaCom;
+    Y.Io.noalias() = RI * o.R.transpose();
+    Y.mass = I.mass;
+    Y.h = I.mass * c;
+    Y.Io.noalias() -= Y.h * c.transpose();
+    Y.Io.diagonal().array() += Y.h.dot(c);
   }
   for (int i = n - 1; i >= 0; --i) {
-    // F: force needed to accelerate subtree i along S_i, carried up to every ancestor j.
-    Vec6 F = data.Ycrb[i] * data.S[i];
-    data.M(i, i) = data.S[i].dot(F) + model.armature[i];
-    int j = i;
-    while (model.parent[j] >= 0) {
-      F = data.liMi[j].actForce(F);
-      j = model.parent[j];
-      const double mij = data.S[j].dot(F);
+    const Vec6& S = data.oS[i];
+    const Data::WorldInertia& Y = data.oYcrb[i];
+    const auto w = S.head<3>();
+    const auto v = S.tail<3>();
+    Vec6 F;
+    F.head<3>().noalias() = Y.Io * w;
+    F.head<3>() += Y.h.cross(v);
+    F.tail<3>() = Y.mass * v - Y.h.cross(w);
+    data.M(i, i) = S.dot(F) + model.armature[i];
+    for (int j = model.parent[i]; j >= 0; j = model.parent[j]) {
+      const double mij = data.oS[j].dot(F);
       data.M(i, j) = mij;
       data.M(j, i) = mij;
     }
     const int p = model.parent[i];
-    if (p >= 0) data.Ycrb[p] = data.Ycrb[p] + data.Ycrb[i].transformedBy(data.liMi[i]);
+    if (p >= 0) {
+      Data::WorldInertia& Yp = data.oYcrb[p];
+      Yp.mass += Y.mass;
+      Yp.h += Y.h;
+      Yp.Io += Y.Io;
+    }
   }
   return data.M;
 }

@@ -50,7 +50,7 @@ Data::Data(const Model& model) {
   oS.assign(n, Vec6::Zero());
   ov.assign(n, Vec6::Zero());
   oa.assign(n, Vec6::Zero());
-  Ycrb.assign(n, Inertia::Zero());
+  oYcrb.assign(n, WorldInertia());
   tau = VecX::Zero(n);
   qdd = VecX::Zero(n);
   nle = VecX::Zero(n);

@@ -52,7 +52,9 @@ inline void elementaryRotation(int k, double s, double c, Mat3& R) {
 /// data.liMi[i], data.oMi[i] and the world-frame joint axis S (motion subspace, 6-vector) for
 /// coordinate qi, from the joint constants cached in Data: updatePlacement and
 /// oMi.actMotion(data.S[i]) up to rounding, without the general Rodrigues formula and the 3×3
-/// products for axis-aligned joints. The parent's placement must be current.
+/// products for axis-aligned joints. The parent's placement must be current. With kAxis false,
+/// S is not written (the placements alone).
+template <bool kAxis = true>
 inline void placeBody(const Model& model, Data& data, int i, double qi, Vec6& S) {
   const Data::JointCache& jc = data.joint[i];
   const SE3& X = model.jointPlacement[i];
@@ -71,7 +73,7 @@ inline void placeBody(const Model& model, Data& data, int i, double qi, Vec6& S)
       } else {
         o.R = li.R;
       }
-      S.head<3>() = jc.axisSign * o.R.col(k);
+      if (kAxis) S.head<3>() = jc.axisSign * o.R.col(k);
     } else {
       li.R = X.R + s * jc.Rs + (1.0 - c) * jc.Rc;
       if (p >= 0) {
@@ -79,7 +81,7 @@ inline void placeBody(const Model& model, Data& data, int i, double qi, Vec6& S)
       } else {
         o.R = li.R;
       }
-      S.head<3>().noalias() = o.R * model.axis[i];
+      if (kAxis) S.head<3>().noalias() = o.R * model.axis[i];
     }
     if (p >= 0) {
       o.p.noalias() = data.oMi[p].R * li.p;
@@ -87,7 +89,7 @@ inline void placeBody(const Model& model, Data& data, int i, double qi, Vec6& S)
     } else {
       o.p = li.p;
     }
-    S.tail<3>() = o.p.cross(S.head<3>());
+    if (kAxis) S.tail<3>() = o.p.cross(S.head<3>());
   } else {
     li.R = X.R;
     li.p = X.p + jc.parentAxis * qi;
@@ -100,14 +102,20 @@ inline void placeBody(const Model& model, Data& data, int i, double qi, Vec6& S)
       }
       o.p.noalias() = op.R * li.p;
       o.p += op.p;
-      S.tail<3>().noalias() = op.R * jc.parentAxis;
+      if (kAxis) S.tail<3>().noalias() = op.R * jc.parentAxis;
     } else {
       o.R = li.R;
       o.p = li.p;
-      S.tail<3>() = jc.parentAxis;
+      if (kAxis) S.tail<3>() = jc.parentAxis;
     }
-    S.head<3>().setZero();
+    if (kAxis) S.head<3>().setZero();
   }
+}
+
+/// data.liMi[i] and data.oMi[i] for coordinate qi, as placeBody without the world-frame axis.
+inline void placeBody(const Model& model, Data& data, int i, double qi) {
+  Vec6 unused;
+  placeBody<false>(model, data, i, qi, unused);
 }
 
 /// World gravity as a spatial acceleration offset [0; −g] (world frame).

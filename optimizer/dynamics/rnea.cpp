@@ -9,7 +9,7 @@ const VecX& rnea(const Model& model, Data& data, const Eigen::Ref<const VecX>& q
                  const std::vector<Vec6>* fext) {
   const Vec6 a0 = detail::gravityOffset(model);
   for (int i = 0; i < model.nbodies; ++i) {
-    detail::updatePlacement(model, data, i, q[i]);
+    detail::placeBody(model, data, i, q[i]);
     const int p = model.parent[i];
     const Vec6 vJ = data.S[i] * v[i];
     if (p >= 0) {
@@ -40,7 +40,7 @@ const VecX& nonLinearEffects(const Model& model, Data& data, const Eigen::Ref<co
                              const Eigen::Ref<const VecX>& v) {
   const Vec6 a0 = detail::gravityOffset(model);
   for (int i = 0; i < model.nbodies; ++i) {
-    detail::updatePlacement(model, data, i, q[i]);
+    detail::placeBody(model, data, i, q[i]);
     const int p = model.parent[i];
     const Vec6 vJ = data.S[i] * v[i];
     if (p >= 0) {
@@ -68,7 +68,7 @@ const VecX& nonLinearEffects(const Model& model, Data& data, const Eigen::Ref<co
 const VecX& gravityForces(const Model& model, Data& data, const Eigen::Ref<const VecX>& q) {
   const Vec6 a0 = detail::gravityOffset(model);
   for (int i = 0; i < model.nbodies; ++i) {
-    detail::updatePlacement(model, data, i, q[i]);
+    detail::placeBody(model, data, i, q[i]);
     data.ag[i] = data.oMi[i].actInvMotion(a0);
     data.f[i] = model.inertia[i] * data.ag[i];
   }

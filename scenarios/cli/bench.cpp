@@ -12,6 +12,7 @@
 #include <random>
 #include <thread>
 
+#include "bullet_dynamics.hpp"
 #include "colloco/dynamics/aba.hpp"
 #include "colloco/dynamics/crba.hpp"
 #include "colloco/dynamics/derivatives.hpp"
@@ -138,6 +139,26 @@ nlohmann::json benchDynamics(const BenchModel& bm) {
   });
   j["mujoco_rne_us"] = mjRneUs;
   j["mujoco_rne_over_rnea"] = mjRneUs / j["rnea_us"].get<double>();
+
+  // Bullet's btInverseDynamics::MultiBodyTree on the same model, coordinate for coordinate
+  // (bullet_dynamics.hpp): its inverse dynamics and mass matrix, each with its own kinematics.
+  // The largest relative difference from colloco's τ and M at this state is reported beside the
+  // times, so that the times are those of the same quantities.
+  bullet::BulletDynamics bt(model);
+  bt.setState(q, v, tau);
+  const double btIdUs = microsecondsPerCall([&] { bt.inverseDynamics(); });
+  const double btMassUs = microsecondsPerCall([&] { bt.massMatrix(); });
+  j["bullet_inverse_dynamics_us"] = btIdUs;
+  j["bullet_inverse_dynamics_over_rnea"] = btIdUs / j["rnea_us"].get<double>();
+  j["bullet_mass_matrix_us"] = btMassUs;
+  j["bullet_mass_matrix_over_crba"] = btMassUs / j["crba_us"].get<double>();
+  const VecX tauColloco = rnea(model, data, q, v, tau);
+  const MatX massColloco = crba(model, data, q);
+  j["bullet_max_relative_difference"] =
+      std::max((bt.tau() - tauColloco).cwiseAbs().maxCoeff() /
+                   std::max(1.0, tauColloco.cwiseAbs().maxCoeff()),
+               (bt.M() - massColloco).cwiseAbs().maxCoeff() /
+                   std::max(1.0, massColloco.cwiseAbs().maxCoeff()));
   return j;
 }
 
@@ -367,7 +388,8 @@ void addBenchCommand(CLI::App& app, int& exitCode) {
   bench->require_subcommand(1);
   auto* dyn = bench->add_subcommand(
       "dynamics",
-      "ABA, RNEA, CRBA against MuJoCo's forward pass, mass matrix and inverse dynamics");
+      "ABA, RNEA, CRBA against MuJoCo's forward pass, mass matrix and inverse dynamics, and "
+      "Bullet's inverse dynamics and mass matrix");
   static bool asJson = false;
   dyn->add_flag("--json", asJson, "print JSON");
   dyn->callback([&exitCode] {
@@ -407,7 +429,10 @@ void addBenchCommand(CLI::App& app, int& exitCode) {
                   << m["mujoco_crb_over_crba"] << "x CRBA; without its kinematics "
                   << m["mujoco_crb_only_us"] << " us, " << m["mujoco_crb_only_over_crba"]
                   << "x), MuJoCo RNE " << m["mujoco_rne_us"] << " us (" << m["mujoco_rne_over_rnea"]
-                  << "x RNEA)\n";
+                  << "x RNEA); Bullet inverse dynamics " << m["bullet_inverse_dynamics_us"]
+                  << " us (" << m["bullet_inverse_dynamics_over_rnea"]
+                  << "x RNEA), Bullet mass matrix " << m["bullet_mass_matrix_us"] << " us ("
+                  << m["bullet_mass_matrix_over_crba"] << "x CRBA)\n";
       }
     }
     exitCode = kOk;
