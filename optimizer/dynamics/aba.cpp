@@ -3,6 +3,7 @@
 #include <cmath>
 
 #include "joint.hpp"
+#include "sincos.hpp"
 
 namespace colloco {
 
@@ -13,8 +14,9 @@ const VecX& aba(const Model& model, Data& data, const Eigen::Ref<const VecX>& q,
                 const std::vector<Vec6>* fext) {
   const int n = model.nbodies;
   // pass 1: placements, world-frame joint axes, velocities, inertias and bias forces
+  detail::sinCosAll(q, data.sinq, data.cosq);
   for (int i = 0; i < n; ++i) {
-    detail::placeBody(model, data, i, q[i], data.oS[i]);
+    detail::placeBodyTrig(model, data, i, q[i], data.sinq[i], data.cosq[i], data.oS[i]);
     const int p = model.parent[i];
     const SE3& oMi = data.oMi[i];
     const Vec6& S = data.oS[i];

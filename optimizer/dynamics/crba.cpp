@@ -1,6 +1,7 @@
 #include "colloco/dynamics/crba.hpp"
 
 #include "joint.hpp"
+#include "sincos.hpp"
 
 namespace colloco {
 
@@ -12,8 +13,9 @@ namespace colloco {
 // is their only child's, so the base block of M comes straight from the root's composite.
 const MatX& crba(const Model& model, Data& data, const Eigen::Ref<const VecX>& q) {
   const int n = model.nbodies;
+  detail::sinCosAll(q, data.sinq, data.cosq);
   for (int i = 0; i < n; ++i) {
-    detail::placeBody(model, data, i, q[i], data.oS[i]);
+    detail::placeBodyTrig(model, data, i, q[i], data.sinq[i], data.cosq[i], data.oS[i]);
     Data::WorldInertia& Y = data.oYcrb[i];
     if (data.joint[i].massless) {
       Y.mass = 0.0;

@@ -57,6 +57,8 @@ Data::Data(const Model& model) {
   M = MatX::Zero(n, n);
   Mfac = MatX::Zero(n, n);
   tmp = VecX::Zero(n);
+  sinq = VecX::Zero(n);
+  cosq = VecX::Ones(n);
   ocomSubtree.assign(n, Vec3::Zero());
   massSubtree.assign(n, 0.0);
 }

@@ -54,15 +54,16 @@ inline void elementaryRotation(int k, double s, double c, Mat3& R) {
 /// oMi.actMotion(data.S[i]) up to rounding, without the general Rodrigues formula and the 3×3
 /// products for axis-aligned joints. The parent's placement must be current. With kAxis false,
 /// S is not written (the placements alone).
+/// placeBodyTrig takes s = sin(qi) and c = cos(qi) (used by revolute joints) from the caller.
 template <bool kAxis = true>
-inline void placeBody(const Model& model, Data& data, int i, double qi, Vec6& S) {
+inline void placeBodyTrig(const Model& model, Data& data, int i, double qi, double s, double c,
+                          Vec6& S) {
   const Data::JointCache& jc = data.joint[i];
   const SE3& X = model.jointPlacement[i];
   const int p = model.parent[i];
   SE3& li = data.liMi[i];
   SE3& o = data.oMi[i];
   if (model.jointType[i] == JointType::Revolute) {
-    const double s = std::sin(qi), c = std::cos(qi);
     li.p = X.p;
     if (jc.axisIndex >= 0) {
       const int k = jc.axisIndex;
@@ -112,10 +113,14 @@ inline void placeBody(const Model& model, Data& data, int i, double qi, Vec6& S)
   }
 }
 
-/// data.liMi[i] and data.oMi[i] for coordinate qi, as placeBody without the world-frame axis.
-inline void placeBody(const Model& model, Data& data, int i, double qi) {
-  Vec6 unused;
-  placeBody<false>(model, data, i, qi, unused);
+template <bool kAxis = true>
+inline void placeBody(const Model& model, Data& data, int i, double qi, Vec6& S) {
+  double s = 0.0, c = 1.0;
+  if (model.jointType[i] == JointType::Revolute) {
+    s = std::sin(qi);
+    c = std::cos(qi);
+  }
+  placeBodyTrig<kAxis>(model, data, i, qi, s, c, S);
 }
 
 /// World gravity as a spatial acceleration offset [0; −g] (world frame).

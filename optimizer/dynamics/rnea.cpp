@@ -1,6 +1,7 @@
 #include "colloco/dynamics/rnea.hpp"
 
 #include "joint.hpp"
+#include "sincos.hpp"
 
 namespace colloco {
 
@@ -19,8 +20,10 @@ void newtonEulerPasses(const Model& model, Data& data, const Eigen::Ref<const Ve
   const Vec6 a0 = detail::gravityOffset(model);
   using Mat34 = Eigen::Matrix<double, 3, 4>;
   using Mat32 = Eigen::Matrix<double, 3, 2>;
+  detail::sinCosAll(q, data.sinq, data.cosq);
+  Vec6 unusedAxis;
   for (int i = 0; i < n; ++i) {
-    detail::placeBody(model, data, i, q[i]);
+    detail::placeBodyTrig<false>(model, data, i, q[i], data.sinq[i], data.cosq[i], unusedAxis);
     const int p = model.parent[i];
     const SE3& X = data.liMi[i];
     Vec6& vi = data.v[i];
@@ -112,8 +115,10 @@ const VecX& nonLinearEffects(const Model& model, Data& data, const Eigen::Ref<co
 
 const VecX& gravityForces(const Model& model, Data& data, const Eigen::Ref<const VecX>& q) {
   const Vec6 a0 = detail::gravityOffset(model);
+  detail::sinCosAll(q, data.sinq, data.cosq);
+  Vec6 unusedAxis;
   for (int i = 0; i < model.nbodies; ++i) {
-    detail::placeBody(model, data, i, q[i]);
+    detail::placeBodyTrig<false>(model, data, i, q[i], data.sinq[i], data.cosq[i], unusedAxis);
     data.ag[i] = data.oMi[i].actInvMotion(a0);
     data.f[i] = model.inertia[i] * data.ag[i];
   }

@@ -74,6 +74,8 @@ struct Data {
   MatX M;
   MatX Mfac;  ///< choleskyFactor: tree-sparse LᵀDL factor of M (see crba.hpp)
   VecX tmp;   ///< scratch, dim nv
+  VecX sinq;  ///< rnea, nonLinearEffects, crba, aba: sin(q_i), dim nv
+  VecX cosq;  ///< rnea, nonLinearEffects, crba, aba: cos(q_i), dim nv
 
   Vec3 com = Vec3::Zero();        ///< centerOfMass: whole-model centre of mass, world frame
   double mass = 0.0;              ///< centerOfMass: total mass
