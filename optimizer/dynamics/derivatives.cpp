@@ -579,7 +579,8 @@ void contactDynamicsDerivatives(const Model& model, Data& data, ContactData& cda
     // the frame plus the moment (−r e_z) × f (world axes)
     const double r = cdata.rolling[c];
     if (r != 0.0)
-      cd.fext[body].head<3>() += data.oMi[body].R.transpose() * (-r * Vec3::UnitZ()).cross(f);
+      cd.fext[body].head<3>() +=
+          data.oMi[body].R.transpose() * (-r * Vec3::UnitZ()).cross(f);
   }
   velocityPasses(model, data, ddata, q, v, &cd.fext, false);
   accelerationPasses(model, data, ddata, data.qdd);
