@@ -8,15 +8,16 @@ namespace colloco {
 // The recursion runs in the world frame (as aba does): composite inertias of children add to
 // their parent's without a change of frame, and the force F_i = Ycrb_i S_i that accelerates
 // subtree i along its joint is projected on every ancestor's world-frame axis without being
-// carried up joint by joint. The inertias are kept by their ten parameters (Data::WorldInertia).
-// Massless bodies (the floating base's virtual ones) contribute nothing: their composite inertia
-// is their only child's, so the base block of M comes straight from the root's composite.
+// carried up joint by joint. The inertias are kept by their ten parameters (Data::OriginInertia,
+// world frame). Massless bodies (the floating base's virtual ones) contribute nothing: their
+// composite inertia is their only child's, so the base block of M comes straight from the root's
+// composite.
 const MatX& crba(const Model& model, Data& data, const Eigen::Ref<const VecX>& q) {
   const int n = model.nbodies;
   detail::sinCosAll(q, data.sinq, data.cosq);
   for (int i = 0; i < n; ++i) {
     detail::placeBodyTrig(model, data, i, q[i], data.sinq[i], data.cosq[i], data.oS[i]);
-    Data::WorldInertia& Y = data.oYcrb[i];
+    Data::OriginInertia& Y = data.oYcrb[i];
     if (data.joint[i].massless) {
       Y.mass = 0.0;
       Y.h.setZero();
@@ -39,7 +40,7 @@ const MatX& crba(const Model& model, Data& data, const Eigen::Ref<const VecX>& q
   }
   for (int i = n - 1; i >= 0; --i) {
     const Vec6& S = data.oS[i];
-    const Data::WorldInertia& Y = data.oYcrb[i];
+    const Data::OriginInertia& Y = data.oYcrb[i];
     const auto w = S.head<3>();
     const auto v = S.tail<3>();
     Vec6 F;
@@ -54,7 +55,7 @@ const MatX& crba(const Model& model, Data& data, const Eigen::Ref<const VecX>& q
     }
     const int p = model.parent[i];
     if (p >= 0) {
-      Data::WorldInertia& Yp = data.oYcrb[p];
+      Data::OriginInertia& Yp = data.oYcrb[p];
       Yp.mass += Y.mass;
       Yp.h += Y.h;
       Yp.Io += Y.Io;

@@ -50,7 +50,15 @@ Data::Data(const Model& model) {
   oS.assign(n, Vec6::Zero());
   ov.assign(n, Vec6::Zero());
   oa.assign(n, Vec6::Zero());
-  oYcrb.assign(n, WorldInertia());
+  oYcrb.assign(n, OriginInertia());
+  Yo.assign(n, OriginInertia());
+  for (int i = 0; i < n; ++i) {
+    const Inertia& I = model.inertia[i];
+    Yo[i].mass = I.mass;
+    Yo[i].h = I.mass * I.com;
+    Yo[i].Io = I.inertiaCom +
+               I.mass * (I.com.squaredNorm() * Mat3::Identity() - I.com * I.com.transpose());
+  }
   tau = VecX::Zero(n);
   qdd = VecX::Zero(n);
   nle = VecX::Zero(n);

@@ -63,15 +63,17 @@ void newtonEulerPasses(const Model& model, Data& data, const Eigen::Ref<const Ve
     if (data.joint[i].massless) {
       fi.setZero();
     } else {
-      // f = I ag + v ×* (I v), with I m = [Ic w + c × h; h], h = mass (m_lin − c × w)
-      const Inertia& I = model.inertia[i];
+      // f = I ag + v ×* (I v), with I m = [Io m_ang + h × m_lin; mass m_lin − h × m_ang]
+      const Data::OriginInertia& Y = data.Yo[i];
       const auto w = vi.head<3>();
-      const Vec3 hv = I.mass * (vi.tail<3>() - I.com.cross(w));
-      const Vec3 Lv = I.inertiaCom * w + I.com.cross(hv);
-      const Vec3 ha = I.mass * (ai.tail<3>() - I.com.cross(ai.head<3>()));
-      fi.tail<3>() = ha + w.cross(hv);
-      fi.head<3>() =
-          I.inertiaCom * ai.head<3>() + I.com.cross(ha) + w.cross(Lv) + vi.tail<3>().cross(hv);
+      const auto vl = vi.tail<3>();
+      Vec3 Lv, hv;
+      Lv.noalias() = Y.Io * w;
+      Lv += Y.h.cross(vl);
+      hv = Y.mass * vl - Y.h.cross(w);
+      fi.head<3>().noalias() = Y.Io * ai.head<3>();
+      fi.head<3>() += Y.h.cross(ai.tail<3>()) + w.cross(Lv) + vl.cross(hv);
+      fi.tail<3>() = Y.mass * ai.tail<3>() - Y.h.cross(ai.head<3>()) + w.cross(hv);
     }
     if (fext) fi -= (*fext)[i];
   }

@@ -51,18 +51,20 @@ struct Data {
   };
   std::vector<JointCache> joint;  ///< per body (constant)
 
-  /// A spatial inertia in the world frame by its ten parameters about the world origin: mass m
-  /// [kg], first moment h = m c [kg·m] (c the centre of mass) and rotational inertia Io about
+  /// A spatial inertia by its ten parameters about the origin of the frame it is given in: mass
+  /// m [kg], first moment h = m c [kg·m] (c the centre of mass) and rotational inertia Io about
   /// the origin [kg·m²]. Its 6×6 matrix is [Io, [h]x; −[h]x, m 1]; inertias of bodies in the
   /// same frame add parameter by parameter.
-  struct WorldInertia {
+  struct OriginInertia {
     double mass = 0.0;
     Vec3 h = Vec3::Zero();
     Mat3 Io = Mat3::Zero();
   };
 
   // CRBA workspace.
-  std::vector<WorldInertia> oYcrb;  ///< composite rigid-body inertia of subtree i, world frame
+  std::vector<OriginInertia> oYcrb;  ///< composite rigid-body inertia of subtree i, world frame
+  /// rnea, nonLinearEffects: model.inertia[i] about body i's origin, body frame (constant)
+  std::vector<OriginInertia> Yo;
 
   // Results.
   VecX tau;  ///< rnea: generalized forces, dim nv
