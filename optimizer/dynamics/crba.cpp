@@ -5,61 +5,31 @@
 
 namespace colloco {
 
-// The recursion runs in the world frame (as aba does): composite inertias of children add to
-// their parent's without a change of frame, and the force F_i = Ycrb_i S_i that accelerates
-// subtree i along its joint is projected on every ancestor's world-frame axis without being
-// carried up joint by joint. The inertias are kept by their ten parameters (Data::OriginInertia,
-// world frame). Massless bodies (the floating base's virtual ones) contribute nothing: their
-// composite inertia is their only child's, so the base block of M comes straight from the root's
-// composite.
+// Body frames: the composite inertia of subtree i and the force F_i = Ycrb_i S_i are carried up
+// joint by joint. The placements come from the joint constants cached in Data, with the sines
+// and cosines of all coordinates computed in one pass.
 const MatX& crba(const Model& model, Data& data, const Eigen::Ref<const VecX>& q) {
   const int n = model.nbodies;
   detail::sinCosAll(q, data.sinq, data.cosq);
+  Vec6 unusedAxis;
   for (int i = 0; i < n; ++i) {
-    detail::placeBodyTrig(model, data, i, q[i], data.sinq[i], data.cosq[i], data.oS[i]);
-    Data::OriginInertia& Y = data.oYcrb[i];
-    if (data.joint[i].massless) {
-      Y.mass = 0.0;
-      Y.h.setZero();
-      Y.Io.setZero();
-      continue;
-    }
-    // the body's inertia about the world origin: Io = R Ic Rᵀ + m (|c|² 1 − c cᵀ), c = R com + p
-    const SE3& o = data.oMi[i];
-    const Inertia& I = model.inertia[i];
-    Vec3 c;
-    c.noalias() = o.R * I.com;
-    c += o.p;
-    Mat3 RI;
-    RI.noalias() = o.R * I.inertiaCom;
-    Y.Io.noalias() = RI * o.R.transpose();
-    Y.mass = I.mass;
-    Y.h = I.mass * c;
-    Y.Io.noalias() -= Y.h * c.transpose();
-    Y.Io.diagonal().array() += Y.h.dot(c);
+    detail::placeBodyTrig<false>(model, data, i, q[i], data.sinq[i], data.cosq[i], unusedAxis);
+    data.Ycrb[i] = model.inertia[i];
   }
   for (int i = n - 1; i >= 0; --i) {
-    const Vec6& S = data.oS[i];
-    const Data::OriginInertia& Y = data.oYcrb[i];
-    const auto w = S.head<3>();
-    const auto v = S.tail<3>();
-    Vec6 F;
-    F.head<3>().noalias() = Y.Io * w;
-    F.head<3>() += Y.h.cross(v);
-    F.tail<3>() = Y.mass * v - Y.h.cross(w);
-    data.M(i, i) = S.dot(F) + model.armature[i];
-    for (int j = model.parent[i]; j >= 0; j = model.parent[j]) {
-      const double mij = data.oS[j].dot(F);
+    // F: force needed to accelerate subtree i along S_i, carried up to every ancestor j.
+    Vec6 F = data.Ycrb[i] * data.S[i];
+    data.M(i, i) = data.S[i].dot(F) + model.armature[i];
+    int j = i;
+    while (model.parent[j] >= 0) {
+      F = data.liMi[j].actForce(F);
+      j = model.parent[j];
+      const double mij = data.S[j].dot(F);
       data.M(i, j) = mij;
       data.M(j, i) = mij;
     }
     const int p = model.parent[i];
-    if (p >= 0) {
-      Data::OriginInertia& Yp = data.oYcrb[p];
-      Yp.mass += Y.mass;
-      Yp.h += Y.h;
-      Yp.Io += Y.Io;
-    }
+    if (p >= 0) data.Ycrb[p] = data.Ycrb[p] + data.Ycrb[i].transformedBy(data.liMi[i]);
   }
   return data.M;
 }

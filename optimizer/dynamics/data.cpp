@@ -50,7 +50,7 @@ Data::Data(const Model& model) {
   oS.assign(n, Vec6::Zero());
   ov.assign(n, Vec6::Zero());
   oa.assign(n, Vec6::Zero());
-  oYcrb.assign(n, OriginInertia());
+  Ycrb.assign(n, Inertia::Zero());
   Yo.assign(n, OriginInertia());
   for (int i = 0; i < n; ++i) {
     const Inertia& I = model.inertia[i];

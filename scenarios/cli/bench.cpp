@@ -81,8 +81,28 @@ nlohmann::json benchDynamics(const BenchModel& bm) {
   j["bodies"] = model.nbodies;
   const double abaUs = microsecondsPerCall([&] { aba(model, data, q, v, tau); });
   j["aba_us"] = abaUs;
+  // Bullet's btInverseDynamics::MultiBodyTree on the same model, coordinate for coordinate
+  // (bullet_dynamics.hpp): its inverse dynamics and mass matrix, each with its own kinematics,
+  // timed right after colloco's RNEA and CRBA (this VM's speed drifts over seconds). The largest
+  // relative difference from colloco's τ and M at this state is reported beside the times, so
+  // that the times are those of the same quantities.
+  bullet::BulletDynamics bt(model);
+  bt.setState(q, v, tau);
   j["rnea_us"] = microsecondsPerCall([&] { rnea(model, data, q, v, tau); });
+  const double btIdUs = microsecondsPerCall([&] { bt.inverseDynamics(); });
   j["crba_us"] = microsecondsPerCall([&] { crba(model, data, q); });
+  const double btMassUs = microsecondsPerCall([&] { bt.massMatrix(); });
+  j["bullet_inverse_dynamics_us"] = btIdUs;
+  j["bullet_inverse_dynamics_over_rnea"] = btIdUs / j["rnea_us"].get<double>();
+  j["bullet_mass_matrix_us"] = btMassUs;
+  j["bullet_mass_matrix_over_crba"] = btMassUs / j["crba_us"].get<double>();
+  const VecX tauColloco = rnea(model, data, q, v, tau);
+  const MatX massColloco = crba(model, data, q);
+  j["bullet_max_relative_difference"] =
+      std::max((bt.tau() - tauColloco).cwiseAbs().maxCoeff() /
+                   std::max(1.0, tauColloco.cwiseAbs().maxCoeff()),
+               (bt.M() - massColloco).cwiseAbs().maxCoeff() /
+                   std::max(1.0, massColloco.cwiseAbs().maxCoeff()));
   const double derivUs =
       microsecondsPerCall([&] { abaDerivatives(model, data, ddata, q, v, tau); });
   j["aba_derivatives_us"] = derivUs;
@@ -139,26 +159,6 @@ nlohmann::json benchDynamics(const BenchModel& bm) {
   });
   j["mujoco_rne_us"] = mjRneUs;
   j["mujoco_rne_over_rnea"] = mjRneUs / j["rnea_us"].get<double>();
-
-  // Bullet's btInverseDynamics::MultiBodyTree on the same model, coordinate for coordinate
-  // (bullet_dynamics.hpp): its inverse dynamics and mass matrix, each with its own kinematics.
-  // The largest relative difference from colloco's τ and M at this state is reported beside the
-  // times, so that the times are those of the same quantities.
-  bullet::BulletDynamics bt(model);
-  bt.setState(q, v, tau);
-  const double btIdUs = microsecondsPerCall([&] { bt.inverseDynamics(); });
-  const double btMassUs = microsecondsPerCall([&] { bt.massMatrix(); });
-  j["bullet_inverse_dynamics_us"] = btIdUs;
-  j["bullet_inverse_dynamics_over_rnea"] = btIdUs / j["rnea_us"].get<double>();
-  j["bullet_mass_matrix_us"] = btMassUs;
-  j["bullet_mass_matrix_over_crba"] = btMassUs / j["crba_us"].get<double>();
-  const VecX tauColloco = rnea(model, data, q, v, tau);
-  const MatX massColloco = crba(model, data, q);
-  j["bullet_max_relative_difference"] =
-      std::max((bt.tau() - tauColloco).cwiseAbs().maxCoeff() /
-                   std::max(1.0, tauColloco.cwiseAbs().maxCoeff()),
-               (bt.M() - massColloco).cwiseAbs().maxCoeff() /
-                   std::max(1.0, massColloco.cwiseAbs().maxCoeff()));
   return j;
 }
 

@@ -46,9 +46,10 @@ TEST(BenchRobustness, ReportsRatesOfOneThreadAndEveryCore) {
 }
 
 // `colloco bench dynamics --json`: per benchmark model, colloco's ABA, RNEA, CRBA and derivatives
-// and MuJoCo's forward pass, mass matrix and inverse dynamics on the same model, each a positive
-// time, with the ratios the report states.
-TEST(BenchDynamics, ReportsEngineAndMujocoTimes) {
+// and MuJoCo's forward pass, mass matrix and inverse dynamics, and Bullet's inverse dynamics and
+// mass matrix, on the same model, each a positive time, with the ratios the report states, and
+// Bullet's results equal to colloco's at the benchmark's state (round-off apart).
+TEST(BenchDynamics, ReportsEngineMujocoAndBulletTimes) {
   const std::string buildType = COLLOCO_BUILD_TYPE;
   const auto r = test::runCommand(test::collocoBinary() + " bench dynamics --json");
   if (buildType == "Debug" || buildType.empty()) {
@@ -62,12 +63,19 @@ TEST(BenchDynamics, ReportsEngineAndMujocoTimes) {
   int floating = 0;
   for (const auto& m : j["models"]) {
     for (const char* k : {"aba_us", "rnea_us", "crba_us", "aba_derivatives_us", "mujoco_forward_us",
-                          "mujoco_crb_us", "mujoco_crb_only_us", "mujoco_rne_us"})
+                          "mujoco_crb_us", "mujoco_crb_only_us", "mujoco_rne_us",
+                          "bullet_inverse_dynamics_us", "bullet_mass_matrix_us"})
       EXPECT_GT(m[k].get<double>(), 0.0) << m["model"] << " " << k;
     EXPECT_NEAR(m["mujoco_crb_over_crba"].get<double>(),
                 m["mujoco_crb_us"].get<double>() / m["crba_us"].get<double>(), 1e-9);
     EXPECT_NEAR(m["mujoco_rne_over_rnea"].get<double>(),
                 m["mujoco_rne_us"].get<double>() / m["rnea_us"].get<double>(), 1e-9);
+    EXPECT_NEAR(m["bullet_inverse_dynamics_over_rnea"].get<double>(),
+                m["bullet_inverse_dynamics_us"].get<double>() / m["rnea_us"].get<double>(), 1e-9);
+    EXPECT_NEAR(m["bullet_mass_matrix_over_crba"].get<double>(),
+                m["bullet_mass_matrix_us"].get<double>() / m["crba_us"].get<double>(), 1e-9);
+    EXPECT_GE(m["bullet_max_relative_difference"].get<double>(), 0.0) << m["model"];
+    EXPECT_LT(m["bullet_max_relative_difference"].get<double>(), 1e-10) << m["model"];
     floating += m["model"] == "quadruped18" || m["model"] == "floating38";
   }
   EXPECT_EQ(floating, 2);

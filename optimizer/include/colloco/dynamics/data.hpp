@@ -62,7 +62,7 @@ struct Data {
   };
 
   // CRBA workspace.
-  std::vector<OriginInertia> oYcrb;  ///< composite rigid-body inertia of subtree i, world frame
+  std::vector<Inertia> Ycrb;  ///< composite rigid-body inertia of subtree i, body frame
   /// rnea, nonLinearEffects: model.inertia[i] about body i's origin, body frame (constant)
   std::vector<OriginInertia> Yo;
 
