@@ -1,13 +1,19 @@
 #include "colloco/dynamics/crba.hpp"
 
 #include "joint.hpp"
+#include "sincos.hpp"
 
 namespace colloco {
 
+// Body frames: the composite inertia of subtree i and the force F_i = Ycrb_i S_i are carried up
+// joint by joint. The placements come from the joint constants cached in Data, with the sines
+// and cosines of all coordinates computed in one pass.
 const MatX& crba(const Model& model, Data& data, const Eigen::Ref<const VecX>& q) {
   const int n = model.nbodies;
+  detail::sinCosAll(q, data.sinq, data.cosq);
+  Vec6 unusedAxis;
   for (int i = 0; i < n; ++i) {
-    detail::updatePlacement(model, data, i, q[i]);
+    detail::placeBodyTrig<false>(model, data, i, q[i], data.sinq[i], data.cosq[i], unusedAxis);
     data.Ycrb[i] = model.inertia[i];
   }
   for (int i = n - 1; i >= 0; --i) {

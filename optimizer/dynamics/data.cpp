@@ -51,12 +51,22 @@ Data::Data(const Model& model) {
   ov.assign(n, Vec6::Zero());
   oa.assign(n, Vec6::Zero());
   Ycrb.assign(n, Inertia::Zero());
+  Yo.assign(n, OriginInertia());
+  for (int i = 0; i < n; ++i) {
+    const Inertia& I = model.inertia[i];
+    Yo[i].mass = I.mass;
+    Yo[i].h = I.mass * I.com;
+    Yo[i].Io = I.inertiaCom +
+               I.mass * (I.com.squaredNorm() * Mat3::Identity() - I.com * I.com.transpose());
+  }
   tau = VecX::Zero(n);
   qdd = VecX::Zero(n);
   nle = VecX::Zero(n);
   M = MatX::Zero(n, n);
   Mfac = MatX::Zero(n, n);
   tmp = VecX::Zero(n);
+  sinq = VecX::Zero(n);
+  cosq = VecX::Ones(n);
   ocomSubtree.assign(n, Vec3::Zero());
   massSubtree.assign(n, 0.0);
 }

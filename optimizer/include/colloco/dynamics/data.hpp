@@ -51,8 +51,20 @@ struct Data {
   };
   std::vector<JointCache> joint;  ///< per body (constant)
 
+  /// A spatial inertia by its ten parameters about the origin of the frame it is given in: mass
+  /// m [kg], first moment h = m c [kg·m] (c the centre of mass) and rotational inertia Io about
+  /// the origin [kg·m²]. Its 6×6 matrix is [Io, [h]x; −[h]x, m 1]; inertias of bodies in the
+  /// same frame add parameter by parameter.
+  struct OriginInertia {
+    double mass = 0.0;
+    Vec3 h = Vec3::Zero();
+    Mat3 Io = Mat3::Zero();
+  };
+
   // CRBA workspace.
   std::vector<Inertia> Ycrb;  ///< composite rigid-body inertia of subtree i, body frame
+  /// rnea, nonLinearEffects: model.inertia[i] about body i's origin, body frame (constant)
+  std::vector<OriginInertia> Yo;
 
   // Results.
   VecX tau;  ///< rnea: generalized forces, dim nv
@@ -64,6 +76,8 @@ struct Data {
   MatX M;
   MatX Mfac;  ///< choleskyFactor: tree-sparse LᵀDL factor of M (see crba.hpp)
   VecX tmp;   ///< scratch, dim nv
+  VecX sinq;  ///< rnea, nonLinearEffects, crba, aba: sin(q_i), dim nv
+  VecX cosq;  ///< rnea, nonLinearEffects, crba, aba: cos(q_i), dim nv
 
   Vec3 com = Vec3::Zero();        ///< centerOfMass: whole-model centre of mass, world frame
   double mass = 0.0;              ///< centerOfMass: total mass
