@@ -190,34 +190,47 @@ double trajectoryDuration(const Trajectory& t) {
   return t.phases.empty() ? 0.0 : t.phases.back().endTime() - t.phases.front().startTime;
 }
 
+/// A reference measured in the same run as a solve: one call of the exact Jacobian of the first
+/// phase's dynamics of a scenario, at the midpoint of its guess. This VM's speed drifts (the same
+/// binary runs up to ~1.8x slower in some spells); timed before and after the solves, the
+/// reference shows in which spell a run was, and a solve's wall time in reference calls compares
+/// across runs.
+class DynamicsReference {
+ public:
+  explicit DynamicsReference(const scenario::Scenario& sc)
+      : built_(scenario::buildProblem(sc, 10)), dyn_(*built_.problem.phases.front().dynamics) {
+    const Phase& ph = built_.problem.phases.front();
+    const int nx = dyn_.nx(), nu = dyn_.nu();
+    const bool guessed = ph.guessInitial.size() == nx && ph.guessFinal.size() == nx;
+    x_ = guessed ? Eigen::VectorXd(0.5 * (ph.guessInitial + ph.guessFinal))
+                 : Eigen::VectorXd::Zero(nx);
+    u_ =
+        ph.guessControl.size() == nu ? ph.guessControl : Eigen::VectorXd(Eigen::VectorXd::Zero(nu));
+    p_ = built_.problem.parameterGuess;
+    f_.resize(nx);
+    Jx_.resize(nx, nx);
+    Ju_.resize(nx, nu);
+    Jp_.resize(nx, dyn_.np());
+  }
+  double microseconds() {
+    return microsecondsPerCall([&] { dyn_.jacobian(0.0, x_, u_, p_, f_, Jx_, Ju_, Jp_); });
+  }
+
+ private:
+  scenario::BuiltProblem built_;
+  Dynamics& dyn_;
+  Eigen::VectorXd x_, u_, p_, f_;
+  Eigen::MatrixXd Jx_, Ju_, Jp_;
+};
+
 nlohmann::json benchKick(const std::string& scenarioFile, int repeats, bool shooting,
                          bool finiteDifferences) {
   const scenario::Scenario sc = scenario::loadScenario(scenarioFile);
   nlohmann::json out;
   out["scenario"] = scenarioFile;
-  // A reference measured in the same run, before and after the solves: one call of the kick
-  // dynamics' exact Jacobian at the guess's midpoint. This VM's speed drifts (the same binary
-  // runs up to ~1.8x slower in some spells); the reference shows in which spell a run was.
-  scenario::BuiltProblem ref = scenario::buildProblem(sc, 10);
-  Phase& refPhase = ref.problem.phases.front();
-  Dynamics& refDyn = *refPhase.dynamics;
-  const int rnx = refDyn.nx(), rnu = refDyn.nu();
-  const bool guessed = refPhase.guessInitial.size() == rnx && refPhase.guessFinal.size() == rnx;
-  const Eigen::VectorXd refX =
-      guessed ? Eigen::VectorXd(0.5 * (refPhase.guessInitial + refPhase.guessFinal))
-              : Eigen::VectorXd::Zero(rnx);
-  const Eigen::VectorXd refU = refPhase.guessControl.size() == rnu
-                                   ? refPhase.guessControl
-                                   : Eigen::VectorXd(Eigen::VectorXd::Zero(rnu));
-  const Eigen::VectorXd refP = ref.problem.parameterGuess;
-  Eigen::VectorXd refF(refDyn.nx());
-  Eigen::MatrixXd refJx(refDyn.nx(), refDyn.nx()), refJu(refDyn.nx(), refDyn.nu()),
-      refJp(refDyn.nx(), refDyn.np());
-  auto referenceUs = [&] {
-    return microsecondsPerCall(
-        [&] { refDyn.jacobian(0.0, refX, refU, refP, refF, refJx, refJu, refJp); });
-  };
-  const double referenceBefore = referenceUs();
+  // A reference measured in the same run, before and after the solves (see DynamicsReference)
+  DynamicsReference reference(sc);
+  const double referenceBefore = reference.microseconds();
   // collocation with exact derivatives at 10 and 60 grid points
   // the exact-derivative solves first, close to the first reference, then the (much longer)
   // finite-difference ones
@@ -255,7 +268,7 @@ nlohmann::json benchKick(const std::string& scenarioFile, int repeats, bool shoo
   }
   out["paper_s"] = {{"collocation_10", 1.2}, {"collocation_60", 6.3}};
   auto addReference = [&] {
-    const double after = referenceUs();
+    const double after = reference.microseconds();
     out["reference"] = {{"what", "kick dynamics jacobian, microseconds per call"},
                         {"before_us", referenceBefore},
                         {"after_us", after}};
@@ -286,6 +299,47 @@ nlohmann::json benchKick(const std::string& scenarioFile, int repeats, bool shoo
   out["shooting_over_collocation_10"] = shootWall / out["collocation_10"]["wall_s"].get<double>();
   out["shooting_over_collocation_60"] = shootWall / out["collocation_60"]["wall_s"].get<double>();
   addReference();
+  return out;
+}
+
+// The gaits by collocation with each Hessian of the Lagrangian, in the same run: per scenario
+// and Hessian the best of `repeats` solves, and the ratios of their wall times.
+nlohmann::json benchGaits(const std::vector<std::string>& files,
+                          const std::vector<std::string>& hessians, int repeats) {
+  nlohmann::json out;
+  out["scenarios"] = files;
+  out["hessians"] = hessians;
+  DynamicsReference reference(scenario::loadScenario(files.front()));
+  const double referenceBefore = reference.microseconds();
+  nlohmann::json gaits = nlohmann::json::object();
+  for (const std::string& file : files) {
+    scenario::Scenario sc = scenario::loadScenario(file);
+    nlohmann::json g;
+    g["file"] = file;
+    for (const std::string& hessian : hessians) {
+      sc.solver.hessian = hessian;
+      scenario::BuiltProblem built = scenario::buildProblem(sc);
+      const CollocationResult r =
+          bestOf(repeats, [&] { return solveCollocation(built.problem, built.collocation); });
+      g[hessian] = solveJson(r.report, trajectoryDuration(r.trajectory));
+    }
+    // wall time of each Hessian over that of each other one: "a_over_b" = wall(a) / wall(b)
+    for (const std::string& a : hessians)
+      for (const std::string& b : hessians)
+        if (a != b)
+          g[a + "_over_" + b] = g[a]["wall_s"].get<double>() / g[b]["wall_s"].get<double>();
+    gaits[sc.name] = g;
+  }
+  const double after = reference.microseconds();
+  out["reference"] = {
+      {"what", "first phase dynamics jacobian of " + files.front() + ", microseconds per call"},
+      {"before_us", referenceBefore},
+      {"after_us", after}};
+  const double unit = 1e-6 * 0.5 * (referenceBefore + after);
+  for (auto& [name, g] : gaits.items())
+    for (const std::string& h : hessians)
+      g[h]["wall_in_reference_calls"] = g[h]["wall_s"].get<double>() / unit;
+  out["gaits"] = gaits;
   return out;
 }
 
@@ -475,6 +529,44 @@ void addBenchCommand(CLI::App& app, int& exitCode) {
         std::cout << "shooting / collocation(10) = " << out["shooting_over_collocation_10"]
                   << ", shooting / collocation(60) = " << out["shooting_over_collocation_60"]
                   << "\n";
+    }
+    exitCode = kOk;
+  });
+
+  auto* gaits = bench->add_subcommand(
+      "gaits", "the shipped trot and walk by collocation with each Hessian, in the same run");
+  static std::vector<std::string> gaitScenarios = {"scenarios/trot.yaml",
+                                                   "scenarios/humanoid_walk.yaml"};
+  static std::vector<std::string> gaitHessians = {"limited_memory", "jacobian_differences"};
+  static int gaitRepeats = 3;
+  static bool gaitJson = false;
+  gaits->add_option("--scenario", gaitScenarios, "gait scenario files (repeat the option)");
+  gaits
+      ->add_option("--hessian", gaitHessians,
+                   "Hessians to compare (repeat the option): limited_memory, jacobian_differences")
+      ->check(CLI::IsMember({"limited_memory", "jacobian_differences"}));
+  gaits->add_option("--repeats", gaitRepeats, "solves per case; the fastest is reported")
+      ->check(CLI::Range(1, 100));
+  gaits->add_flag("--json", gaitJson, "print JSON");
+  gaits->callback([&exitCode] {
+    if (refuseDebug(exitCode)) return;
+    nlohmann::json out = benchGaits(gaitScenarios, gaitHessians, gaitRepeats);
+    out["build_type"] = COLLOCO_BUILD_TYPE;
+    if (gaitJson) {
+      std::cout << out.dump(2) << "\n";
+    } else {
+      for (const auto& [name, g] : out["gaits"].items()) {
+        for (const std::string& h : gaitHessians) {
+          const auto& r = g[h];
+          std::cout << name << ", " << h << ": " << r["status"].get<std::string>() << ", "
+                    << r["iterations"] << " iterations, " << r["wall_s"].get<double>() * 1e3
+                    << " ms (" << r["wall_in_reference_calls"].get<double>()
+                    << " reference calls)\n";
+        }
+      }
+      std::cout << "reference (" << out["reference"]["what"].get<std::string>()
+                << "): " << out["reference"]["before_us"] << " us before, "
+                << out["reference"]["after_us"] << " us after\n";
     }
     exitCode = kOk;
   });

@@ -81,5 +81,61 @@ TEST(BenchDynamics, ReportsEngineMujocoAndBulletTimes) {
   EXPECT_EQ(floating, 2);
 }
 
+// `colloco bench gaits --json`: the shipped trot and walk, solved with each Hessian requested in
+// the same run; every solve optimal, the ratios the wall times', and each wall time restated in
+// calls of the same-run reference.
+TEST(BenchGaits, SolvesEachGaitWithEachHessian) {
+  const std::string buildType = COLLOCO_BUILD_TYPE;
+  const auto r = test::runCommand(std::string("cd ") + COLLOCO_SOURCE_DIR + " && " +
+                                  test::collocoBinary() + " bench gaits --repeats 1 --json");
+  if (buildType == "Debug" || buildType.empty()) {
+    EXPECT_EQ(r.exitCode, 2) << r.out << r.err;
+    return;
+  }
+  ASSERT_EQ(r.exitCode, 0) << r.out << r.err;
+  const nlohmann::json j = nlohmann::json::parse(r.out);
+  EXPECT_EQ(j["build_type"], buildType);
+  const std::vector<std::string> hessians = {"limited_memory", "jacobian_differences"};
+  EXPECT_EQ(j["hessians"].get<std::vector<std::string>>(), hessians);
+  ASSERT_EQ(j["gaits"].size(), 2u) << j.dump(2);
+  const double before = j["reference"]["before_us"].get<double>();
+  const double after = j["reference"]["after_us"].get<double>();
+  ASSERT_GT(before, 0.0);
+  ASSERT_GT(after, 0.0);
+  for (const char* gait : {"trot", "humanoid_walk"}) {
+    ASSERT_TRUE(j["gaits"].contains(gait)) << j.dump(2);
+    const auto& g = j["gaits"][gait];
+    for (const std::string& h : hessians) {
+      EXPECT_EQ(g[h]["status"], "optimal") << gait << " " << h;
+      EXPECT_GT(g[h]["iterations"].get<int>(), 0) << gait << " " << h;
+      EXPECT_GT(g[h]["t_f"].get<double>(), 0.0) << gait << " " << h;
+      const double wall = g[h]["wall_s"].get<double>();
+      EXPECT_NEAR(g[h]["wall_in_reference_calls"].get<double>(),
+                  wall / (1e-6 * 0.5 * (before + after)), 1e-9 * wall / (1e-6 * before));
+    }
+    EXPECT_NEAR(g["limited_memory_over_jacobian_differences"].get<double>(),
+                g["limited_memory"]["wall_s"].get<double>() /
+                    g["jacobian_differences"]["wall_s"].get<double>(),
+                1e-12);
+    EXPECT_NEAR(g["limited_memory_over_jacobian_differences"].get<double>() *
+                    g["jacobian_differences_over_limited_memory"].get<double>(),
+                1.0, 1e-12);
+    // the same problem, whichever Hessian: local optima whose objectives are within 15 %
+    EXPECT_NEAR(g["limited_memory"]["objective"].get<double>(),
+                g["jacobian_differences"]["objective"].get<double>(),
+                0.15 * std::abs(g["limited_memory"]["objective"].get<double>()))
+        << gait;
+  }
+}
+
+// An unknown Hessian is refused before anything is solved.
+TEST(BenchGaits, RefusesAnUnknownHessian) {
+  const auto r = test::runCommand(std::string("cd ") + COLLOCO_SOURCE_DIR + " && " +
+                                  test::collocoBinary() + " bench gaits --hessian newton --json");
+  EXPECT_NE(r.exitCode, 0);
+  EXPECT_NE(r.err.find("newton"), std::string::npos) << r.err;
+  EXPECT_TRUE(r.out.empty()) << r.out;
+}
+
 }  // namespace
 }  // namespace colloco
