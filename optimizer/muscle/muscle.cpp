@@ -67,6 +67,32 @@ double activationFactorSecondDerivative(double gamma, double b1) {
   return 6.0 * b1 * b1 * x * (1.0 - 2.0 * x * x * x) / (den * den * den);
 }
 
+double forceVelocitySecondDerivative(double v, double vmax, double c3, double c4) {
+  if (v <= 0.0) {
+    if (v <= vmax) return 0.0;
+    // c3 (1 − r) / (c3 + r): first derivative −(c3 + 1) c3 / (c3 + r)² / vmax
+    const double ivmax = 1.0 / vmax;
+    const double g = 1.0 / (c3 + v * ivmax);
+    return 2.0 * (c3 + 1.0) * c3 * g * g * g * ivmax * ivmax;
+  }
+  // (1 − 1.33 w) / (1 − w): first derivative −0.33 k / (1 − w)²
+  const double k = 1.0 / (vmax * c4);
+  const double g = 1.0 / (1.0 - v * k);
+  return -0.66 * k * k * g * g * g;
+}
+
+double tensionLengthSecondDerivative(double l, double l0, double c1, double c2) {
+  // f = exp(−d³/c) with d = |l/peak − 1|: f' = ∓ f 3 d² / (c peak), f'' = f (3 d²/(c peak))²
+  // − f 6 d / (c peak²) on both branches
+  const double peak = 1.1 * l0;
+  const double x = l / peak;
+  const double c = x <= 1.0 ? c1 : c2;
+  const double d = x <= 1.0 ? 1.0 - x : x - 1.0;
+  const double f = std::exp(-d * d * d / c);
+  const double slope = 3.0 * d * d / (c * peak);
+  return f * (slope * slope - 6.0 * d / (c * peak * peak));
+}
+
 namespace {
 
 // s and sin(s (qRef − qAtMax)) of a variable arm: from the cache while it matches the fields.
@@ -117,6 +143,12 @@ double MomentArm::arm(double q, double* dd) const {
   return sign * rMax * std::cos(phase);
 }
 
+double MomentArm::curvature(double q) const {
+  if (rMin == rMax) return 0.0;
+  const double s = phaseRate(*this);
+  return -sign * rMax * s * s * std::cos(s * (q - qAtMax));
+}
+
 double MomentArm::excursion(double q) const {
   if (rMin == rMax) return sign * rMax * (q - qRef);
   const ArmConstants k = armConstants(*this);
@@ -145,6 +177,10 @@ double PassiveTorque::torque(double q, double qd, double* dq, double* dqd) const
   return lowTerm - upTerm - damping * qd;
 }
 
+double PassiveTorque::curvature(double q) const {
+  return k2 * k2 * k1 * std::exp(-k2 * (q - qLow)) - k4 * k4 * k3 * std::exp(-k4 * (qUp - q));
+}
+
 int MuscleModel::index(const std::string& name) const {
   for (int i = 0; i < size(); ++i) {
     if (muscles[i].name == name) return i;
@@ -164,6 +200,10 @@ MuscleData::MuscleData(const MuscleModel& mm) {
     arms = std::max<Eigen::Index>(arms, static_cast<Eigen::Index>(p.arms.size()));
   }
   armValue = armSlope = VecX::Zero(arms);
+  const Eigen::Index local = 2 * arms + 1;
+  localHessian = MatX::Zero(local, local);
+  localJacobian = MatX::Zero(local, 3);
+  localGradient = localArmsGradient = VecX::Zero(local);
 }
 
 void muscleTorques(const MuscleModel& mm, MuscleData& md, const Eigen::Ref<const VecX>& q,
@@ -228,6 +268,93 @@ void muscleTorques(const MuscleModel& mm, MuscleData& md, const Eigen::Ref<const
     }
   }
   md.torque = md.activeTorque + md.passiveTorque;
+}
+
+void muscleTorqueWeightedHessian(const MuscleModel& mm, MuscleData& md,
+                                 const Eigen::Ref<const VecX>& q, const Eigen::Ref<const VecX>& v,
+                                 const Eigen::Ref<const VecX>& gamma,
+                                 const Eigen::Ref<const VecX>& lambda, Eigen::Ref<MatX> H) {
+  const int nv = mm.nv;
+  H.setZero();
+  double* d = md.armValue.data();
+  double* dd = md.armSlope.data();
+  for (int i = 0; i < mm.size(); ++i) {
+    const MuscleParameters& p = mm.muscles[i];
+    const int na = static_cast<int>(p.arms.size());
+    const double rho = p.fibreFraction;
+    double l = p.optimalLength, vel = 0.0;
+    for (int k = 0; k < na; ++k) {
+      const MomentArm& a = p.arms[k];
+      double e;
+      d[k] = a.evaluate(q[a.joint], &dd[k], &e);
+      l -= rho * e;
+      vel -= rho * d[k] * v[a.joint];
+    }
+    // the muscle's variables y = [q_k (one per arm), q̇_k, γ_i]; F = F_iso f_AD f_TL f_FV of
+    // (l, v, γ), and s = Σ_k λ_j(k) d_k, so that this muscle's share of φ is F s
+    const int m = 2 * na + 1;
+    const double l0 = p.optimalLength / 1.1;
+    double A1, T1, V1;
+    const double A = activationFactor(gamma[i], mm.b1, &A1);
+    const double T = tensionLength(l, l0, mm.c1, mm.c2, &T1);
+    const double V = forceVelocity(vel, p.maxVelocity, p.c3, p.c4, &V1);
+    const double A2 = activationFactorSecondDerivative(gamma[i], mm.b1);
+    const double T2 = tensionLengthSecondDerivative(l, l0, mm.c1, mm.c2);
+    const double V2 = forceVelocitySecondDerivative(vel, p.maxVelocity, p.c3, p.c4);
+    const double Fi = p.maxIsometricForce;
+    const double F = Fi * A * T * V;
+    const double Fl = Fi * A * T1 * V, Fv = Fi * A * T * V1, Fg = Fi * A1 * T * V;
+    double s = 0.0;
+    for (int k = 0; k < na; ++k) s += lambda[p.arms[k].joint] * d[k];
+    // G = [∂l/∂y, ∂v/∂y, ∂γ/∂y] and the muscle's second-derivative matrix of F in (l, v, γ)
+    auto G = md.localJacobian.topRows(m);
+    G.setZero();
+    auto sy = md.localArmsGradient.head(m);
+    sy.setZero();
+    for (int k = 0; k < na; ++k) {
+      const double qd = v[p.arms[k].joint];
+      G(k, 0) = -rho * d[k];
+      G(k, 1) = -rho * dd[k] * qd;
+      G(na + k, 1) = -rho * d[k];
+      sy[k] = lambda[p.arms[k].joint] * dd[k];
+    }
+    G(2 * na, 2) = 1.0;
+    auto Fy = md.localGradient.head(m);
+    Fy.noalias() = G * Eigen::Vector3d(Fl, Fv, Fg);
+    Eigen::Matrix3d Fs;
+    Fs << Fi * A * T2 * V, Fi * A * T1 * V1, Fi * A1 * T1 * V,  //
+        Fi * A * T1 * V1, Fi * A * T * V2, Fi * A1 * T * V1,    //
+        Fi * A1 * T1 * V, Fi * A1 * T * V1, Fi * A2 * T * V;
+    auto Hl = md.localHessian.topLeftCorner(m, m);
+    for (int b = 0; b < m; ++b)
+      for (int a = 0; a < m; ++a) {
+        double sum = 0.0;
+        for (int r = 0; r < 3; ++r) {
+          if (G(a, r) == 0.0) continue;
+          for (int c = 0; c < 3; ++c) sum += G(a, r) * Fs(r, c) * G(b, c);
+        }
+        Hl(a, b) = s * sum + Fy[a] * sy[b] + sy[a] * Fy[b];
+      }
+    // the second derivatives of l, v (in q_k; q_k q̇_k) and of s (in q_k)
+    for (int k = 0; k < na; ++k) {
+      const MomentArm& a = p.arms[k];
+      const double ddd = a.curvature(q[a.joint]);
+      const double qd = v[a.joint];
+      Hl(k, k) += s * (Fl * (-rho * dd[k]) + Fv * (-rho * ddd * qd)) + F * lambda[a.joint] * ddd;
+      Hl(k, na + k) += s * Fv * (-rho * dd[k]);
+      Hl(na + k, k) += s * Fv * (-rho * dd[k]);
+    }
+    // scatter: local q_k, q̇_k to the arm's joint, γ to muscle i
+    auto global = [&](int a) {
+      if (a < na) return p.arms[a].joint;
+      if (a < 2 * na) return nv + p.arms[a - na].joint;
+      return 2 * nv + i;
+    };
+    for (int b = 0; b < m; ++b)
+      for (int a = 0; a < m; ++a) H(global(a), global(b)) += Hl(a, b);
+  }
+  for (const PassiveTorque& pt : mm.passive)
+    H(pt.joint, pt.joint) += lambda[pt.joint] * pt.curvature(q[pt.joint]);
 }
 
 }  // namespace colloco

@@ -93,6 +93,98 @@ TEST(Relations, DerivativesMatchCentralDifferences) {
   EXPECT_EQ(activationFactorSecondDerivative(-0.1, 7), 0.0);
 }
 
+// Second derivatives of the relations, moment arms and passive torques against central
+// differences of their exact first derivatives: with h = 1e-6 the truncation is O(h² f⁗) and
+// the round-off O(ε |f'| / h) ≈ 1e-10 relative, so 1e-6 relative to max(1, |f''|) holds with
+// room on these smooth branches (evaluation points away from the kinks).
+TEST(Relations, SecondDerivativesMatchCentralDifferences) {
+  const double h = 1e-6;
+  auto check = [&](double exact, double dp, double dm, const std::string& what, double at) {
+    const double fd = (dp - dm) / (2 * h);
+    EXPECT_NEAR(exact, fd, 1e-6 * std::max(1.0, std::abs(fd))) << what << " at " << at;
+  };
+  for (double v : {-1.0, -0.5, -0.01, 0.01, 0.3, 2.0}) {
+    double dp, dm;
+    forceVelocity(v + h, -1.2, 0.5, 0.05, &dp);
+    forceVelocity(v - h, -1.2, 0.5, 0.05, &dm);
+    check(forceVelocitySecondDerivative(v, -1.2, 0.5, 0.05), dp, dm, "f_FV", v);
+  }
+  EXPECT_EQ(forceVelocitySecondDerivative(-1.5, -1.2, 0.5, 0.05), 0.0) << "clamped";
+  for (double l : {0.06, 0.1, 0.109, 0.111, 0.13, 0.15}) {
+    double dp, dm;
+    tensionLength(l + h, 0.1, 0.017, 0.015, &dp);
+    tensionLength(l - h, 0.1, 0.017, 0.015, &dm);
+    check(tensionLengthSecondDerivative(l, 0.1, 0.017, 0.015), dp, dm, "f_TL", l);
+  }
+  const Model model = loadUrdf(kLeg);
+  const MuscleModel mm = loadMuscles(kMuscles, model);
+  for (const MuscleParameters& p : mm.muscles)
+    for (const MomentArm& a : p.arms)
+      for (double q : {-0.3, 0.4, 1.2, 2.0}) {
+        double dp, dm;
+        a.arm(q + h, &dp);
+        a.arm(q - h, &dm);
+        check(a.curvature(q), dp, dm, p.name, q);
+      }
+  ASSERT_FALSE(mm.passive.empty());
+  for (const PassiveTorque& pt : mm.passive)
+    for (double q : {-0.4, 0.3, 1.0, 2.2}) {
+      double dp, dm;
+      pt.torque(q + h, 0.0, &dp);
+      pt.torque(q - h, 0.0, &dm);
+      check(pt.curvature(q), dp, dm, "passive", q);
+    }
+}
+
+// The Hessian of λᵀτ(q, q̇, γ) against central differences of the exact gradient λᵀ[∂τ/∂q,
+// ∂τ/∂q̇, ∂τ/∂γ], on the kick leg (two biarticular muscles, passive torques) at random states with
+// shortening and lengthening fibres. Step h = 1e-6: truncation O(h²) and round-off
+// O(ε |∇φ| / h) ≈ 1e-10 |∇φ|; forces reach 10³ N, so the bound is 1e-6 relative to the largest
+// entry. The same comparison against another weight's differences shows the check can fail.
+TEST(MuscleTorques, WeightedHessianMatchesCentralDifferencesOfTheJacobian) {
+  const Model model = loadUrdf(kLeg);
+  const MuscleModel mm = loadMuscles(kMuscles, model);
+  MuscleData md(mm);
+  const int nv = 2, nm = mm.size(), n = 2 * nv + nm;
+  std::mt19937 rng(11);
+  auto gradient = [&](const VecX& y, const VecX& lambda) {
+    muscleTorques(mm, md, y.head(nv), y.segment(nv, nv), y.tail(nm), true);
+    VecX g(n);
+    g << md.dtau_dq.transpose() * lambda, md.dtau_dv.transpose() * lambda,
+        md.dtau_dgamma.transpose() * lambda;
+    return g;
+  };
+  int lengthening = 0, shortening = 0;
+  for (int trial = 0; trial < 40; ++trial) {
+    VecX y(n);
+    y << randomVector(rng, 1, -0.4, 1.5), randomVector(rng, 1, 0.1, 2.0),
+        randomVector(rng, 2, -8, 8), randomVector(rng, nm, 0.01, 0.9);
+    const VecX lambda = randomVector(rng, nv, -1.0, 1.0);
+    MatX H(n, n);
+    muscleTorqueWeightedHessian(mm, md, y.head(nv), y.segment(nv, nv), y.tail(nm), lambda, H);
+    muscleTorques(mm, md, y.head(nv), y.segment(nv, nv), y.tail(nm), false);
+    for (int i = 0; i < nm; ++i) (md.velocity[i] > 0 ? lengthening : shortening) += 1;
+    const double h = 1e-6;
+    MatX Hfd(n, n), HfdOther(n, n);
+    const VecX other = lambda + VecX::Constant(nv, 0.1);
+    for (int k = 0; k < n; ++k) {
+      VecX yp = y, ym = y;
+      yp[k] += h;
+      ym[k] -= h;
+      Hfd.col(k) = (gradient(yp, lambda) - gradient(ym, lambda)) / (2 * h);
+      HfdOther.col(k) = (gradient(yp, other) - gradient(ym, other)) / (2 * h);
+    }
+    const double scale = std::max(1.0, Hfd.cwiseAbs().maxCoeff());
+    EXPECT_LT((H - H.transpose()).cwiseAbs().maxCoeff(), 1e-12 * scale) << "symmetric";
+    EXPECT_LT((H - Hfd).cwiseAbs().maxCoeff(), 1e-6 * scale) << "trial " << trial << "\n"
+                                                             << H << "\n\n"
+                                                             << Hfd;
+    EXPECT_GT((H - HfdOther).cwiseAbs().maxCoeff(), 1e-3 * scale) << "another weight passes";
+  }
+  EXPECT_GT(lengthening, 10);
+  EXPECT_GT(shortening, 10);
+}
+
 TEST(KickLegMuscles, FileAndMomentArms) {
   const Model model = loadUrdf(kLeg);
   const MuscleModel mm = loadMuscles(kMuscles, model);

@@ -39,6 +39,10 @@ double tensionLength(double l, double l0, double c1, double c2, double* dfdl = n
 double activationFactor(double gamma, double b1, double* dfdg = nullptr);
 /// ∂²f_AD/∂γ² (0 for γ <= 0).
 double activationFactorSecondDerivative(double gamma, double b1);
+/// ∂²f_FV/∂v² (0 where f_FV is clamped; at v = 0, the shortening branch's).
+double forceVelocitySecondDerivative(double v, double vmax, double c3, double c4);
+/// ∂²f_TL/∂l² (at l = 1.1 l0, the short branch's).
+double tensionLengthSecondDerivative(double l, double l0, double c1, double c2);
 
 /// Moment arm of one muscle about one joint: d(q) = sign · r(q), with r constant
 /// (rMin == rMax) or r(q) = rMax cos(s (q − qAtMax)), s = acos(rMin / rMax) / (qAtMin − qAtMax),
@@ -54,6 +58,8 @@ struct MomentArm {
 
   /// d(q) [m] and optionally ∂d/∂q.
   double arm(double q, double* dd = nullptr) const;
+  /// ∂²d/∂q² [m/rad²] (0 for a constant arm).
+  double curvature(double q) const;
   /// ∫_{qRef}^{q} d(s) ds [m].
   double excursion(double q) const;
   /// d(q) [m], ∂d/∂q into *dd and ∫_{qRef}^{q} d(s) ds [m] into *excursion, from one sine and
@@ -104,6 +110,8 @@ struct PassiveTorque {
   double damping = 0.0;
   /// τ_p [N·m], with ∂τ/∂q and ∂τ/∂q̇.
   double torque(double q, double qd, double* dq = nullptr, double* dqd = nullptr) const;
+  /// ∂²τ_p/∂q² (the other second derivatives vanish: τ_p is linear in q̇).
+  double curvature(double q) const;
 };
 
 /// The constant description of a model's muscles.
@@ -138,6 +146,9 @@ struct MuscleData {
   MatX dtau_dgamma;              ///< nv × nmuscles
   VecX dF_dl, dF_dv, dF_dgamma;  ///< scratch per muscle
   VecX armValue, armSlope;       ///< scratch: d and ∂d/∂q of one muscle's arms (most arms)
+  /// Scratch of muscleTorqueWeightedHessian, over one muscle's variables (2 × most arms + 1).
+  MatX localHessian, localJacobian;
+  VecX localGradient, localArmsGradient;
 };
 
 /// Joint torques τ = τ_a + τ_p (dim nv) of the muscles at joint positions q, velocities v (dim nv)
@@ -146,6 +157,17 @@ struct MuscleData {
 void muscleTorques(const MuscleModel& mm, MuscleData& md, const Eigen::Ref<const VecX>& q,
                    const Eigen::Ref<const VecX>& v, const Eigen::Ref<const VecX>& gamma,
                    bool derivatives);
+
+/// The Hessian of the weighted torque φ = λᵀ τ(q, v, γ) (τ as muscleTorques computes it: active
+/// plus passive) with respect to y = [q; v; γ] (dim 2 nv + nmuscles), written into H (that size,
+/// symmetric, both triangles). lambda: dim nv [1/(N·m) in the units of the caller's weights].
+/// Exact, from the second derivatives of the Hill relations, the moment arms and the passive
+/// torques; at the relations' kinks (v = 0, l = 1.1 l0, γ = 0, v = v_max) the one-sided value
+/// the first derivatives use. No heap allocation (md from the same MuscleModel).
+void muscleTorqueWeightedHessian(const MuscleModel& mm, MuscleData& md,
+                                 const Eigen::Ref<const VecX>& q, const Eigen::Ref<const VecX>& v,
+                                 const Eigen::Ref<const VecX>& gamma,
+                                 const Eigen::Ref<const VecX>& lambda, Eigen::Ref<MatX> H);
 
 /// Calcium dynamics γ̇ = b2 (b3 u − γ) (all dim nmuscles); ∂γ̇/∂γ = −b2 I, ∂γ̇/∂u = b2 b3 I.
 inline void activationDynamics(const MuscleModel& mm, const Eigen::Ref<const VecX>& u,
