@@ -107,7 +107,7 @@ struct Transcription::Impl {
   std::vector<LinkWork> links;
   bool valuesReady = false, jacobiansReady = false, havePoint = false;
   bool pointPerturbed = false;  // z and the caches hold a perturbed point, not the caller's
-  // Hessian (JacobianDifferences only)
+  // Hessian (JacobianDifferences and Exact)
   HessianOption hessian = HessianOption::LimitedMemory;
   bool centralDifferences = false;
   std::vector<int> hessRows, hessCols;
@@ -314,7 +314,7 @@ void Transcription::Impl::build() {
   }
   m = row;
   nnz = static_cast<int>(jacRows.size());
-  if (hessian == HessianOption::JacobianDifferences) buildHessian();
+  if (hessian != HessianOption::LimitedMemory) buildHessian();
 }
 
 void Transcription::Impl::buildHessian() {
@@ -589,6 +589,14 @@ void Transcription::Impl::fillDefectBlock(PhaseWork& w, int j) {
 Transcription::Transcription(OptimalControlProblem& problem, CollocationScheme scheme,
                              PhaseGrids grids, HessianOption hessian)
     : impl_(std::make_unique<Impl>(problem, scheme, std::move(grids), hessian)) {
+  if (hessian == HessianOption::Exact)
+    for (size_t k = 0; k < problem.phases.size(); ++k) {
+      const auto& dyn = problem.phases[k].dynamics;
+      if (dyn && !dyn->hasWeightedHessian())
+        throw std::invalid_argument("phase " + std::to_string(k) + " (" + problem.phases[k].name +
+                                    "): the exact Hessian needs second derivatives of the "
+                                    "dynamics, which this phase's dynamics do not provide");
+    }
   impl_->build();
   setGuessFromProblem();
 }
@@ -881,7 +889,7 @@ void Transcription::setCentralHessianDifferences(bool central) {
   impl_->centralDifferences = central;
 }
 bool Transcription::hasHessian() const {
-  return impl_->hessian == HessianOption::JacobianDifferences;
+  return impl_->hessian != HessianOption::LimitedMemory;
 }
 int Transcription::hessianNonZeros() const {
   return static_cast<int>(impl_->hessRows.size());
@@ -981,8 +989,9 @@ void differenceHessian(HessianPhaseWork& hw, const X& x, const U& u, const Direc
 bool Transcription::hessianValues(const double* x, bool newX, double sigma, const double* lambda,
                                   bool /*newLambda*/, double* values) {
   auto& d = *impl_;
-  if (d.hessian != HessianOption::JacobianDifferences) return false;
+  if (d.hessian == HessianOption::LimitedMemory) return false;
   const bool central = d.centralDifferences;
+  const bool exact = d.hessian == HessianOption::Exact;
   std::fill(values, values + d.hessRows.size(), 0.0);
 
   // columns of the durations and parameters: differences of the NLP's Lagrangian gradient
@@ -1015,6 +1024,10 @@ bool Transcription::hessianValues(const double* x, bool newX, double sigma, cons
                                Eigen::MatrixXd& H) {
       if (wt.isZero(0.0)) {
         H.setZero();
+        return;
+      }
+      if (exact) {
+        dyn.weightedHessian(t, xn, un, p, wt, Jx, Ju, H);
         return;
       }
       hw.gBase.head(nx).noalias() = Jx.transpose() * wt;
@@ -1251,7 +1264,7 @@ CollocationResult solveCollocation(OptimalControlProblem& problem,
   nlp.setCentralHessianDifferences(options.centralHessianDifferences);
   if (guess) nlp.setGuess(*guess);
   CollocationResult result;
-  if (options.hessian == HessianOption::JacobianDifferences) {
+  if (options.hessian != HessianOption::LimitedMemory) {
     SolverOptions solver = options.solver;
     solver.set("hessian_approximation", "exact");
     result.report = solveWithIpopt(nlp, solver);

@@ -100,7 +100,7 @@ SolverOptions solverOptions(const Scenario& sc) {
   o.maxWallSeconds = sc.solver.maxWallTime;
   // defaults measured on the kick (see scenarios/builders/README.md): L-BFGS Hessian
   o.set("hessian_approximation", "limited-memory");
-  if (sc.solver.hessian == "jacobian_differences") o.set("hessian_approximation", "exact");
+  if (sc.solver.hessian != "limited_memory") o.set("hessian_approximation", "exact");
   for (const auto& [name, value] : sc.solver.ipopt) {
     const std::string error = setIpoptOptionFromText(o, name, value);
     if (!error.empty()) throw InputFileError(sc.file + ": solver.ipopt." + name + ": " + error);
@@ -506,6 +506,17 @@ BuiltProblem buildProblem(const Scenario& sc, int gridOverride) {
   out.collocation.solver = solverOptions(sc);
   if (sc.solver.hessian == "jacobian_differences")
     out.collocation.hessian = HessianOption::JacobianDifferences;
+  if (sc.solver.hessian == "exact") {
+    out.collocation.hessian = HessianOption::Exact;
+    for (const Phase& ph : out.problem.phases)
+      if (!ph.dynamics->hasWeightedHessian())
+        throw InputFileError(sc.file +
+                             ": solver.hessian: 'exact' needs second derivatives of the "
+                             "dynamics, which phase '" +
+                             ph.name +
+                             "' does not have (they exist for muscle-driven models without "
+                             "contacts); use jacobian_differences or limited_memory");
+  }
   try {
     out.problem.validate();
   } catch (const std::invalid_argument& e) {

@@ -824,14 +824,10 @@ Scenario parseScenario(const std::string& text, const std::string& file,
         s.at("max_wall_time").fail("the solve's wall-clock limit must be > 0 seconds");
     }
     sc.solver.hessian = s.string("hessian", sc.solver.hessian);
-    if (sc.solver.hessian == "exact")
-      s.at("hessian").fail(
-          "hessian 'exact' needs second derivatives of the dynamics, which the Dynamics "
-          "interface does not supply yet; use jacobian_differences (differences of the exact "
-          "Jacobians) or limited_memory");
-    if (sc.solver.hessian != "limited_memory" && sc.solver.hessian != "jacobian_differences")
+    if (sc.solver.hessian != "limited_memory" && sc.solver.hessian != "jacobian_differences" &&
+        sc.solver.hessian != "exact")
       s.at("hessian").fail("unknown hessian '" + sc.solver.hessian +
-                           "' (expected limited_memory or jacobian_differences)");
+                           "' (expected limited_memory, jacobian_differences or exact)");
     sc.solver.verbose = s.boolean("verbose", false);
     if (s.has("ipopt")) {
       const YamlNode ip = s.at("ipopt");

@@ -543,8 +543,9 @@ void addBenchCommand(CLI::App& app, int& exitCode) {
   gaits->add_option("--scenario", gaitScenarios, "gait scenario files (repeat the option)");
   gaits
       ->add_option("--hessian", gaitHessians,
-                   "Hessians to compare (repeat the option): limited_memory, jacobian_differences")
-      ->check(CLI::IsMember({"limited_memory", "jacobian_differences"}));
+                   "Hessians to compare (repeat the option): limited_memory, "
+                   "jacobian_differences, exact")
+      ->check(CLI::IsMember({"limited_memory", "jacobian_differences", "exact"}));
   gaits->add_option("--repeats", gaitRepeats, "solves per case; the fastest is reported")
       ->check(CLI::Range(1, 100));
   gaits->add_flag("--json", gaitJson, "print JSON");

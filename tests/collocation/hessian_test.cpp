@@ -81,10 +81,12 @@ HessianError compareHessian(Transcription& nlp, const std::vector<double>& x, do
   return e;
 }
 
-// Forward node differences: error ~ sqrt(eps) |f'''| ~ 1e-7 relative; central ~ 1e-10.
-void expectHessian(OptimalControlProblem& problem, CollocationScheme scheme, double spread) {
+// Forward node differences: error ~ sqrt(eps) |f'''| ~ 1e-7 relative; central ~ 1e-10. With the
+// exact Hessian the dynamics' blocks are exact and the rest is differenced the same way.
+void expectHessian(OptimalControlProblem& problem, CollocationScheme scheme, double spread,
+                   HessianOption option = HessianOption::JacobianDifferences) {
   for (bool central : {false, true}) {
-    Transcription nlp(problem, scheme, {}, HessianOption::JacobianDifferences);
+    Transcription nlp(problem, scheme, {}, option);
     nlp.setCentralHessianDifferences(central);
     ASSERT_TRUE(nlp.hasHessian());
     for (unsigned seed : {1u, 2u}) {
@@ -145,6 +147,66 @@ TEST(Hessian, Brachistochrone) {
   auto p = test::brachistochrone(2.0, 1.0, 8);
   expectHessian(p, CollocationScheme::HermiteSimpson, 0.3);
 }
+TEST(Hessian, ExactEveryTermHermiteSimpson) {
+  auto p = test::everyTermProblem(6);
+  expectHessian(p, CollocationScheme::HermiteSimpson, 0.3, HessianOption::Exact);
+}
+TEST(Hessian, ExactEveryTermTrapezoidal) {
+  auto p = test::everyTermProblem(6);
+  expectHessian(p, CollocationScheme::Trapezoidal, 0.3, HessianOption::Exact);
+}
+TEST(Hessian, ExactBrachistochrone) {
+  auto p = test::brachistochrone(2.0, 1.0, 8);
+  expectHessian(p, CollocationScheme::HermiteSimpson, 0.3, HessianOption::Exact);
+}
+
+// The exact Hessian takes the dynamics' second derivatives as given: a wrong one (here the sign
+// of the brachistochrone's curvature in u flipped) is caught by the comparison.
+TEST(Hessian, ExactWithAWrongSecondDerivativeFails) {
+  auto p = test::brachistochrone(2.0, 1.0, 8);
+  auto& fd = static_cast<FunctionDynamics&>(*p.phases[0].dynamics);
+  fd.setWeightedHessian(
+      [](double, const CVecRef& x, const CVecRef& u, const CVecRef&, const CVecRef& w, MatRef H) {
+        const double s = std::sin(u[0]), c = std::cos(u[0]);
+        H.setZero();
+        H(2, 3) = H(3, 2) = w[0] * c - w[1] * s;
+        H(3, 3) = w[0] * x[2] * s + w[1] * x[2] * c + w[2] * 9.81 * c;
+      });
+  Transcription nlp(p, CollocationScheme::HermiteSimpson, {}, HessianOption::Exact);
+  const auto x = randomPoint(nlp, 1, 0.3);
+  std::vector<double> lambda(nlp.numConstraints(), 0.5);
+  EXPECT_GT(compareHessian(nlp, x, 0.7, lambda).max, 1e-2);
+}
+
+// Dynamics without second derivatives cannot be transcribed with the exact Hessian.
+TEST(Hessian, ExactNeedsTheDynamicsSecondDerivatives) {
+  auto p = test::minimumTimeDoubleIntegrator(1.0, 1.0, 6);
+  ASSERT_FALSE(p.phases[0].dynamics->hasWeightedHessian());
+  try {
+    Transcription nlp(p, CollocationScheme::HermiteSimpson, {}, HessianOption::Exact);
+    FAIL() << "no error";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("second derivatives of the dynamics"), std::string::npos)
+        << e.what();
+    EXPECT_NE(std::string(e.what()).find("phase 0"), std::string::npos) << e.what();
+  }
+}
+
+// The exact Hessian solves the brachistochrone to the cycloid's descent time, as the other two.
+TEST(Hessian, ExactSolvesTheBrachistochrone) {
+  for (HessianOption h :
+       {HessianOption::LimitedMemory, HessianOption::JacobianDifferences, HessianOption::Exact}) {
+    auto p = test::brachistochrone(2.0, 1.0, 30);
+    CollocationOptions o;
+    o.hessian = h;
+    o.solver.set("tol", 1e-9);
+    const CollocationResult r = solveCollocation(p, o);
+    ASSERT_TRUE(r.report.converged) << static_cast<int>(h);
+    EXPECT_NEAR(r.trajectory.phases[0].duration(), test::cycloidTime(2.0, 1.0), 1e-5)
+        << static_cast<int>(h);
+  }
+}
+
 TEST(Hessian, KickTenGridPoints) {
   auto built = kickProblem(10);
   expectHessian(built.problem, CollocationScheme::HermiteSimpson, 0.05);
@@ -159,6 +221,8 @@ TEST(Hessian, IpoptSecondOrderCheck) {
   Transcription t2(brach, CollocationScheme::HermiteSimpson, {},
                    HessianOption::JacobianDifferences);
   EXPECT_EQ(ipoptSecondOrderErrors(t2), 0);
+  Transcription t2exact(brach, CollocationScheme::HermiteSimpson, {}, HessianOption::Exact);
+  EXPECT_EQ(ipoptSecondOrderErrors(t2exact), 0);
   auto kick = kickProblem(10);
   Transcription t3(kick.problem, CollocationScheme::HermiteSimpson, {},
                    HessianOption::JacobianDifferences);

@@ -95,6 +95,14 @@ inline OptimalControlProblem brachistochrone(double xf, double yf, int grid, dou
         Jx(1, 2) = c;
         Ju << x[2] * c, -x[2] * s, -g * s;
       });
+  dyn->setWeightedHessian(
+      [g](double, const CVecRef& x, const CVecRef& u, const CVecRef&, const CVecRef& w, MatRef H) {
+        // z = [x0, x1, x2, u]: f0 = x2 sin u, f1 = x2 cos u, f2 = g cos u
+        const double s = std::sin(u[0]), c = std::cos(u[0]);
+        H.setZero();
+        H(2, 3) = H(3, 2) = w[0] * c - w[1] * s;
+        H(3, 3) = -w[0] * x[2] * s - w[1] * x[2] * c - w[2] * g * c;
+      });
   Phase ph(dyn, "slide");
   ph.controlLower << 0.0;
   ph.controlUpper << M_PI;
@@ -142,6 +150,11 @@ inline OptimalControlProblem everyTermProblem(int grid) {
       },
       [](double t, const CVecRef& x, const CVecRef&, const CVecRef&, VecRef ft) {
         ft << 0, -0.3 * std::sin(t) * x[1];
+      });
+  dyn->setWeightedHessian(
+      [](double, const CVecRef& x, const CVecRef&, const CVecRef&, const CVecRef& w, MatRef H) {
+        H.setZero();  // z = [x0, x1, u]: only −sin x0 in f1 is curved
+        H(0, 0) = w[1] * std::sin(x[0]);
       });
   Phase ph(dyn, "every_term");
   ph.freeDuration(0.5, 5.0, 2.0);

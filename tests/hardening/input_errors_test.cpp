@@ -323,5 +323,23 @@ TEST(Findings, WallClockLimitStopsTheSolve) {
   EXPECT_NE(bad.err.find("key 'solver.max_wall_time'"), std::string::npos) << bad.err;
 }
 
+// solver.hessian: an unknown name, and 'exact' for dynamics without second derivatives, exit 2
+// naming the file and the key, before anything is solved.
+TEST(Findings, HessianNamesTheKeyAndWhatIsMissing) {
+  const std::string dir = test::makeTempDir("colloco-hessian");
+  const std::string sc = brysonDenham();
+  test::writeFile(dir + "/exact.yaml", replaced(sc, "solver:\n", "solver:\n  hessian: exact\n"));
+  const auto exact = colloco("optimize " + dir + "/exact.yaml --out " + dir + "/out --quiet");
+  EXPECT_EQ(exact.exitCode, 2) << exact.err;
+  EXPECT_NE(exact.err.find(dir + "/exact.yaml"), std::string::npos) << exact.err;
+  EXPECT_NE(exact.err.find("solver.hessian"), std::string::npos) << exact.err;
+  EXPECT_NE(exact.err.find("second derivatives of the dynamics"), std::string::npos) << exact.err;
+  EXPECT_FALSE(fs::exists(dir + "/out/solution.json"));
+  test::writeFile(dir + "/newton.yaml", replaced(sc, "solver:\n", "solver:\n  hessian: newton\n"));
+  const auto newton = colloco("optimize " + dir + "/newton.yaml --out " + dir + "/out --quiet");
+  EXPECT_EQ(newton.exitCode, 2) << newton.err;
+  EXPECT_NE(newton.err.find("unknown hessian 'newton'"), std::string::npos) << newton.err;
+}
+
 }  // namespace
 }  // namespace colloco

@@ -40,7 +40,11 @@ enum class CollocationScheme { HermiteSimpson, Trapezoidal };
 ///    provides it); the columns of the duration T and of the parameters by differences of the
 ///    NLP's Lagrangian gradient. Not a true second-derivative Hessian (accuracy ~1e-7 forward,
 ///    ~1e-10 central, relative).
-enum class HessianOption { LimitedMemory, JacobianDifferences };
+///  - Exact: as JacobianDifferences, but each node's Hessian of the dynamics is
+///    Dynamics::weightedHessian(), the exact second derivatives (every phase's dynamics must
+///    provide them: the constructor throws otherwise). Costs without an analytic Hessian, point
+///    constraints and the duration and parameter columns are still differenced as above.
+enum class HessianOption { LimitedMemory, JacobianDifferences, Exact };
 
 /// A normalised grid per phase: increasing, from 0 to 1, >= 2 points.
 using PhaseGrids = std::vector<std::vector<double>>;
@@ -51,7 +55,8 @@ PhaseGrids uniformGrids(const OptimalControlProblem& problem);
 class Transcription : public SparseNlp {
  public:
   /// Keeps a reference to `problem` (must outlive this). grids: one per phase (empty: uniform).
-  /// Throws std::invalid_argument if the problem or the grids are invalid.
+  /// Throws std::invalid_argument if the problem or the grids are invalid, or if `hessian` is
+  /// Exact and a phase's dynamics have no weightedHessian().
   Transcription(OptimalControlProblem& problem, CollocationScheme scheme, PhaseGrids grids = {},
                 HessianOption hessian = HessianOption::LimitedMemory);
   ~Transcription() override;
@@ -108,7 +113,8 @@ class Transcription : public SparseNlp {
 struct CollocationOptions {
   CollocationScheme scheme = CollocationScheme::HermiteSimpson;
   PhaseGrids grids;  ///< empty: uniform with each phase's gridPoints
-  /// JacobianDifferences makes solveCollocation set Ipopt's hessian_approximation to exact.
+  /// JacobianDifferences and Exact make solveCollocation set Ipopt's hessian_approximation to
+  /// exact.
   HessianOption hessian = HessianOption::LimitedMemory;
   bool centralHessianDifferences = false;  ///< see Transcription::setCentralHessianDifferences
   SolverOptions solver;

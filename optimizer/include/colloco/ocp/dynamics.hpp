@@ -55,6 +55,19 @@ class Dynamics {
                                       const Eigen::Ref<const Eigen::MatrixXd>& /*Ju*/,
                                       MatRef /*H*/) {}
 
+  /// Whether weightedHessian() is implemented (HessianOption::Exact needs it).
+  virtual bool hasWeightedHessian() const { return false; }
+  /// H = Σ_k w_k ∂²f_k/∂z², z = [x; u], at (t, x, u, p): (nx + nu) square, symmetric, both
+  /// triangles written. w: dim nx; Jx (nx × nx), Ju (nx × nu): jacobian() at the same point,
+  /// which the caller has at hand. Exact second derivatives (not differences). Only called when
+  /// hasWeightedHessian(); must not allocate.
+  virtual void weightedHessian(double /*t*/, const CVecRef& /*x*/, const CVecRef& /*u*/,
+                               const CVecRef& /*p*/, const CVecRef& /*w*/,
+                               const Eigen::Ref<const Eigen::MatrixXd>& /*Jx*/,
+                               const Eigen::Ref<const Eigen::MatrixXd>& /*Ju*/, MatRef H) {
+    H.setZero();
+  }
+
   /// true if f depends on t explicitly; then timeDerivative must be overridden.
   virtual bool timeDependent() const { return false; }
   /// ft = df/dt: dim nx. Only called if timeDependent().
@@ -74,6 +87,9 @@ class FunctionDynamics : public Dynamics {
                                         MatRef, MatRef, MatRef)>;
   using TimeFn =
       std::function<void(double, const CVecRef&, const CVecRef&, const CVecRef&, VecRef)>;
+  /// hessian(t, x, u, p, w, H): H = Σ_k w_k ∂²f_k/∂[x; u]², (nx + nu) square.
+  using HessianFn = std::function<void(double, const CVecRef&, const CVecRef&, const CVecRef&,
+                                       const CVecRef&, MatRef)>;
 
   /// eval(t, x, u, p, xdot); jacobian(t, x, u, p, Jx, Ju, Jp); optional time(t, x, u, p, ft).
   FunctionDynamics(int nx, int nu, int np, EvalFn eval, JacobianFn jacobian, TimeFn time = {})
@@ -95,6 +111,17 @@ class FunctionDynamics : public Dynamics {
     eval_(t, x, u, p, xdot);
     jac_(t, x, u, p, Jx, Ju, Jp);
   }
+  /// Gives the dynamics exact second derivatives (weightedHessian()).
+  void setWeightedHessian(HessianFn hessian) { hessian_ = std::move(hessian); }
+  bool hasWeightedHessian() const override { return static_cast<bool>(hessian_); }
+  void weightedHessian(double t, const CVecRef& x, const CVecRef& u, const CVecRef& p,
+                       const CVecRef& w, const Eigen::Ref<const Eigen::MatrixXd>&,
+                       const Eigen::Ref<const Eigen::MatrixXd>&, MatRef H) override {
+    if (hessian_)
+      hessian_(t, x, u, p, w, H);
+    else
+      H.setZero();
+  }
   bool timeDependent() const override { return static_cast<bool>(time_); }
   void timeDerivative(double t, const CVecRef& x, const CVecRef& u, const CVecRef& p,
                       VecRef ft) override {
@@ -109,6 +136,7 @@ class FunctionDynamics : public Dynamics {
   EvalFn eval_;
   JacobianFn jac_;
   TimeFn time_;
+  HessianFn hessian_;
 };
 
 }  // namespace colloco
