@@ -115,7 +115,9 @@ MeshRefinementResult solveWithMeshRefinement(OptimalControlProblem& problem,
   for (int round = 0; round < options.maxRounds; ++round) {
     MeshRound r;
     r.grids = co.grids;
-    out.result = solveCollocation(problem, co, start);
+    const bool warmStart = round > 0 && options.warmStartMultipliers;
+    CollocationResult previous = std::move(out.result);
+    out.result = solveCollocation(problem, co, start, warmStart ? &previous : nullptr);
     r.report = out.result.report;
     if (!out.result.report.converged) {
       out.rounds.push_back(std::move(r));

@@ -115,6 +115,8 @@ struct Transcription::Impl {
   std::vector<DenseColumn> denseColumns;
   Eigen::VectorXd xPert, lagA, lagB;
   std::vector<double> jacScratch;
+  // starting multipliers (setMultiplierGuess), reduced indices; empty: none
+  std::vector<double> guessZL, guessZU, guessLambda;
 
   Impl(OptimalControlProblem& p, CollocationScheme s, PhaseGrids g, HessianOption hess)
       : prob(p), scheme(s), grids(std::move(g)), hessian(hess) {}
@@ -689,6 +691,128 @@ void Transcription::setGuess(const Trajectory& guess) {
     if (d.fullToReduced[i] < 0) d.guessFull[i] = d.lbFull[i];
 }
 
+namespace {
+
+// The weight of node j of a normalised grid tau: half the lengths of the intervals beside it,
+// the share of an integral over the phase that a node's value carries.
+double nodeWeight(const std::vector<double>& tau, int j) {
+  const int N = static_cast<int>(tau.size());
+  return 0.5 * ((j > 0 ? tau[j] - tau[j - 1] : 0.0) + (j + 1 < N ? tau[j + 1] - tau[j] : 0.0));
+}
+
+// Linear interpolation at s of the values v(i) given at increasing abscissae a(i), i < count,
+// held constant beyond the ends.
+template <class Abscissa, class Value>
+double interpolateAt(double s, int count, Abscissa a, Value v) {
+  if (count == 1 || s <= a(0)) return v(0);
+  if (s >= a(count - 1)) return v(count - 1);
+  int lo = 0, hi = count - 1;
+  while (hi - lo > 1) {
+    const int mid = (lo + hi) / 2;
+    (a(mid) <= s ? lo : hi) = mid;
+  }
+  const double r = (s - a(lo)) / (a(hi) - a(lo));
+  return (1 - r) * v(lo) + r * v(hi);
+}
+
+}  // namespace
+
+bool Transcription::setMultiplierGuess(const Transcription& previous, const SolveReport& result) {
+  const auto& o = *previous.impl_;
+  auto& d = *impl_;
+  if (&o.prob != &d.prob && (o.phases.size() != d.phases.size() || o.np != d.np))
+    throw std::invalid_argument("setMultiplierGuess: the transcriptions are of other problems");
+  if (static_cast<int>(result.multipliers.size()) != o.m ||
+      static_cast<int>(result.lowerBoundMultipliers.size()) != o.n ||
+      static_cast<int>(result.upperBoundMultipliers.size()) != o.n)
+    return false;
+  d.guessLambda.assign(d.m, 0.0);
+  d.guessZL.assign(d.n, 0.0);
+  d.guessZU.assign(d.n, 0.0);
+  // bound multipliers by full index (0 for fixed variables)
+  auto oldBound = [&](const std::vector<double>& z, int full) {
+    const int r = o.fullToReduced[full];
+    return r < 0 ? 0.0 : z[r];
+  };
+  auto setBound = [&](int full, double zl, double zu) {
+    const int r = d.fullToReduced[full];
+    if (r < 0) return;
+    d.guessZL[r] = zl;
+    d.guessZU[r] = zu;
+  };
+  for (size_t k = 0; k < d.phases.size(); ++k) {
+    const PhaseWork& w = d.phases[k];
+    const PhaseWork& ow = o.phases[k];
+    const std::vector<double>& tau = *w.tau;
+    const std::vector<double>& otau = *ow.tau;
+    const int N = w.N, oN = ow.N;
+    auto nodeTau = [&](int j) { return otau[j]; };
+    // grid values' bounds and path constraints: densities (multiplier / node weight),
+    // interpolated in normalised time, times the new node's weight
+    for (int j = 0; j < N; ++j) {
+      const double s = tau[j], weight = nodeWeight(tau, j);
+      for (int i = 0; i < w.stride; ++i) {
+        auto density = [&](const std::vector<double>& z) {
+          return interpolateAt(s, oN, nodeTau, [&](int oj) {
+            const double ow8 = nodeWeight(otau, oj);
+            return ow8 > 0 ? oldBound(z, ow.offset + oj * ow.stride + i) / ow8 : 0.0;
+          });
+        };
+        setBound(w.offset + j * w.stride + i, weight * density(result.lowerBoundMultipliers),
+                 weight * density(result.upperBoundMultipliers));
+      }
+      for (size_t c = 0; c < w.path.size(); ++c) {
+        const Block& b = w.path[c].blocks[j];
+        for (int r = 0; r < b.rows; ++r)
+          d.guessLambda[b.row0 + r] =
+              weight * interpolateAt(s, oN, nodeTau, [&](int oj) {
+                const double ow8 = nodeWeight(otau, oj);
+                return ow8 > 0 ? result.multipliers[ow.path[c].blocks[oj].row0 + r] / ow8 : 0.0;
+              });
+      }
+    }
+    // defects: the multipliers approximate the costate, interpolated between interval midpoints
+    auto oldMid = [&](int oj) { return 0.5 * (otau[oj] + otau[oj + 1]); };
+    for (int j = 0; j + 1 < N; ++j)
+      for (int i = 0; i < w.nx; ++i)
+        d.guessLambda[w.defectRow + j * w.nx + i] = interpolateAt(
+            0.5 * (tau[j] + tau[j + 1]), oN - 1, oldMid,
+            [&](int oj) { return result.multipliers[ow.defectRow + oj * ow.nx + i]; });
+    // the phase's end constraints and its duration's bounds stay where they are
+    using Lists = std::pair<const std::vector<ConstraintWork>*, const std::vector<ConstraintWork>*>;
+    for (const Lists& lists : {Lists{&w.initial, &ow.initial}, Lists{&w.final, &ow.final}}) {
+      for (size_t c = 0; c < lists.first->size(); ++c) {
+        const Block& b = (*lists.first)[c].blocks[0];
+        const Block& ob = (*lists.second)[c].blocks[0];
+        for (int r = 0; r < b.rows; ++r)
+          d.guessLambda[b.row0 + r] = result.multipliers[ob.row0 + r];
+      }
+    }
+    setBound(w.tIndex, oldBound(result.lowerBoundMultipliers, ow.tIndex),
+             oldBound(result.upperBoundMultipliers, ow.tIndex));
+  }
+  for (size_t l = 0; l < d.links.size(); ++l)
+    for (size_t r = 0; r < d.links[l].toCol.size(); ++r)
+      d.guessLambda[d.links[l].row0 + r] = result.multipliers[o.links[l].row0 + r];
+  for (int i = 0; i < d.np; ++i)
+    setBound(d.pOffset + i, oldBound(result.lowerBoundMultipliers, o.pOffset + i),
+             oldBound(result.upperBoundMultipliers, o.pOffset + i));
+  return true;
+}
+
+bool Transcription::hasInitialMultipliers() const {
+  return !impl_->guessLambda.empty();
+}
+
+bool Transcription::initialMultipliers(double* zL, double* zU, double* lambda) const {
+  const auto& d = *impl_;
+  if (d.guessLambda.empty()) return false;
+  std::copy(d.guessZL.begin(), d.guessZL.end(), zL);
+  std::copy(d.guessZU.begin(), d.guessZU.end(), zU);
+  std::copy(d.guessLambda.begin(), d.guessLambda.end(), lambda);
+  return true;
+}
+
 bool Transcription::objective(const double* x, bool newX, double& f) {
   auto& d = *impl_;
   d.setPoint(x, newX);
@@ -1259,10 +1383,15 @@ Trajectory Transcription::trajectory(const double* x) {
 }
 
 CollocationResult solveCollocation(OptimalControlProblem& problem,
-                                   const CollocationOptions& options, const Trajectory* guess) {
-  Transcription nlp(problem, options.scheme, options.grids, options.hessian);
+                                   const CollocationOptions& options, const Trajectory* guess,
+                                   const CollocationResult* warmStart) {
+  auto solved = std::make_shared<Transcription>(problem, options.scheme, options.grids,
+                                                options.hessian);
+  Transcription& nlp = *solved;
   nlp.setCentralHessianDifferences(options.centralHessianDifferences);
   if (guess) nlp.setGuess(*guess);
+  if (warmStart && warmStart->transcription && warmStart->report.converged)
+    nlp.setMultiplierGuess(*warmStart->transcription, warmStart->report);
   CollocationResult result;
   if (options.hessian != HessianOption::LimitedMemory) {
     SolverOptions solver = options.solver;
@@ -1275,6 +1404,7 @@ CollocationResult solveCollocation(OptimalControlProblem& problem,
   if (!result.report.x.empty()) result.trajectory = nlp.trajectory(result.report.x.data());
   result.trajectory.converged = result.report.converged;
   result.trajectory.status = result.report.status;
+  result.transcription = std::move(solved);
   return result;
 }
 

@@ -73,9 +73,18 @@ class TnlpAdapter : public Ipopt::TNLP {
     std::copy(gu_.begin(), gu_.begin() + m, g_u);
     return true;
   }
-  bool get_starting_point(Ipopt::Index, bool init_x, Ipopt::Number* x, bool, Ipopt::Number*,
-                          Ipopt::Number*, Ipopt::Index, bool, Ipopt::Number*) override {
+  bool get_starting_point(Ipopt::Index n, bool init_x, Ipopt::Number* x, bool init_z,
+                          Ipopt::Number* z_L, Ipopt::Number* z_U, Ipopt::Index m, bool init_lambda,
+                          Ipopt::Number* lambda) override {
     if (init_x) nlp_.initialPoint(x);
+    if (!init_z && !init_lambda) return true;
+    std::vector<double> zl(n, 1.0), zu(n, 1.0), lam(m, 0.0);  // Ipopt's cold values
+    if (nlp_.initialMultipliers(zl.data(), zu.data(), lam.data())) report_.warmStarted = true;
+    if (init_z) {
+      std::copy(zl.begin(), zl.end(), z_L);
+      std::copy(zu.begin(), zu.end(), z_U);
+    }
+    if (init_lambda) std::copy(lam.begin(), lam.end(), lambda);
     return true;
   }
   bool eval_f(Ipopt::Index, const Ipopt::Number* x, bool new_x, Ipopt::Number& obj) override {
@@ -127,12 +136,14 @@ class TnlpAdapter : public Ipopt::TNLP {
     return options_.iterationCallback(info);
   }
   void finalize_solution(Ipopt::SolverReturn, Ipopt::Index n, const Ipopt::Number* x,
-                         const Ipopt::Number*, const Ipopt::Number*, Ipopt::Index m,
+                         const Ipopt::Number* z_L, const Ipopt::Number* z_U, Ipopt::Index m,
                          const Ipopt::Number* g, const Ipopt::Number* lambda,
                          Ipopt::Number obj_value, const Ipopt::IpoptData*,
                          Ipopt::IpoptCalculatedQuantities*) override {
     report_.x.assign(x, x + n);
     if (lambda) report_.multipliers.assign(lambda, lambda + m);
+    if (z_L) report_.lowerBoundMultipliers.assign(z_L, z_L + n);
+    if (z_U) report_.upperBoundMultipliers.assign(z_U, z_U + n);
     report_.objective = obj_value;
     report_.constraintViolation = maxViolation(nlp_, report_.x, g, xl_, xu_, gl_, gu_);
     finalized_ = true;
@@ -292,6 +303,14 @@ void runIpopt(SparseNlp& nlp, const SolverOptions& options, const char* linearSo
   for (const auto& [name, value] : options.numericOptions)
     optionsOk = ipoptOptions->SetNumericValue(name, value) && optionsOk;
   if (!exactHessian) ipoptOptions->SetStringValue("hessian_approximation", "limited-memory");
+  if (nlp.hasInitialMultipliers() && !options.stringOptions.count("warm_start_init_point")) {
+    ipoptOptions->SetStringValue("warm_start_init_point", "yes");
+    for (const char* push :
+         {"warm_start_bound_push", "warm_start_bound_frac", "warm_start_slack_bound_push",
+          "warm_start_slack_bound_frac", "warm_start_mult_bound_push"})
+      if (!options.numericOptions.count(push)) ipoptOptions->SetNumericValue(push, 1e-6);
+    if (!options.numericOptions.count("mu_init")) ipoptOptions->SetNumericValue("mu_init", 1e-6);
+  }
 
   // an empty file name: never read a stray ipopt.opt from the working directory
   Ipopt::ApplicationReturnStatus status = app->Initialize("");

@@ -3,8 +3,11 @@
 
 #include <cstdio>
 #include <fstream>
+#include <functional>
 
 #include "colloco/collocation/mesh_refinement.hpp"
+#include "colloco/scenario/builder.hpp"
+#include "colloco/scenario/scenario.hpp"
 #include "colloco/shooting/direct_shooting.hpp"
 #include "test_problems.hpp"
 
@@ -72,13 +75,17 @@ TEST(MeshRefinement, MinimumTimeSwitchIsRefined) {
   std::printf("minimum time: %.7f s uniform 11 points, %.7f s after %zu rounds, %d points\n",
               2.0 + plainError, 2.0 + error, refined.rounds.size(), ph.gridPoints());
   EXPECT_LT(std::abs(error), plainError / 50.0);
-  // the shortest interval of the final grid holds the switch, at half the duration
-  int shortest = 0;
-  for (int j = 1; j + 1 < ph.gridPoints(); ++j)
-    if (ph.times[j + 1] - ph.times[j] < ph.times[shortest + 1] - ph.times[shortest]) shortest = j;
+  // a shortest interval of the final grid holds the switch, at half the duration (bisection
+  // leaves two equal shortest intervals when the switch falls on the node between them)
+  double shortest = ph.duration();
+  for (int j = 0; j + 1 < ph.gridPoints(); ++j)
+    shortest = std::min(shortest, ph.times[j + 1] - ph.times[j]);
   const double mid = ph.times.front() + 0.5 * ph.duration();
-  EXPECT_LE(ph.times[shortest], mid + 1e-9);
-  EXPECT_GE(ph.times[shortest + 1], mid - 1e-9);
+  bool held = false;
+  for (int j = 0; j + 1 < ph.gridPoints(); ++j)
+    held = held || (ph.times[j + 1] - ph.times[j] <= shortest * (1 + 1e-9) &&
+                    ph.times[j] <= mid + 1e-9 && ph.times[j + 1] >= mid - 1e-9);
+  EXPECT_TRUE(held) << "no shortest interval (" << shortest << " s) holds t = " << mid;
 }
 
 TEST(MeshRefinement, BoundViolatedBetweenNodesIsRefined) {
@@ -107,6 +114,97 @@ TEST(MeshRefinement, BoundViolatedBetweenNodesIsRefined) {
   std::printf("Bryson-Denham: violation %.2e on 6 points, %.2e on %zu after %zu rounds\n",
               out.rounds.front().maxViolation, out.rounds.back().maxViolation,
               out.rounds.back().grids[0].size(), out.rounds.size());
+}
+
+// Warm starts: a re-solve of a refined mesh starts its multipliers from the previous round's.
+// On four problems (smooth, bang-bang, a state bound active on an arc, the muscle-driven kick)
+// the warm rounds reach the same grids and optimum as cold ones in fewer iterations.
+TEST(MeshRefinement, WarmStartedRoundsTakeFewerIterations) {
+  struct Case {
+    std::string name;
+    std::function<OptimalControlProblem()> make;
+    double tolerance;
+    CollocationOptions collocation;
+  };
+  const auto kick =
+      scenario::loadScenario(std::string(COLLOCO_SOURCE_DIR) + "/scenarios/kick.yaml");
+  std::vector<std::shared_ptr<scenario::BuiltProblem>> kicks;  // keep the models alive
+  const std::vector<Case> cases = {
+      {"brachistochrone", [] { return test::brachistochrone(2.0, 1.0, 6); }, 1e-7, {}},
+      {"minimum time", [] { return test::minimumTimeDoubleIntegrator(1.0, 1.0, 11); }, 1e-6, {}},
+      {"Bryson-Denham", [] { return test::brysonDenham(1.0 / 9.0, 6); }, 1e-4, {}},
+      {"kick",
+       [&] {
+         kicks.push_back(
+             std::make_shared<scenario::BuiltProblem>(scenario::buildProblem(kick, 10)));
+         return kicks.back()->problem;
+       },
+       1e-5, scenario::buildProblem(kick, 10).collocation},
+  };
+  for (const Case& c : cases) {
+    int iterations[2] = {0, 0};
+    double objective[2] = {0, 0};
+    size_t points[2] = {0, 0};
+    for (bool warm : {false, true}) {
+      auto p = c.make();
+      MeshRefinementOptions opts;
+      opts.tolerance = c.tolerance;
+      opts.maxRounds = c.name == "kick" ? 5 : 10;
+      opts.collocation = c.collocation;
+      opts.warmStartMultipliers = warm;
+      const auto out = solveWithMeshRefinement(p, opts);
+      ASSERT_TRUE(out.result.report.converged) << c.name;
+      ASSERT_GE(out.rounds.size(), 2u) << c.name;
+      for (size_t k = 1; k < out.rounds.size(); ++k) {
+        iterations[warm] += out.rounds[k].report.iterations;
+        EXPECT_EQ(out.rounds[k].report.warmStarted, warm) << c.name << " round " << k;
+      }
+      EXPECT_FALSE(out.rounds[0].report.warmStarted);
+      objective[warm] = out.result.report.objective;
+      points[warm] = out.result.trajectory.phases[0].gridPoints();
+    }
+    std::printf("%s: re-solves %d iterations cold, %d warm\n", c.name.c_str(), iterations[0],
+                iterations[1]);
+    EXPECT_LT(iterations[1], iterations[0]) << c.name;
+    EXPECT_EQ(points[1], points[0]) << c.name;
+    EXPECT_NEAR(objective[1], objective[0], 1e-6 * (1 + std::abs(objective[0]))) << c.name;
+  }
+}
+
+// On the same grid the transfer is the identity, and a solved problem re-solved warm stops at
+// once; multipliers of another problem's transcription are refused.
+TEST(MeshRefinement, MultiplierGuessOnTheSameGridIsTheSolution) {
+  auto p = test::brachistochrone(2.0, 1.0, 12);
+  CollocationOptions o;
+  const CollocationResult first = solveCollocation(p, o);
+  ASSERT_TRUE(first.report.converged);
+  Transcription again(p, o.scheme);
+  ASSERT_TRUE(again.setMultiplierGuess(*first.transcription, first.report));
+  ASSERT_TRUE(again.hasInitialMultipliers());
+  const int n = again.numVariables(), m = again.numConstraints();
+  std::vector<double> zl(n), zu(n), lambda(m);
+  ASSERT_TRUE(again.initialMultipliers(zl.data(), zu.data(), lambda.data()));
+  for (int i = 0; i < m; ++i) EXPECT_NEAR(lambda[i], first.report.multipliers[i], 1e-12) << i;
+  for (int i = 0; i < n; ++i) {
+    EXPECT_NEAR(zl[i], first.report.lowerBoundMultipliers[i], 1e-12) << i;
+    EXPECT_NEAR(zu[i], first.report.upperBoundMultipliers[i], 1e-12) << i;
+  }
+  const CollocationResult warm = solveCollocation(p, o, &first.trajectory, &first);
+  ASSERT_TRUE(warm.report.converged);
+  EXPECT_TRUE(warm.report.warmStarted);
+  EXPECT_LT(warm.report.iterations, first.report.iterations / 2) << first.report.iterations;
+  // a report without multipliers sets nothing
+  SolveReport empty;
+  Transcription cold(p, o.scheme);
+  EXPECT_FALSE(cold.setMultiplierGuess(*first.transcription, empty));
+  EXPECT_FALSE(cold.hasInitialMultipliers());
+  // another problem (other phases)
+  auto other = test::everyTermProblem(6);
+  auto twoPhases = other;
+  twoPhases.addPhase(other.phases[0]);
+  Transcription elsewhere(twoPhases, o.scheme);
+  EXPECT_THROW(elsewhere.setMultiplierGuess(*first.transcription, first.report),
+               std::invalid_argument);
 }
 
 TEST(Shooting, DoubleIntegratorMatchesCollocation) {

@@ -52,6 +52,9 @@ struct MeshRefinementOptions {
   /// a switching interval is refined while longer than this fraction of its phase's duration
   double minSwitchInterval = 1e-3;
   CollocationOptions collocation;
+  /// Each re-solve starts its multipliers from the previous round's (solveCollocation's
+  /// warmStart); false: only the trajectory is carried over.
+  bool warmStartMultipliers = true;
 };
 
 /// One round: the grid used, the solve, and the errors of its solution.
@@ -72,7 +75,8 @@ struct MeshRefinementResult {
 };
 
 /// Solves on options.collocation.grids (or uniform), then refines. Each re-solve starts from
-/// the previous solution interpolated on the new grid. Stops when the residual and violation
+/// the previous solution interpolated on the new grid, its multipliers too (warm start) unless
+/// options.warmStartMultipliers is false. Stops when the residual and violation
 /// tolerances hold and no switching interval is longer than minSwitchInterval (toleranceMet),
 /// when a solve fails, when no interval may grow, or when maxRounds is reached.
 MeshRefinementResult solveWithMeshRefinement(OptimalControlProblem& problem,

@@ -90,6 +90,20 @@ class Transcription : public SparseNlp {
   /// beyond guess's count and mismatched dimensions fall back to the problem's guess).
   void setGuess(const Trajectory& guess);
 
+  /// Starting multipliers for a warm start (solveWithIpopt then starts warm), from the solution
+  /// `result` of `previous`, a transcription of the same problem on the same or other grids
+  /// (mesh refinement, a re-solve after a change). The defect multipliers approximate the
+  /// costates and are interpolated in normalised time between interval midpoints. Multipliers of
+  /// path constraints and of the grid values' bounds scale with the grid spacing: their densities
+  /// (multiplier over the node's weight, half its two intervals) are interpolated and multiplied
+  /// by the new node's weight. Those of the initial, final and linkage constraints and of the
+  /// durations' and parameters' bounds are copied. Returns false, setting nothing, if `result`
+  /// has no multipliers (of previous's sizes). Throws std::invalid_argument if the phases or
+  /// parameters differ.
+  bool setMultiplierGuess(const Transcription& previous, const SolveReport& result);
+  bool hasInitialMultipliers() const override;
+  bool initialMultipliers(double* zL, double* zU, double* lambda) const override;
+
   /// The trajectory represented by NLP point x (dim numVariables()).
   Trajectory trajectory(const double* x);
   /// NLP sizes; gridPoints is the total over phases.
@@ -124,11 +138,18 @@ struct CollocationOptions {
 struct CollocationResult {
   Trajectory trajectory;  ///< last iterate; trajectory.converged mirrors report.converged
   SolveReport report;     ///< sizes include gridPoints
+  /// The transcription that was solved (it refers to the problem), for a warm start of the next
+  /// solve of the same problem.
+  std::shared_ptr<const Transcription> transcription;
 };
 
 /// Transcribes and solves with Ipopt, starting from `guess` if given, else the problem's guess.
+/// With `warmStart`, a converged earlier solve of the same problem (on any grids), the
+/// multipliers start from its (Transcription::setMultiplierGuess) and Ipopt starts warm; pass
+/// its trajectory as `guess` too.
 CollocationResult solveCollocation(OptimalControlProblem& problem,
                                    const CollocationOptions& options = {},
-                                   const Trajectory* guess = nullptr);
+                                   const Trajectory* guess = nullptr,
+                                   const CollocationResult* warmStart = nullptr);
 
 }  // namespace colloco

@@ -71,10 +71,17 @@ struct SolveReport {
   NlpSizes sizes;
   std::vector<double> x;            ///< last iterate (length n), also when not converged
   std::vector<double> multipliers;  ///< constraint multipliers (length m), if available
+  /// Multipliers of the lower and upper variable bounds (length n, >= 0), if available.
+  std::vector<double> lowerBoundMultipliers, upperBoundMultipliers;
+  bool warmStarted = false;  ///< the solve started from nlp.initialMultipliers()
 };
 
 /// Solves `nlp` with Ipopt. Uses the exact Hessian if nlp.hasHessian() and the option
 /// hessian_approximation is not set to "limited-memory"; otherwise limited-memory BFGS.
+/// When nlp.hasInitialMultipliers() and the options do not set warm_start_init_point, the solve
+/// is warm-started: Ipopt starts from nlp.initialPoint() and nlp.initialMultipliers() with
+/// warm_start_init_point yes, the warm-start bound pushes at 1e-6 and mu_init 1e-4 (each unless
+/// set), so that the barrier does not push a near-optimal start back to the interior.
 /// Unless the option linear_solver is set, Ipopt factorizes its KKT systems with colloco's
 /// sparse LDLᵀ (colloco/nlp/sparse_ldl.hpp, through Ipopt's MA27 interface), and solves the
 /// problem again with MUMPS if that run fails in the step computation or the restoration

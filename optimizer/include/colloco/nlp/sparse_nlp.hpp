@@ -43,6 +43,16 @@ class SparseNlp {
   /// values: length jacobianNonZeros(), in the order of jacobianStructure().
   virtual bool jacobianValues(const double* x, bool newX, double* values) = 0;
 
+  /// A starting guess of the multipliers, for a warm start: zL, zU (length n) of the lower and
+  /// upper variable bounds (>= 0; ignored where a bound is infinite) and lambda (length m) of
+  /// the constraints, in the sign convention of the Lagrangian f + λᵀg. Returns false (and
+  /// writes nothing) when there is none: the solver then starts its multipliers cold.
+  virtual bool initialMultipliers(double* /*zL*/, double* /*zU*/, double* /*lambda*/) const {
+    return false;
+  }
+  /// Whether initialMultipliers() has a guess.
+  virtual bool hasInitialMultipliers() const { return false; }
+
   /// Whether the exact Hessian of the Lagrangian is available. If false, solvers use a
   /// quasi-Newton approximation.
   virtual bool hasHessian() const { return false; }
