@@ -80,12 +80,10 @@ struct SolveReport {
 /// hessian_approximation is not set to "limited-memory"; otherwise limited-memory BFGS.
 /// When nlp.hasInitialMultipliers() and the options do not set warm_start_init_point, the solve
 /// is warm-started: Ipopt starts from nlp.initialPoint() and nlp.initialMultipliers() with
-/// warm_start_init_point yes, the warm-start bound pushes at 1e-6 and mu_init 1e-4 (each unless
-/// set), so that the barrier does not push a near-optimal start back to the interior.
-/// Unless the option linear_solver is set, Ipopt factorizes its KKT systems with colloco's
-/// sparse LDLᵀ (colloco/nlp/sparse_ldl.hpp, through Ipopt's MA27 interface), and solves the
-/// problem again with MUMPS if that run fails in the step computation or the restoration
-/// phase. Never throws for solver failures: the status says what happened.
+/// warm_start_init_point yes, the warm-start bound pushes and fractions at 1e-6 and mu_init 1e-6
+/// (each unless set), so that the barrier does not push a near-optimal start back into the
+/// interior. (Kick mesh refinement, re-solve iterations per round: about 20 at mu_init 1e-4, 12
+/// at 1e-6, 30–39 cold.)
 SolveReport solveWithIpopt(SparseNlp& nlp, const SolverOptions& options = {});
 
 /// Process-wide allocator setting for programs that solve many small NLPs (glibc only; no-op
