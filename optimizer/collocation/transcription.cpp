@@ -28,10 +28,22 @@ struct Block {
   std::vector<int> slot;  // rows * cols.size()
 };
 
+// Coordinates of z = [x; u] (dim s) along which differenceHessian differences, with a mask.
+struct Directions {
+  std::vector<int> list;
+  std::vector<char> mask;
+  void set(std::vector<int> l, int s) {
+    list = std::move(l);
+    mask.assign(s, 0);
+    for (int c : list) mask.at(c) = 1;
+  }
+};
+
 // A constraint evaluated at one point with its Jacobian workspace [Gx Gu (Gt) Gp].
 struct ConstraintWork {
   PointConstraint* c = nullptr;
   bool usesT = false;
+  Directions hessianDirections;  // c->hessianDifferenceCoordinates(), set with the Hessian
   Eigen::MatrixXd G;
   Eigen::VectorXd Gt;
   std::vector<Block> blocks;  // one per node it applies to
@@ -59,17 +71,6 @@ struct PhaseWork {
 struct LinkWork {
   int row0 = 0;
   std::vector<int> toCol, fromCol, toSlot, fromSlot;
-};
-
-// Coordinates of z = [x; u] (dim s) along which differenceHessian differences, with a mask.
-struct Directions {
-  std::vector<int> list;
-  std::vector<char> mask;
-  void set(std::vector<int> l, int s) {
-    list = std::move(l);
-    mask.assign(s, 0);
-    for (int c : list) mask.at(c) = 1;
-  }
 };
 
 // Hessian of the Lagrangian by differences of exact first derivatives, per phase. Slots are
@@ -414,6 +415,9 @@ void Transcription::Impl::buildHessian() {
     hw.all.set(all, s);
     hw.states.set(states, s);
     hw.dynamics.set(prob.phases[k].dynamics->hessianDifferenceCoordinates(), s);
+    for (auto* list : {&phases[k].path, &phases[k].initial, &phases[k].final})
+      for (ConstraintWork& cw : *list)
+        cw.hessianDirections.set(cw.c->hessianDifferenceCoordinates(nx, nu), s);
   }
   // dense columns: durations and parameters, from differences of the Lagrangian gradient
   std::vector<std::vector<int>> coupled(n);  // rows coupled to each dense column
@@ -1240,9 +1244,9 @@ bool Transcription::hessianValues(const double* x, bool newX, double sigma, cons
         for (auto& cw : list) {
           const Block& blk = cw.blocks[b];
           const Eigen::Map<const Eigen::VectorXd> lc(lambda + blk.row0, blk.rows);
-          if (lc.isZero(0.0)) continue;
+          if (lc.isZero(0.0) || cw.hessianDirections.list.empty()) continue;
           differenceHessian(
-              hw, d.xSeg(w, j), d.uSeg(w, j), hw.all, central, hw.Hc,
+              hw, d.xSeg(w, j), d.uSeg(w, j), cw.hessianDirections, central, hw.Hc,
               [&](const Eigen::VectorXd& xs, const Eigen::VectorXd& us, Eigen::VectorXd& out) {
                 cw.c->jacobian(t, xs, us, p, cw.G.leftCols(nx), cw.G.middleCols(nx, nu),
                                cw.G.rightCols(d.np), cw.Gt);
@@ -1385,8 +1389,8 @@ Trajectory Transcription::trajectory(const double* x) {
 CollocationResult solveCollocation(OptimalControlProblem& problem,
                                    const CollocationOptions& options, const Trajectory* guess,
                                    const CollocationResult* warmStart) {
-  auto solved = std::make_shared<Transcription>(problem, options.scheme, options.grids,
-                                                options.hessian);
+  auto solved =
+      std::make_shared<Transcription>(problem, options.scheme, options.grids, options.hessian);
   Transcription& nlp = *solved;
   nlp.setCentralHessianDifferences(options.centralHessianDifferences);
   if (guess) nlp.setGuess(*guess);

@@ -26,8 +26,23 @@ class PointConstraint {
                         MatRef Gu, MatRef Gp, VecRef Gt) = 0;
   virtual bool timeDependent() const { return false; }
   virtual std::string name() const { return "constraint"; }
+  /// The coordinates of z = [x; u] (dim nx + nu) along which the Hessian of Σ_r λ_r g_r is
+  /// differenced (HessianOption::JacobianDifferences and Exact): the Hessian's entries between
+  /// two coordinates not listed must vanish. Each listed coordinate costs one jacobian() call
+  /// per node; list none for a constraint linear in z. Default: all of z.
+  virtual std::vector<int> hessianDifferenceCoordinates(int nx, int nu) const {
+    return coordinateRange(0, nx + nu);
+  }
 
   Eigen::VectorXd lower, upper;  ///< dim size()
+
+ protected:
+  /// begin, begin + 1, ..., end − 1.
+  static std::vector<int> coordinateRange(int begin, int end) {
+    std::vector<int> r;
+    for (int i = begin; i < end; ++i) r.push_back(i);
+    return r;
+  }
 };
 
 /// PointConstraint from callables; g(t,x,u,p,g) and jac(t,x,u,p,Gx,Gu,Gp,Gt).
@@ -88,6 +103,7 @@ class LinearPointConstraint : public PointConstraint {
     Gp.setZero();
   }
   std::string name() const override { return name_; }
+  std::vector<int> hessianDifferenceCoordinates(int, int) const override { return {}; }
 
  private:
   Eigen::MatrixXd A_, B_;

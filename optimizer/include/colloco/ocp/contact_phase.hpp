@@ -38,6 +38,13 @@ class ContactEliminatedDynamics : public Dynamics {
   void jacobian(double t, const CVecRef& x, const CVecRef& u, const CVecRef& p, VecRef xdot,
                 MatRef Jx, MatRef Ju, MatRef Jp) final;
   const std::vector<int>& actuatedJoints() const { return actuated_; }
+  /// q̈ is linear in the torques (the contact forces too): the q and v columns give every
+  /// entry, the u–u block vanishes.
+  std::vector<int> hessianDifferenceCoordinates() const override {
+    std::vector<int> qv(2 * model_->nv);
+    for (int i = 0; i < 2 * model_->nv; ++i) qv[i] = i;
+    return qv;
+  }
 
  protected:
   explicit ContactEliminatedDynamics(std::shared_ptr<const Model> model);
@@ -96,6 +103,10 @@ class PointContactForceConstraint : public PointConstraint {
   void jacobian(double t, const CVecRef& x, const CVecRef& u, const CVecRef& p, MatRef Gx,
                 MatRef Gu, MatRef Gp, VecRef Gt) override;
   std::string name() const override { return "contact_force"; }
+  /// The forces are linear in the torques: q and v only.
+  std::vector<int> hessianDifferenceCoordinates(int nx, int) const override {
+    return coordinateRange(0, nx);
+  }
 
   /// Forces of the last evaluation, 3 per contact frame (world axes).
   const VecX& forces() const { return cdata_.force; }
@@ -127,6 +138,10 @@ class FrameHeightConstraint : public PointConstraint {
                 MatRef Gu, MatRef Gp, VecRef Gt) override;
   bool timeDependent() const override { return height_ != 0.0 || margin_ != 0.0; }
   std::string name() const override { return "frame_height"; }
+  /// Heights depend on q only.
+  std::vector<int> hessianDifferenceCoordinates(int nx, int) const override {
+    return coordinateRange(0, nx / 2);
+  }
   /// h(t) [m].
   double profile(double t) const;
 
@@ -151,6 +166,10 @@ class FrameVelocityConstraint : public PointConstraint {
   void jacobian(double t, const CVecRef& x, const CVecRef& u, const CVecRef& p, MatRef Gx,
                 MatRef Gu, MatRef Gp, VecRef Gt) override;
   std::string name() const override { return "frame_velocity"; }
+  /// J(q) v: the v–v block vanishes, so the q columns give every entry.
+  std::vector<int> hessianDifferenceCoordinates(int nx, int) const override {
+    return coordinateRange(0, nx / 2);
+  }
 
  private:
   std::shared_ptr<const Model> model_;

@@ -132,6 +132,10 @@ class FlatContactWrenchConstraint : public PointConstraint {
   void jacobian(double t, const CVecRef& x, const CVecRef& u, const CVecRef& p, MatRef Gx,
                 MatRef Gu, MatRef Gp, VecRef Gt) override;
   std::string name() const override { return "flat_contact_wrench"; }
+  /// The wrench is linear in the torques: q and v only.
+  std::vector<int> hessianDifferenceCoordinates(int nx, int) const override {
+    return coordinateRange(0, nx);
+  }
   /// Wrench w = [n; f] of the constrained contact at the last evaluation, at its frame origin,
   /// world axes.
   Vec6 wrench() const { return sd_.wrenchOf(index_); }
@@ -164,6 +168,10 @@ class FlatOnGroundConstraint : public PointConstraint {
   void jacobian(double t, const CVecRef& x, const CVecRef& u, const CVecRef& p, MatRef Gx,
                 MatRef Gu, MatRef Gp, VecRef Gt) override;
   std::string name() const override { return "flat_on_ground"; }
+  /// A pose: q only.
+  std::vector<int> hessianDifferenceCoordinates(int nx, int) const override {
+    return coordinateRange(0, nx / 2);
+  }
 
  private:
   std::shared_ptr<const Model> model_;
@@ -183,6 +191,10 @@ class FrameSpatialVelocityConstraint : public PointConstraint {
   void jacobian(double t, const CVecRef& x, const CVecRef& u, const CVecRef& p, MatRef Gx,
                 MatRef Gu, MatRef Gp, VecRef Gt) override;
   std::string name() const override { return "frame_spatial_velocity"; }
+  /// J(q) v: the v–v block vanishes, so the q columns give every entry.
+  std::vector<int> hessianDifferenceCoordinates(int nx, int) const override {
+    return coordinateRange(0, nx / 2);
+  }
 
  private:
   std::shared_ptr<const Model> model_;
@@ -205,6 +217,10 @@ class LateralSeparationConstraint : public PointConstraint {
   void jacobian(double t, const CVecRef& x, const CVecRef& u, const CVecRef& p, MatRef Gx,
                 MatRef Gu, MatRef Gp, VecRef Gt) override;
   std::string name() const override { return "lateral_separation"; }
+  /// A pose: q only.
+  std::vector<int> hessianDifferenceCoordinates(int nx, int) const override {
+    return coordinateRange(0, nx / 2);
+  }
 
  private:
   std::shared_ptr<const Model> model_;
