@@ -50,7 +50,18 @@ Data::Data(const Model& model) {
   oS.assign(n, Vec6::Zero());
   ov.assign(n, Vec6::Zero());
   oa.assign(n, Vec6::Zero());
-  Ycrb.assign(n, Inertia::Zero());
+  Ycrb.assign(n, OriginInertia());
+  rootChainAxis.assign(n, Vec6::Zero());
+  std::vector<int> childCount(n, 0);
+  for (int i = 0; i < n; ++i) {
+    if (model.parent[i] >= 0) ++childCount[model.parent[i]];
+  }
+  rootChain = 0;
+  for (int k = 0; k + 1 < n; ++k) {
+    const bool chained = model.parent[k] == k - 1 && model.parent[k + 1] == k && childCount[k] == 1;
+    if (!chained || !joint[k].massless) break;
+    rootChain = k + 1;
+  }
   Yo.assign(n, OriginInertia());
   for (int i = 0; i < n; ++i) {
     const Inertia& I = model.inertia[i];

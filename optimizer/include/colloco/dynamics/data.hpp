@@ -62,7 +62,17 @@ struct Data {
   };
 
   // CRBA workspace.
-  std::vector<Inertia> Ycrb;  ///< composite rigid-body inertia of subtree i, body frame
+  /// crba: composite rigid-body inertia of subtree i about body i's origin, body frame (bodies
+  /// from rootChain on; the massless root chain's own entries are not written)
+  std::vector<OriginInertia> Ycrb;
+  /// Length r of the massless root chain (constant): bodies 0 … r−1 have no mass and no
+  /// inertia, body 0 hangs from the world, and body k + 1 is the only child of body k (k < r), so
+  /// that every body from r on is in the subtree of body r. A floating base's first virtual
+  /// joints form such a chain; r = 0 when body 0 has mass or branches.
+  int rootChain = 0;
+  /// crba: the motion subspace S_k of chain joint k < rootChain expressed in the frame of body
+  /// rootChain (6-vector, angular part first), dim nv (entries from rootChain on unused)
+  std::vector<Vec6> rootChainAxis;
   /// rnea, nonLinearEffects: model.inertia[i] about body i's origin, body frame (constant)
   std::vector<OriginInertia> Yo;
 
