@@ -9,6 +9,26 @@ namespace {
 
 using OriginInertia = Data::OriginInertia;
 
+/// data.liMi[i] for coordinate qi with s = sin(qi), c = cos(qi): the elementary rotation for a
+/// revolute joint about ±e_k whose placement has no rotation, else Rodrigues' formula from the
+/// cached constants (see Data::JointCache).
+inline void placeInParent(const Model& model, Data& data, int i, double qi, double s, double c) {
+  const Data::JointCache& jc = data.joint[i];
+  const SE3& X = model.jointPlacement[i];
+  SE3& li = data.liMi[i];
+  if (model.jointType[i] == JointType::Revolute) {
+    li.p = X.p;
+    if (jc.axisIndex >= 0) {
+      detail::elementaryRotation(jc.axisIndex, jc.axisSign * s, c, li.R);
+    } else {
+      li.R = X.R + s * jc.Rs + (1.0 - c) * jc.Rc;
+    }
+  } else {
+    li.R = X.R;
+    li.p = X.p + jc.parentAxis * qi;
+  }
+}
+
 /// Momentum Y m of the motion m = [ω; v] under the inertia Y about the frame's origin (both in
 /// the same frame): [Io ω + h × v; m v − h × ω].
 inline Vec6 momentum(const OriginInertia& Y, const Vec6& m) {
@@ -36,48 +56,70 @@ inline Vec6 jointMomentum(const Model& model, const OriginInertia& Y, int i) {
   return out;
 }
 
-/// Sᵀ F for body i's joint motion S (body frame) and a force F in body i's frame.
-inline double jointProjection(const Model& model, const Data::JointCache& jc, int i,
-                              const Vec6& F) {
-  if (model.jointType[i] == JointType::Revolute) {
-    if (jc.axisIndex >= 0) return jc.axisSign * F[jc.axisIndex];
-    return model.axis[i].dot(F.head<3>());
+/// M(k, i) = M(i, k) = S_iᵀ F_k for the forces F_k of bodies k in [i, end), given in body i's
+/// frame (S_i = [a; 0] for a revolute joint, [0; a] for a prismatic one, a = ±e_k picks one
+/// component).
+inline void projectForces(const Model& model, const Data& data, int i, int end, MatX& M) {
+  const Data::JointCache& jc = data.joint[i];
+  const Vec6* F = data.crbaForce.data();
+  const Vec3& a = model.axis[i];
+  if (model.jointType[i] == JointType::Revolute && jc.axisIndex >= 0) {
+    const int k = jc.axisIndex;
+    const double sign = jc.axisSign;
+    for (int b = i; b < end; ++b) M(b, i) = sign * F[b][k];
+  } else if (model.jointType[i] == JointType::Revolute) {
+    for (int b = i; b < end; ++b) M(b, i) = a.dot(F[b].head<3>());
+  } else {
+    for (int b = i; b < end; ++b) M(b, i) = a.dot(F[b].tail<3>());
   }
-  return model.axis[i].dot(F.tail<3>());
+  for (int b = i + 1; b < end; ++b) M(i, b) = M(b, i);
 }
 
-/// F (a force in body i's frame) expressed in its parent's frame: liMi[i].actForce(F), with the
-/// elementary rotation's two-component products for a revolute joint about ±e_k whose placement
-/// has no rotation.
-inline void forceToParent(const Model& model, const Data& data, int i, Vec6& F) {
+/// The forces F_k of bodies k in [i, end), given in body i's frame, expressed in its parent's:
+/// liMi[i].actForce(F_k). For a revolute joint about ±e_k with an unrotated placement the
+/// rotation touches two components.
+inline void forcesToParent(const Model& model, Data& data, int i, int end) {
   const Data::JointCache& jc = data.joint[i];
   const SE3& X = data.liMi[i];
-  Vec3 f, n;
+  Vec6* F = data.crbaForce.data();
   if (model.jointType[i] == JointType::Revolute && jc.axisIndex >= 0) {
-    // R = Rk(±q): R v = v along e_k, (c v_a − s v_b, s v_a + c v_b) in the other two axes
+    // R = Rk(±q): R v keeps v_k and maps (v_a, v_b) to (c v_a − s v_b, s v_a + c v_b)
     const int k = jc.axisIndex, a = (k + 1) % 3, b = (k + 2) % 3;
     const double s = jc.axisSign * data.sinq[i], c = data.cosq[i];
-    f[k] = F[3 + k];
-    f[a] = c * F[3 + a] - s * F[3 + b];
-    f[b] = s * F[3 + a] + c * F[3 + b];
-    n[k] = F[k];
-    n[a] = c * F[a] - s * F[b];
-    n[b] = s * F[a] + c * F[b];
-  } else if (jc.identityRotation && model.jointType[i] == JointType::Prismatic) {
-    f = F.tail<3>();
-    n = F.head<3>();
+    const Vec3& p = X.p;
+    for (int j = i; j < end; ++j) {
+      Vec6& G = F[j];
+      Vec3 f, n;
+      f[k] = G[3 + k];
+      f[a] = c * G[3 + a] - s * G[3 + b];
+      f[b] = s * G[3 + a] + c * G[3 + b];
+      n[k] = G[k];
+      n[a] = c * G[a] - s * G[b];
+      n[b] = s * G[a] + c * G[b];
+      G.tail<3>() = f;
+      G.head<3>() = n + p.cross(f);
+    }
+  } else if (model.jointType[i] == JointType::Prismatic && jc.identityRotation) {
+    const Vec3& p = X.p;
+    for (int j = i; j < end; ++j) F[j].head<3>() += p.cross(F[j].tail<3>());
   } else {
-    f.noalias() = X.R * F.tail<3>();
-    n.noalias() = X.R * F.head<3>();
+    const Mat3& R = X.R;
+    const Vec3& p = X.p;
+    for (int j = i; j < end; ++j) {
+      Vec6& G = F[j];
+      Vec3 f, n;
+      f.noalias() = R * G.tail<3>();
+      n.noalias() = R * G.head<3>();
+      G.tail<3>() = f;
+      G.head<3>() = n + p.cross(f);
+    }
   }
-  F.tail<3>() = f;
-  F.head<3>() = n + X.p.cross(f);
 }
 
 /// Adds Y (about body b's origin, b's frame) to Ya (about a's origin, a's frame), where aMb is the
 /// placement of b in a. With hR = R h: h_a += hR + m p and
 /// Io_a += R Io Rᵀ + (2 hR·p + m |p|²) 1 − hR pᵀ − p hRᵀ − m p pᵀ (the parallel-axis shift of
-/// the origin, written in the rotated first moment so that nothing cancels at the centre of mass).
+/// the origin, written in the rotated first moment).
 inline void addToParent(const SE3& aMb, const OriginInertia& Y, OriginInertia& Ya) {
   const Mat3& R = aMb.R;
   const Vec3& p = aMb.p;
@@ -109,54 +151,56 @@ inline void addToParent(const SE3& aMb, const OriginInertia& Y, OriginInertia& Y
 
 }  // namespace
 
-// Body frames: the composite inertia of subtree i (about body i's origin) and the force
-// F_i = Ycrb_i S_i are carried up joint by joint. The placements come from the joint constants
-// cached in Data, with the sines and cosines of all coordinates computed in one pass. The
-// massless root chain 0 … r−1 (a floating base's virtual joints) adds no inertia, so its joints
-// see the subtree of body r through Ycrb_r alone: with φ_k = S_k in body r's frame,
-// M(i, k) = φ_kᵀ F_i once F_i reaches body r, and M(k, l) = φ_kᵀ Ycrb_r φ_l for k, l < r.
+// Body frames, subtree by subtree from the leaves: when body i is reached, its composite inertia
+// Ycrb_i (about its origin) is complete and the forces F_k = Ycrb_k S_k of all bodies k in its
+// subtree are expressed in its frame, so that M(k, i) = S_iᵀ F_k; then the subtree's forces and
+// Ycrb_i move to the parent's frame. Transforming a subtree's forces together keeps the
+// transforms of different bodies independent of each other. The massless root chain 0 … r−1 (a
+// floating base's virtual joints) adds no inertia, so its joints see the subtree of body r
+// through Ycrb_r alone: with φ_l = S_l in body r's frame, M(k, l) = φ_lᵀ F_k once the forces
+// reach body r, and M(l, m) = φ_lᵀ Ycrb_r φ_m for l, m < r.
 const MatX& crba(const Model& model, Data& data, const Eigen::Ref<const VecX>& q) {
   const int n = model.nbodies;
   const int r = data.rootChain;
   detail::sinCosAll(q, data.sinq, data.cosq);
-  Vec6 unusedAxis;
   for (int i = 0; i < n; ++i) {
-    detail::placeBodyTrig<false>(model, data, i, q[i], data.sinq[i], data.cosq[i], unusedAxis);
+    placeInParent(model, data, i, q[i], data.sinq[i], data.cosq[i]);
     data.Ycrb[i] = data.Yo[i];
   }
-  // φ_k, carried from body k's frame down the chain to body r's
-  for (int k = 0; k < r; ++k) {
-    Vec6 phi = data.S[k];
-    for (int m = k + 1; m <= r; ++m) phi = data.liMi[m].actInvMotion(phi);
-    data.rootChainAxis[k] = phi;
+  // φ_l, carried from body l's frame down the chain to body r's
+  for (int l = 0; l < r; ++l) {
+    Vec6 phi = data.S[l];
+    for (int m = l + 1; m <= r; ++m) phi = data.liMi[m].actInvMotion(phi);
+    data.rootChainAxis[l] = phi;
   }
   for (int i = n - 1; i >= r; --i) {
-    Vec6 F = jointMomentum(model, data.Ycrb[i], i);
-    data.M(i, i) = jointProjection(model, data.joint[i], i, F) + model.armature[i];
-    int j = i;
-    while (model.parent[j] >= r) {
-      forceToParent(model, data, j, F);
-      j = model.parent[j];
-      const double mij = jointProjection(model, data.joint[j], j, F);
-      data.M(i, j) = mij;
-      data.M(j, i) = mij;
-    }
-    // here j = r when r > 0: F is in body r's frame
-    for (int k = 0; k < r; ++k) {
-      const double mik = data.rootChainAxis[k].dot(F);
-      data.M(i, k) = mik;
-      data.M(k, i) = mik;
-    }
+    const int end = model.subtreeEnd[i];
+    data.crbaForce[i] = jointMomentum(model, data.Ycrb[i], i);
+    projectForces(model, data, i, end, data.M);
+    data.M(i, i) += model.armature[i];
     const int p = model.parent[i];
-    if (p >= r) addToParent(data.liMi[i], data.Ycrb[i], data.Ycrb[p]);
+    if (p >= r) {
+      forcesToParent(model, data, i, end);
+      addToParent(data.liMi[i], data.Ycrb[i], data.Ycrb[p]);
+    }
   }
-  for (int k = r - 1; k >= 0; --k) {
-    const Vec6 F = momentum(data.Ycrb[r], data.rootChainAxis[k]);
-    data.M(k, k) = data.rootChainAxis[k].dot(F) + model.armature[k];
-    for (int l = 0; l < k; ++l) {
-      const double mkl = data.rootChainAxis[l].dot(F);
-      data.M(k, l) = mkl;
-      data.M(l, k) = mkl;
+  if (r > 0) {
+    // the forces of bodies r … n−1 are in body r's frame
+    for (int k = r; k < n; ++k) {
+      for (int l = 0; l < r; ++l) {
+        const double mkl = data.rootChainAxis[l].dot(data.crbaForce[k]);
+        data.M(k, l) = mkl;
+        data.M(l, k) = mkl;
+      }
+    }
+    for (int l = r - 1; l >= 0; --l) {
+      const Vec6 F = momentum(data.Ycrb[r], data.rootChainAxis[l]);
+      data.M(l, l) = data.rootChainAxis[l].dot(F) + model.armature[l];
+      for (int m = 0; m < l; ++m) {
+        const double mlm = data.rootChainAxis[m].dot(F);
+        data.M(l, m) = mlm;
+        data.M(m, l) = mlm;
+      }
     }
   }
   return data.M;

@@ -52,6 +52,7 @@ Data::Data(const Model& model) {
   oa.assign(n, Vec6::Zero());
   Ycrb.assign(n, OriginInertia());
   rootChainAxis.assign(n, Vec6::Zero());
+  crbaForce.assign(n, Vec6::Zero());
   std::vector<int> childCount(n, 0);
   for (int i = 0; i < n; ++i) {
     if (model.parent[i] >= 0) ++childCount[model.parent[i]];

@@ -73,6 +73,9 @@ struct Data {
   /// crba: the motion subspace S_k of chain joint k < rootChain expressed in the frame of body
   /// rootChain (6-vector, angular part first), dim nv (entries from rootChain on unused)
   std::vector<Vec6> rootChainAxis;
+  /// crba: scratch, per body k the force Ycrb_k S_k [N·m, N] carried up to the ancestor being
+  /// processed, in that ancestor's frame
+  std::vector<Vec6> crbaForce;
   /// rnea, nonLinearEffects: model.inertia[i] about body i's origin, body frame (constant)
   std::vector<OriginInertia> Yo;
 
