@@ -167,11 +167,13 @@ const MatX& crba(const Model& model, Data& data, const Eigen::Ref<const VecX>& q
     placeInParent(model, data, i, q[i], data.sinq[i], data.cosq[i]);
     data.Ycrb[i] = data.Yo[i];
   }
-  // φ_l, carried from body l's frame down the chain to body r's
-  for (int l = 0; l < r; ++l) {
-    Vec6 phi = data.S[l];
-    for (int m = l + 1; m <= r; ++m) phi = data.liMi[m].actInvMotion(phi);
-    data.rootChainAxis[l] = phi;
+  // φ_l = S_l expressed in body r's frame, from the pose lMr of body r in body l's frame
+  {
+    SE3 lMr;
+    for (int l = r - 1; l >= 0; --l) {
+      lMr = data.liMi[l + 1] * lMr;
+      data.rootChainAxis[l] = lMr.actInvMotion(data.S[l]);
+    }
   }
   for (int i = n - 1; i >= r; --i) {
     const int end = model.subtreeEnd[i];

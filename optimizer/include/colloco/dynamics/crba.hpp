@@ -5,7 +5,10 @@
 
 namespace colloco {
 
-/// Joint-space mass matrix M(q) into data.M (nv × nv, both triangles). Fills data.liMi, oMi.
+/// Joint-space mass matrix M(q) [kg·m², kg·m, kg] into data.M (nv × nv, both triangles;
+/// entries between bodies on different branches are left as they are, structurally zero), with
+/// the armature on the diagonal. Fills data.liMi (not oMi: call forwardKinematics for world
+/// placements).
 const MatX& crba(const Model& model, Data& data, const Eigen::Ref<const VecX>& q);
 
 /// Factorizes data.M as Lᵀ D L (Featherstone's LTDL, exploiting the tree's sparsity: L(i, j) is
