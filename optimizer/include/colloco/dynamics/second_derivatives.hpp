@@ -1,0 +1,88 @@
+// Exact second derivatives of the dynamics, contracted with a weight vector: the Hessian of the
+// weighted inverse dynamics φ = λᵀ τ(q, v, a) and the weighted Hessian of forward dynamics
+// Σ_k w_k ∂²q̈_k/∂z² over z = (q, v, τ), the blocks the collocation's exact Lagrangian Hessian
+// needs per node.
+//
+// Method. φ(q, v, a) = Σ_i λ_i S_iᵀ F_i (F_i the force transmitted by joint i) equals
+// Σ_i u_iᵀ f_i + Σ_i armature_i λ_i a_i, where f_i = I_i a_i + v_i ×* I_i v_i − fext_i is body
+// i's own net force and u_i = Σ_{j ancestor of i or i} ⁱX_j S_j λ_j is the "velocity" of body i
+// when the joint rates are λ (all in body i's frame). A reverse (adjoint) sweep of this sum over
+// the Newton–Euler recursion gives the gradient ∇φ in O(n); the tangent (forward-mode)
+// linearization of that adjoint sweep in the direction of one coordinate q_j or v_j gives one
+// column of the Hessian, exactly (the derivative of the computation, not a difference quotient).
+// The tangent of a sweep is non-zero only on the subtree of j and the ancestors of j, so a column
+// costs O(size of the subtree + depth) and the whole Hessian O(n·(n + d)) at most.
+//
+// Forward dynamics. Differentiating ID(q, v, FD(q, v, τ)) = τ twice and contracting with λ =
+// M⁻¹ w (λ held fixed, M symmetric so λᵀ ∂ID/∂a = wᵀ) gives
+//   Σ_k w_k ∂²q̈_k/∂z² = −(∇²φ + Ĉ a_z + a_zᵀ Ĉᵀ),
+// with ∇²φ the Hessian of φ in (q, v) at a = q̈ (φ has no a–a block: ID is linear in a),
+// Ĉ = ∂²φ/∂z∂a (only its q rows are non-zero: Ĉ_ij = λᵀ ∂M/∂q_i e_j, the block phi_qa) and
+// a_z = [∂q̈/∂q, ∂q̈/∂v, M⁻¹] from abaDerivatives.
+//
+// Every argument q, v, a, tau, lambda, w has dimension model.nv; generalized quantities only (the
+// recursion works in the bodies' frames internally). The floating base is six 1-dof joints like
+// the others, so no Lie-group terms arise. Armature enters M's diagonal only, hence only the
+// gradient, not the Hessian. All functions are allocation-free once the SecondDerivativeData
+// (and the Data, DerivativeData) exist.
+#pragma once
+
+#include <vector>
+
+#include <Eigen/Core>
+
+#include "colloco/dynamics/data.hpp"
+#include "colloco/dynamics/derivatives.hpp"
+
+namespace colloco {
+
+/// Workspace and results of the second-derivative algorithms for one Model (create once, reuse).
+struct SecondDerivativeData {
+  explicit SecondDerivativeData(const Model& model);
+
+  // Results of rneaWeightedHessian: blocks of the Hessian of φ = λᵀ τ(q, v, a), each nv × nv.
+  MatX phi_qq;  ///< ∂²φ/∂q∂q (symmetric)
+  MatX phi_qv;  ///< ∂²φ/∂q∂v: entry (i, j) = ∂²φ/∂q_i∂v_j
+  MatX phi_vv;  ///< ∂²φ/∂v∂v (symmetric; independent of q̈)
+  MatX phi_qa;  ///< ∂²φ/∂q∂a: entry (i, j) = λᵀ ∂M/∂q_i e_j (φ_va = φ_aa = 0)
+  // Also of rneaWeightedHessian: the gradient of φ (λᵀ ∂τ/∂q, λᵀ ∂τ/∂v, λᵀ M + ...), each dim nv.
+  VecX phi_q;  ///< ∂φ/∂q = (∂τ/∂q)ᵀ λ
+  VecX phi_v;  ///< ∂φ/∂v = (∂τ/∂v)ᵀ λ
+  VecX phi_a;  ///< ∂φ/∂a = M λ (armature included)
+
+  // Body-frame sweep quantities of body i (nominal values, then tangents of one direction).
+  std::vector<Vec6> v, a, ap, u, f, h;  ///< velocity, acceleration, parent's acceleration in
+                                        ///< body i's frame, λ-velocity u_i, net force, I_i v_i
+  std::vector<Vec6> abar, vbar, ubar;  ///< adjoints ∂φ/∂a_i, ∂φ/∂v_i, ∂φ/∂u_i (body i's frame)
+  std::vector<Vec6> dv, da, dap, du, df;  ///< tangents of v, a, ap, u, f
+  std::vector<Vec6> dabar, dvbar, dubar;  ///< tangents of the adjoints
+
+  // forwardDynamicsWeightedHessian workspace.
+  VecX lambda;  ///< M⁻¹ w, dim nv
+  MatX K;       ///< phi_qa · [∂q̈/∂q, ∂q̈/∂v, M⁻¹], nv × 3 nv
+};
+
+/// Hessian of the weighted inverse dynamics φ(q, v, a) = λᵀ rnea(q, v, a, fext) with λ held
+/// fixed, into d2data.phi_qq, phi_qv, phi_vv and phi_qa (each nv × nv; the a–a and v–a blocks are
+/// zero), and its gradient into d2data.phi_q, phi_v, phi_a (dim nv). Exact to round-off.
+/// fext: nullptr or one spatial force per body in the body's frame, as in rnea(), held fixed in
+/// the body frames. Cost O(n·(n + d)), d the depth of the tree. Uses data.liMi, oMi, sinq, cosq
+/// as workspace (left at q).
+void rneaWeightedHessian(const Model& model, Data& data, SecondDerivativeData& d2data,
+                         const Eigen::Ref<const VecX>& q, const Eigen::Ref<const VecX>& v,
+                         const Eigen::Ref<const VecX>& a, const Eigen::Ref<const VecX>& lambda,
+                         const std::vector<Vec6>* fext = nullptr);
+
+/// Weighted Hessian of forward dynamics H = Σ_k w_k ∂²q̈_k/∂z∂z over z = (q, v, τ), into H
+/// (3 nv × 3 nv, symmetric to round-off, blocks ordered q, v, τ; the v–τ and τ–τ blocks are
+/// zero). q̈ = aba(q, v, τ, fext), fext as in rneaWeightedHessian. Calls abaDerivatives (so data
+/// and ddata hold q̈ = data.qdd, M, its factor and ∂q̈/∂(q, v, τ) at this state afterwards) and
+/// rneaWeightedHessian at a = q̈, λ = M⁻¹ w (d2data.lambda). H must be 3 nv × 3 nv.
+void forwardDynamicsWeightedHessian(const Model& model, Data& data, DerivativeData& ddata,
+                                    SecondDerivativeData& d2data, const Eigen::Ref<const VecX>& q,
+                                    const Eigen::Ref<const VecX>& v,
+                                    const Eigen::Ref<const VecX>& tau,
+                                    const Eigen::Ref<const VecX>& w, Eigen::Ref<MatX> H,
+                                    const std::vector<Vec6>* fext = nullptr);
+
+}  // namespace colloco

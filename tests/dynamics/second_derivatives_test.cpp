@@ -1,0 +1,270 @@
+// Second derivatives of the dynamics (rneaWeightedHessian, forwardDynamicsWeightedHessian) against
+// central differences of the analytic first derivatives (rneaDerivatives, abaDerivatives) on
+// random trees, fixed and floating, 3 to 30 links, at random states.
+//
+// Reference: the fourth-order central difference g'(x) ≈ (8 (g(x+h) − g(x−h)) − (g(x+2h) −
+// g(x−2h))) / 12h of the exact gradient g (λᵀ ∂τ/∂(q, v), λᵀ M, wᵀ ∂q̈/∂(q, v, τ)): truncation
+// h⁴/30 |g⁽⁵⁾| and round-off about ε |g| / h. With h = 5e-5 and ε = 2.2e-16 both are ~1e-11 for
+// functions of order one, so the analytic Hessians of inverse dynamics must agree to 1e-7 relative
+// (max |difference| / max(1, max |reference|)), as the first derivatives do in
+// derivatives_test.cpp. Forward dynamics of these light random links has much larger higher
+// derivatives: Hessian entries reach 4e10 (tree 11, nearly singular M), and there the error at
+// h = 5e-5 is 1.1e-6 and grows like h⁴ (1.8e-5 at h = 1e-4), i.e. it is the reference's
+// truncation. Its reference uses h = 2.5e-5 (worst observed 1e-7, round-off ε/h ~1e-11 still far
+// below) and the bound 1e-6. A wrong term (a missing cross product, a wrong sign) is an error of
+// order one, and the negative tests show that a perturbation of a single entry or a changed body
+// mass exceeds the bounds.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <functional>
+#include <random>
+
+#include "colloco/dynamics/crba.hpp"
+#include "colloco/dynamics/derivatives.hpp"
+#include "colloco/dynamics/second_derivatives.hpp"
+#include "support/alloc_counter.hpp"
+#include "support/mujoco_reference.hpp"
+#include "support/random_tree.hpp"
+
+namespace colloco {
+namespace {
+
+constexpr double kInverseStep = 5e-5;
+constexpr double kForwardStep = 2.5e-5;
+constexpr double kInverseTolerance = 1e-7;
+constexpr double kForwardTolerance = 1e-6;
+constexpr double kSymmetryTolerance = 1e-9;
+
+/// Fourth-order central-difference Jacobian of g: R^n → R^m at x.
+MatX centralDifference(const std::function<VecX(const VecX&)>& g, const VecX& x,
+                       double h = kInverseStep) {
+  const VecX g0 = g(x);
+  MatX J(g0.size(), x.size());
+  for (int j = 0; j < x.size(); ++j) {
+    auto at = [&](double t) {
+      VecX y = x;
+      y[j] += t;
+      return g(y);
+    };
+    J.col(j) = (8.0 * (at(h) - at(-h)) - (at(2 * h) - at(-2 * h))) / (12 * h);
+  }
+  return J;
+}
+
+// Random tree number `index`: 3..30 links, fixed base for even, floating base for odd indices,
+// revolute, prismatic and fixed (merged) joints; every third tree has armature.
+Model randomModel(std::mt19937& rng, int index) {
+  test::RandomTreeOptions opt;
+  opt.links = 3 + (index * 7) % 28;
+  if (index == 0) opt.links = 30;
+  Model model = loadUrdfString(test::randomTreeUrdf(rng, opt), {index % 2 == 1});
+  if (index % 3 == 0)
+    for (int i = 0; i < model.nv; ++i)
+      if (model.actuated[i]) model.armature[i] = test::randomVector(rng, 1, 0.001, 0.05)[0];
+  return model;
+}
+
+std::vector<Vec6> randomForces(std::mt19937& rng, int n) {
+  std::vector<Vec6> fext(n);
+  for (auto& f : fext) f = test::randomVector(rng, 6, -2, 2);
+  return fext;
+}
+
+// The weighted gradient wᵀ [∂q̈/∂q, ∂q̈/∂v, ∂q̈/∂τ] (dim 3 nv) from abaDerivatives.
+VecX weightedForwardGradient(const Model& model, Data& data, DerivativeData& ddata, const VecX& q,
+                             const VecX& v, const VecX& tau, const VecX& w,
+                             const std::vector<Vec6>* fext) {
+  const int n = model.nv;
+  abaDerivatives(model, data, ddata, q, v, tau, fext);
+  VecX g(3 * n);
+  g.segment(0, n) = ddata.dqdd_dq.transpose() * w;
+  g.segment(n, n) = ddata.dqdd_dv.transpose() * w;
+  g.segment(2 * n, n) = ddata.dqdd_dtau.transpose() * w;
+  return g;
+}
+
+MatX forwardReference(const Model& model, const VecX& q, const VecX& v, const VecX& tau,
+                      const VecX& w, const std::vector<Vec6>* fext) {
+  const int n = model.nv;
+  Data data(model);
+  DerivativeData ddata(model);
+  VecX z(3 * n);
+  z << q, v, tau;
+  return centralDifference(
+      [&](const VecX& x) {
+        return weightedForwardGradient(model, data, ddata, x.segment(0, n), x.segment(n, n),
+                                       x.segment(2 * n, n), w, fext);
+      },
+      z, kForwardStep);
+}
+
+double asymmetry(const MatX& H) {
+  return (H - H.transpose()).cwiseAbs().maxCoeff() / std::max(1.0, H.cwiseAbs().maxCoeff());
+}
+
+class SecondDerivatives : public ::testing::TestWithParam<int> {};
+
+TEST_P(SecondDerivatives, RneaHessianMatchesDifferencesOfFirstDerivatives) {
+  std::mt19937 rng(500 + GetParam());
+  const Model model = randomModel(rng, GetParam());
+  const int n = model.nv;
+  Data data(model), fdData(model);
+  DerivativeData fd(model);
+  SecondDerivativeData d2(model);
+  for (int trial = 0; trial < 3; ++trial) {
+    const VecX q = test::randomVector(rng, n, -2, 2);
+    const VecX v = test::randomVector(rng, n, -2, 2);
+    const VecX a = test::randomVector(rng, n, -2, 2);
+    const VecX lambda = test::randomVector(rng, n, -1, 1);
+    const std::vector<Vec6> fext = randomForces(rng, n);
+    const std::vector<Vec6>* fe = trial == 0 ? nullptr : &fext;
+    rneaWeightedHessian(model, data, d2, q, v, a, lambda, fe);
+    // the gradient of the adjoint sweep equals the analytic first derivatives (exact both)
+    rneaDerivatives(model, fdData, fd, q, v, a, fe);
+    EXPECT_LT(test::relativeError(d2.phi_q, fd.dtau_dq.transpose() * lambda), 1e-11);
+    EXPECT_LT(test::relativeError(d2.phi_v, fd.dtau_dv.transpose() * lambda), 1e-11);
+    EXPECT_LT(test::relativeError(d2.phi_a, fdData.M * lambda), 1e-11);
+    // the Hessian blocks against differences of the analytic gradients
+    auto gq = [&](const VecX& x, const VecX& y, const VecX& z) {
+      rneaDerivatives(model, fdData, fd, x, y, z, fe);
+      return VecX(fd.dtau_dq.transpose() * lambda);
+    };
+    auto gv = [&](const VecX& x, const VecX& y) {
+      rneaDerivatives(model, fdData, fd, x, y, a, fe);
+      return VecX(fd.dtau_dv.transpose() * lambda);
+    };
+    auto ga = [&](const VecX& x) { return VecX(crba(model, fdData, x) * lambda); };
+    const MatX gq_q = centralDifference([&](const VecX& x) { return gq(x, v, a); }, q);
+    const MatX gq_v = centralDifference([&](const VecX& x) { return gq(q, x, a); }, v);
+    const MatX gq_a = centralDifference([&](const VecX& x) { return gq(q, v, x); }, a);
+    const MatX gv_q = centralDifference([&](const VecX& x) { return gv(x, v); }, q);
+    const MatX gv_v = centralDifference([&](const VecX& x) { return gv(q, x); }, v);
+    const MatX ga_q = centralDifference(ga, q);
+    EXPECT_LT(test::relativeError(d2.phi_qq, gq_q), kInverseTolerance) << "trial " << trial;
+    EXPECT_LT(test::relativeError(d2.phi_qv, gq_v), kInverseTolerance) << "trial " << trial;
+    EXPECT_LT(test::relativeError(d2.phi_qv.transpose(), gv_q), kInverseTolerance)
+        << "trial " << trial;
+    EXPECT_LT(test::relativeError(d2.phi_vv, gv_v), kInverseTolerance) << "trial " << trial;
+    EXPECT_LT(test::relativeError(d2.phi_qa, gq_a), kInverseTolerance) << "trial " << trial;
+    EXPECT_LT(test::relativeError(d2.phi_qa.transpose(), ga_q), kInverseTolerance)
+        << "trial " << trial;
+    EXPECT_LT(asymmetry(d2.phi_qq), kSymmetryTolerance) << "trial " << trial;
+    EXPECT_LT(asymmetry(d2.phi_vv), kSymmetryTolerance) << "trial " << trial;
+  }
+}
+
+TEST_P(SecondDerivatives, ForwardDynamicsHessianMatchesDifferencesOfFirstDerivatives) {
+  std::mt19937 rng(600 + GetParam());
+  const Model model = randomModel(rng, GetParam());
+  const int n = model.nv;
+  Data data(model);
+  DerivativeData ddata(model);
+  SecondDerivativeData d2(model);
+  MatX H(3 * n, 3 * n);
+  for (int trial = 0; trial < 3; ++trial) {
+    const VecX q = test::randomVector(rng, n, -2, 2);
+    const VecX v = test::randomVector(rng, n, -2, 2);
+    const VecX tau = test::randomVector(rng, n, -5, 5);
+    const VecX w = test::randomVector(rng, n, -1, 1);
+    const std::vector<Vec6> fext = randomForces(rng, n);
+    const std::vector<Vec6>* fe = trial == 0 ? nullptr : &fext;
+    forwardDynamicsWeightedHessian(model, data, ddata, d2, q, v, tau, w, H, fe);
+    const MatX reference = forwardReference(model, q, v, tau, w, fe);
+    EXPECT_LT(test::relativeError(H, reference), kForwardTolerance) << "trial " << trial;
+    EXPECT_LT(asymmetry(H), kSymmetryTolerance) << "trial " << trial;
+    // the v–τ and τ–τ blocks vanish: q̈ is affine in τ and ∂q̈/∂τ = M⁻¹(q) has no v
+    EXPECT_EQ(H.bottomRightCorner(n, n).cwiseAbs().maxCoeff(), 0.0);
+    EXPECT_EQ(H.block(n, 2 * n, n, n).cwiseAbs().maxCoeff(), 0.0);
+  }
+}
+
+INSTANTIATE_TEST_SUITE_P(RandomTrees, SecondDerivatives, ::testing::Range(0, 12));
+
+// The checks can fail: one perturbed entry, or a Hessian of a model with one body 5 % heavier,
+// exceeds the bounds.
+TEST(SecondDerivativesChecks, PerturbedEntryOrChangedModelFails) {
+  std::mt19937 rng(77);
+  const Model model = randomModel(rng, 5);  // floating
+  const int n = model.nv;
+  Model heavier = model;
+  heavier.inertia[n - 1].mass *= 1.05;
+  heavier.inertia[n - 1].inertiaCom *= 1.05;
+  const VecX q = test::randomVector(rng, n, -2, 2);
+  const VecX v = test::randomVector(rng, n, -2, 2);
+  const VecX tau = test::randomVector(rng, n, -5, 5);
+  const VecX w = test::randomVector(rng, n, -1, 1);
+  const MatX reference = forwardReference(model, q, v, tau, w, nullptr);
+
+  Data data(model);
+  DerivativeData ddata(model);
+  SecondDerivativeData d2(model);
+  MatX H(3 * n, 3 * n);
+  forwardDynamicsWeightedHessian(model, data, ddata, d2, q, v, tau, w, H);
+  ASSERT_LT(test::relativeError(H, reference), kForwardTolerance);
+  MatX perturbed = H;
+  perturbed(1, n + 2) += 1e-4 * std::max(1.0, reference.cwiseAbs().maxCoeff());
+  EXPECT_GT(test::relativeError(perturbed, reference), kForwardTolerance);
+  perturbed = H;
+  perturbed(n + 2, 1) += 1e-4 * std::max(1.0, H.cwiseAbs().maxCoeff());
+  EXPECT_GT(asymmetry(perturbed), kSymmetryTolerance);
+
+  Data hData(heavier);
+  DerivativeData hd(heavier);
+  SecondDerivativeData hd2(heavier);
+  MatX Hh(3 * n, 3 * n);
+  forwardDynamicsWeightedHessian(heavier, hData, hd, hd2, q, v, tau, w, Hh);
+  EXPECT_GT(test::relativeError(Hh, reference), kForwardTolerance);
+
+  // inverse dynamics: the heavier model's φ_qq against the original model's differences
+  const VecX a = test::randomVector(rng, n, -2, 2);
+  Data fdData(model);
+  DerivativeData fd(model);
+  const MatX gq_q = centralDifference(
+      [&](const VecX& x) {
+        rneaDerivatives(model, fdData, fd, x, v, a);
+        return VecX(fd.dtau_dq.transpose() * w);
+      },
+      q);
+  rneaWeightedHessian(model, data, d2, q, v, a, w);
+  ASSERT_LT(test::relativeError(d2.phi_qq, gq_q), kInverseTolerance);
+  rneaWeightedHessian(heavier, hData, hd2, q, v, a, w);
+  EXPECT_GT(test::relativeError(hd2.phi_qq, gq_q), kInverseTolerance);
+}
+
+TEST(SecondDerivativesChecks, WrongSizeIsRejected) {
+  std::mt19937 rng(3);
+  const Model model = randomModel(rng, 2);
+  const int n = model.nv;
+  Data data(model);
+  DerivativeData ddata(model);
+  SecondDerivativeData d2(model);
+  MatX H(3 * n, 2 * n);
+  const VecX x = VecX::Zero(n);
+  EXPECT_THROW(forwardDynamicsWeightedHessian(model, data, ddata, d2, x, x, x, x, H),
+               std::invalid_argument);
+}
+
+TEST(SecondDerivativesAllocation, CallsDoNotAllocate) {
+  std::mt19937 rng(12);
+  const Model model = randomModel(rng, 7);
+  const int n = model.nv;
+  Data data(model);
+  DerivativeData ddata(model);
+  SecondDerivativeData d2(model);
+  MatX H(3 * n, 3 * n);
+  const VecX q = test::randomVector(rng, n, -1, 1);
+  const VecX v = test::randomVector(rng, n, -1, 1);
+  const VecX tau = test::randomVector(rng, n, -1, 1);
+  const VecX w = test::randomVector(rng, n, -1, 1);
+  const std::vector<Vec6> fext = randomForces(rng, n);
+  test::AllocationGuard guard;
+  rneaWeightedHessian(model, data, d2, q, v, tau, w);
+  rneaWeightedHessian(model, data, d2, q, v, tau, w, &fext);
+  forwardDynamicsWeightedHessian(model, data, ddata, d2, q, v, tau, w, H);
+  forwardDynamicsWeightedHessian(model, data, ddata, d2, q, v, tau, w, H, &fext);
+  EXPECT_EQ(guard.count(), 0u);
+}
+
+}  // namespace
+}  // namespace colloco
