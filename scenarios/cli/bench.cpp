@@ -17,6 +17,7 @@
 #include "colloco/dynamics/crba.hpp"
 #include "colloco/dynamics/derivatives.hpp"
 #include "colloco/dynamics/rnea.hpp"
+#include "colloco/dynamics/second_derivatives.hpp"
 #include "colloco/model/synthetic.hpp"
 #include "colloco/mujoco/handle.hpp"
 #include "colloco/mujoco/mjcf.hpp"
@@ -107,6 +108,16 @@ nlohmann::json benchDynamics(const BenchModel& bm) {
       microsecondsPerCall([&] { abaDerivatives(model, data, ddata, q, v, tau); });
   j["aba_derivatives_us"] = derivUs;
   j["aba_derivatives_over_aba"] = derivUs / abaUs;
+  // the weighted forward-dynamics Hessian Σ w_k ∂²q̈_k/∂z² (second_derivatives.hpp), random w
+  SecondDerivativeData d2data(model);
+  MatX hessian(3 * model.nv, 3 * model.nv);
+  std::mt19937 weightRng(2);
+  const VecX weights = randomVector(weightRng, model.nv, -1, 1);
+  const double secondUs = microsecondsPerCall([&] {
+    forwardDynamicsWeightedHessian(model, data, ddata, d2data, q, v, tau, weights, hessian);
+  });
+  j["second_derivatives_us"] = secondUs;
+  j["second_derivatives_over_aba"] = secondUs / abaUs;
 
   // MuJoCo on the MJCF exported from the same model, contacts and constraints disabled
   mj::MjcfOptions options;
@@ -433,6 +444,8 @@ void addBenchCommand(CLI::App& app, int& exitCode) {
                   << " us (" << m["bullet_inverse_dynamics_over_rnea"]
                   << "x RNEA), Bullet mass matrix " << m["bullet_mass_matrix_us"] << " us ("
                   << m["bullet_mass_matrix_over_crba"] << "x CRBA)\n";
+        std::cout << "  weighted forward-dynamics Hessian " << m["second_derivatives_us"] << " us ("
+                  << m["second_derivatives_over_aba"] << "x ABA)\n";
       }
     }
     exitCode = kOk;

@@ -76,6 +76,9 @@ TEST(BenchDynamics, ReportsEngineMujocoAndBulletTimes) {
                 m["bullet_mass_matrix_us"].get<double>() / m["crba_us"].get<double>(), 1e-9);
     EXPECT_GE(m["bullet_max_relative_difference"].get<double>(), 0.0) << m["model"];
     EXPECT_LT(m["bullet_max_relative_difference"].get<double>(), 1e-10) << m["model"];
+    EXPECT_GT(m["second_derivatives_us"].get<double>(), 0.0) << m["model"];
+    EXPECT_NEAR(m["second_derivatives_over_aba"].get<double>(),
+                m["second_derivatives_us"].get<double>() / m["aba_us"].get<double>(), 1e-9);
     floating += m["model"] == "quadruped18" || m["model"] == "floating38";
   }
   EXPECT_EQ(floating, 2);
