@@ -17,256 +17,211 @@ SecondDerivativeData::SecondDerivativeData(const Model& model) {
   phi_q = VecX::Zero(n);
   phi_v = VecX::Zero(n);
   phi_a = VecX::Zero(n);
-  for (auto* s : {&v, &a, &ap, &u, &f, &h, &abar, &vbar, &ubar, &dv, &da, &dap, &du, &df, &dabar,
-                  &dvbar, &dubar})
+  for (auto* s : {&S,  &v,  &a,  &u,  &vp, &ap,  &up, &h,  &f,  &abar, &vbar, &ubar, &fa,
+                  &fv, &fu, &sa, &sv, &su, &vxS, &YS, &Pv, &Qv, &Pq,   &Qq,   &Rq})
     s->assign(n, Vec6::Zero());
+  for (auto* s : {&Y, &B, &D, &F}) s->assign(n, Mat6::Zero());
   lambda = VecX::Zero(n);
   K = MatX::Zero(n, 3 * n);
 }
 
 namespace {
 
-// I m for a body inertia about the body's origin (mass, first moment h, rotational inertia Io).
-inline Vec6 inertiaTimes(const Data::OriginInertia& Y, const Vec6& m) {
-  Vec6 out;
-  const auto w = m.head<3>();
-  const auto l = m.tail<3>();
-  out.head<3>().noalias() = Y.Io * w;
-  out.head<3>() += Y.h.cross(l);
-  out.tail<3>() = Y.mass * l - Y.h.cross(w);
-  return out;
+// The 6×6 matrix of m× for a motion m = [ω; u]: [[ω]x 0; [u]x [ω]x].
+inline Mat6 motionCrossMatrix(const Vec6& m) {
+  Mat6 X;
+  const Mat3 w = skew(m.head<3>());
+  X.topLeftCorner<3, 3>() = w;
+  X.topRightCorner<3, 3>().setZero();
+  X.bottomLeftCorner<3, 3>() = skew(m.tail<3>());
+  X.bottomRightCorner<3, 3>() = w;
+  return X;
 }
 
-// The joint axis S of body i (body frame) times s: [a s; 0] (revolute) or [0; a s] (prismatic).
-inline Vec6 axisTimes(const Model& model, int i, double s) {
-  Vec6 out;
-  if (model.jointType[i] == JointType::Revolute) {
-    out.head<3>() = model.axis[i] * s;
-    out.tail<3>().setZero();
-  } else {
-    out.head<3>().setZero();
-    out.tail<3>() = model.axis[i] * s;
-  }
-  return out;
+// The 6×6 matrix [h]^f with [h]^f x = x ×* h for a force h = [n; f]: −[[n]x [f]x; [f]x 0].
+inline Mat6 forceCrossMatrix(const Vec6& h) {
+  Mat6 X;
+  const Mat3 f = skew(h.tail<3>());
+  X.topLeftCorner<3, 3>() = -skew(h.head<3>());
+  X.topRightCorner<3, 3>() = -f;
+  X.bottomLeftCorner<3, 3>() = -f;
+  X.bottomRightCorner<3, 3>().setZero();
+  return X;
 }
 
-// Sᵀ x for a motion or force x.
-inline double axisDot(const Model& model, int i, const Vec6& x) {
-  return model.jointType[i] == JointType::Revolute ? model.axis[i].dot(x.head<3>())
-                                                   : model.axis[i].dot(x.tail<3>());
-}
-
-// S × m (motion cross product with the joint axis).
-inline Vec6 axisCross(const Model& model, int i, const Vec6& m) {
-  const Vec3& s = model.axis[i];
-  Vec6 out;
-  if (model.jointType[i] == JointType::Revolute) {
-    out.head<3>() = s.cross(m.head<3>());
-    out.tail<3>() = s.cross(m.tail<3>());
-  } else {
-    out.head<3>().setZero();
-    out.tail<3>() = s.cross(m.head<3>());
-  }
-  return out;
-}
-
-// S ×* x (force cross product with the joint axis).
-inline Vec6 axisCrossForce(const Model& model, int i, const Vec6& x) {
-  const Vec3& s = model.axis[i];
-  Vec6 out;
-  if (model.jointType[i] == JointType::Revolute) {
-    out.head<3>() = s.cross(x.head<3>());
-    out.tail<3>() = s.cross(x.tail<3>());
-  } else {
-    out.head<3>() = s.cross(x.tail<3>());
-    out.tail<3>().setZero();
-  }
-  return out;
-}
-
-// The nominal sweeps: the Newton–Euler recursion with the λ-velocities u (forward), then the
-// adjoint of φ = Σ uᵀ f + Σ armature λ a (reverse). With ⁱX_λ(q_i) the motion transform from the
-// parent and ∂(ⁱX_λ m)/∂q_i = −S_i × (ⁱX_λ m):
-//   ā_i = I_i u_i + Σ_c ᶜX_iᵀ ā_c
-//   v̄_i = I_i (u_i × v_i) − u_i ×* I_i v_i + (S_i q̇_i) ×* ā_i + Σ_c ᶜX_iᵀ v̄_c
-//   ū_i = f_i + Σ_c ᶜX_iᵀ ū_c
-//   ∂φ/∂a_i = S_iᵀ ā_i + armature_i λ_i,  ∂φ/∂v_i = S_iᵀ v̄_i + (v_i × S_i)ᵀ ā_i,
-//   ∂φ/∂q_i = −[ā_iᵀ (S_i × ap_i) + v̄_iᵀ (S_i × v_i) + ū_iᵀ (S_i × u_i)],
-// ap_i = ⁱX_λ a_λ (S_i × S_i = 0 removes the joint's own terms from v_i and u_i).
-void nominalSweeps(const Model& model, Data& data, SecondDerivativeData& d,
-                   const Eigen::Ref<const VecX>& q, const Eigen::Ref<const VecX>& qd,
-                   const Eigen::Ref<const VecX>& qdd, const Eigen::Ref<const VecX>& lambda,
-                   const std::vector<Vec6>* fext) {
-  const int n = model.nbodies;
-  const Vec6 a0 = detail::gravityOffset(model);
-  detail::sinCosAll(q, data.sinq, data.cosq);
-  Vec6 unusedAxis;
-  for (int i = 0; i < n; ++i) {
-    detail::placeBodyTrig<false>(model, data, i, q[i], data.sinq[i], data.cosq[i], unusedAxis);
-    const SE3& X = data.liMi[i];
-    const int p = model.parent[i];
-    const Vec6 sqd = axisTimes(model, i, qd[i]);
-    if (p >= 0) {
-      d.v[i] = X.actInvMotion(d.v[p]) + sqd;
-      d.ap[i] = X.actInvMotion(d.a[p]);
-      d.u[i] = X.actInvMotion(d.u[p]) + axisTimes(model, i, lambda[i]);
-    } else {
-      d.v[i] = sqd;
-      d.ap[i] = X.actInvMotion(a0);
-      d.u[i] = axisTimes(model, i, lambda[i]);
-    }
-    d.a[i] = d.ap[i] + axisTimes(model, i, qdd[i]) + crossMotion(d.v[i], sqd);
-    const Data::OriginInertia& Y = data.Yo[i];
-    d.h[i] = inertiaTimes(Y, d.v[i]);
-    d.f[i] = inertiaTimes(Y, d.a[i]) + crossForce(d.v[i], d.h[i]);
-    if (fext) d.f[i] -= (*fext)[i];
-    d.abar[i].setZero();
-    d.vbar[i].setZero();
-    d.ubar[i].setZero();
-  }
-  for (int i = n - 1; i >= 0; --i) {
-    const Data::OriginInertia& Y = data.Yo[i];
-    Vec6& ab = d.abar[i];
-    Vec6& vb = d.vbar[i];
-    Vec6& ub = d.ubar[i];
-    ab += inertiaTimes(Y, d.u[i]);
-    vb += inertiaTimes(Y, crossMotion(d.u[i], d.v[i])) - crossForce(d.u[i], d.h[i]) +
-          axisCrossForce(model, i, ab) * qd[i];
-    ub += d.f[i];
-    d.phi_a[i] = axisDot(model, i, ab) + model.armature[i] * lambda[i];
-    d.phi_v[i] = axisDot(model, i, vb) + crossMotion(d.v[i], axisTimes(model, i, 1.0)).dot(ab);
-    d.phi_q[i] = -(ab.dot(axisCross(model, i, d.ap[i])) + vb.dot(axisCross(model, i, d.v[i])) +
-                   ub.dot(axisCross(model, i, d.u[i])));
-    const int p = model.parent[i];
-    if (p >= 0) {
-      const SE3& X = data.liMi[i];
-      d.abar[p] += X.actForce(ab);
-      d.vbar[p] += X.actForce(vb);
-      d.ubar[p] += X.actForce(ub);
-    }
-  }
-}
-
-// One tangent sweep of nominalSweeps in the direction e_j of q (kPosition) or of v: the forward
-// tangents are non-zero on the subtree of j only (bodies j..subtreeEnd[j]−1, depth-first order),
-// the adjoints' on the subtree and the ancestors of j. Writes the non-zero entries of column j of
-// phi_qq and row j of phi_qv, phi_qa (kPosition), or column j of phi_vv.
-template <bool kPosition>
-void tangentSweep(const Model& model, const Data& data, SecondDerivativeData& d,
-                  const Eigen::Ref<const VecX>& qd, int j) {
-  const int end = model.subtreeEnd[j];
-  for (int k = j; k < end; ++k) {
-    const SE3& X = data.liMi[k];
-    Vec6& dv = d.dv[k];
-    Vec6& du = d.du[k];
-    Vec6& dap = d.dap[k];
-    if (k == j) {
-      if constexpr (kPosition) {
-        dv = -axisCross(model, k, d.v[k]);
-        du = -axisCross(model, k, d.u[k]);
-        dap = -axisCross(model, k, d.ap[k]);
-      } else {
-        dv = axisTimes(model, k, 1.0);
-        du.setZero();
-        dap.setZero();
-      }
-    } else {
-      const int p = model.parent[k];
-      dv = X.actInvMotion(d.dv[p]);
-      du = X.actInvMotion(d.du[p]);
-      dap = X.actInvMotion(d.da[p]);
-    }
-    const Vec6 sqd = axisTimes(model, k, qd[k]);
-    d.da[k] = dap + crossMotion(dv, sqd);
-    if (!kPosition && k == j) d.da[k] += crossMotion(d.v[k], axisTimes(model, k, 1.0));
-    const Data::OriginInertia& Y = data.Yo[k];
-    d.df[k] =
-        inertiaTimes(Y, d.da[k]) + crossForce(dv, d.h[k]) + crossForce(d.v[k], inertiaTimes(Y, dv));
-    d.dabar[k].setZero();
-    d.dvbar[k].setZero();
-    d.dubar[k].setZero();
-  }
-  for (int i = model.parent[j]; i >= 0; i = model.parent[i]) {
-    d.dabar[i].setZero();
-    d.dvbar[i].setZero();
-    d.dubar[i].setZero();
-  }
-  for (int k = end - 1; k >= j; --k) {
-    const Data::OriginInertia& Y = data.Yo[k];
-    Vec6& dab = d.dabar[k];
-    Vec6& dvb = d.dvbar[k];
-    Vec6& dub = d.dubar[k];
-    const Vec6& dv = d.dv[k];
-    const Vec6& du = d.du[k];
-    dab += inertiaTimes(Y, du);
-    dvb += inertiaTimes(Y, crossMotion(du, d.v[k]) + crossMotion(d.u[k], dv)) -
-           crossForce(du, d.h[k]) - crossForce(d.u[k], inertiaTimes(Y, dv)) +
-           axisCrossForce(model, k, dab) * qd[k];
-    if (!kPosition && k == j) dvb += axisCrossForce(model, k, d.abar[k]);
-    dub += d.df[k];
-    const Vec6 S = axisTimes(model, k, 1.0);
-    const double dgv = axisDot(model, k, dvb) + crossMotion(dv, S).dot(d.abar[k]) +
-                       crossMotion(d.v[k], S).dot(dab);
-    if constexpr (kPosition) {
-      d.phi_qv(j, k) = dgv;
-      d.phi_qa(j, k) = axisDot(model, k, dab);
-      d.phi_qq(k, j) =
-          -(dab.dot(axisCross(model, k, d.ap[k])) + d.abar[k].dot(axisCross(model, k, d.dap[k])) +
-            dvb.dot(axisCross(model, k, d.v[k])) + d.vbar[k].dot(axisCross(model, k, dv)) +
-            dub.dot(axisCross(model, k, d.u[k])) + d.ubar[k].dot(axisCross(model, k, du)));
-    } else {
-      d.phi_vv(k, j) = dgv;
-    }
-    const int p = model.parent[k];
-    if (p < 0) continue;
-    // the transposed transform's own tangent at k = j: ∂(ᵏX_pᵀ x)/∂q_k = ᵏX_pᵀ (S_k ×* x)
-    const SE3& X = data.liMi[k];
-    if (kPosition && k == j) {
-      d.dabar[p] += X.actForce(dab + axisCrossForce(model, k, d.abar[k]));
-      d.dvbar[p] += X.actForce(dvb + axisCrossForce(model, k, d.vbar[k]));
-      d.dubar[p] += X.actForce(dub + axisCrossForce(model, k, d.ubar[k]));
-    } else {
-      d.dabar[p] += X.actForce(dab);
-      d.dvbar[p] += X.actForce(dvb);
-      d.dubar[p] += X.actForce(dub);
-    }
-  }
-  // the ancestors of j: only their adjoints move
-  for (int i = model.parent[j]; i >= 0; i = model.parent[i]) {
-    const Vec6& dab = d.dabar[i];
-    Vec6& dvb = d.dvbar[i];
-    const Vec6& dub = d.dubar[i];
-    dvb += axisCrossForce(model, i, dab) * qd[i];
-    const double dgv =
-        axisDot(model, i, dvb) + crossMotion(d.v[i], axisTimes(model, i, 1.0)).dot(dab);
-    if constexpr (kPosition) {
-      d.phi_qv(j, i) = dgv;
-      d.phi_qa(j, i) = axisDot(model, i, dab);
-      d.phi_qq(i, j) =
-          -(dab.dot(axisCross(model, i, d.ap[i])) + dvb.dot(axisCross(model, i, d.v[i])) +
-            dub.dot(axisCross(model, i, d.u[i])));
-    } else {
-      d.phi_vv(i, j) = dgv;
-    }
-    const int p = model.parent[i];
-    if (p < 0) continue;
-    const SE3& X = data.liMi[i];
-    d.dabar[p] += X.actForce(dab);
-    d.dvbar[p] += X.actForce(dvb);
-    d.dubar[p] += X.actForce(dub);
-  }
+// The 6×6 world-frame inertia of body i (about the world origin) from its placement.
+inline void worldInertia(const Inertia& Ib, const SE3& oMi, Mat6& Y) {
+  const double m = Ib.mass;
+  const Vec3 c = oMi.actPoint(Ib.com);
+  const Mat3 cx = skew(c);
+  Y.topLeftCorner<3, 3>() = oMi.R * Ib.inertiaCom * oMi.R.transpose() - m * cx * cx;
+  Y.topRightCorner<3, 3>() = m * cx;
+  Y.bottomLeftCorner<3, 3>() = -m * cx;
+  Y.bottomRightCorner<3, 3>() = m * Mat3::Identity();
 }
 
 }  // namespace
 
-void rneaWeightedHessian(const Model& model, Data& data, SecondDerivativeData& d2data,
-                         const Eigen::Ref<const VecX>& q, const Eigen::Ref<const VecX>& v,
-                         const Eigen::Ref<const VecX>& a, const Eigen::Ref<const VecX>& lambda,
+// The nominal sweeps, in the world frame (every quantity a world-frame spatial vector about the
+// world origin): the Newton–Euler recursion with the λ-velocities u (forward), then the adjoint
+// of φ = Σ uᵀ f + Σ armature λ a (reverse),
+//   ā_i = Σ_{k in subtree(i)} I_k u_k,  ū_i = Σ_k f_k,
+//   v̄_i = Σ_k [I_k (u_k × v_k) − u_k ×* I_k v_k + (S_k q̇_k) ×* ā_k],
+//   ∂φ/∂a_i = S_iᵀ ā_i + armature_i λ_i,  ∂φ/∂v_i = S_iᵀ v̄_i + (v_i × S_i)ᵀ ā_i,
+//   ∂φ/∂q_i = −[ā_iᵀ (S_i × a_λ(i)) + v̄_iᵀ (S_i × v_i) + ū_iᵀ (S_i × u_i)]
+// (q_i turns the subtree of i about S_i; a_λ(i) includes gravity).
+//
+// Tangents. The derivative in the direction of q_j or v_j, taken in axes that turn with the
+// subtree of j (so that nothing of the subtree changes but what it does not carry along), is the
+// same for every body k of the subtree: δu, δv, and δa_k = α + δv × v_k with
+//   q_j: δu = u_λ × S_j, δv = v_λ × S_j, α = a_λ × S_j + v_λ × δv     (λ = λ(j))
+//   v_j: δu = 0,         δv = S_j,       α = 2 v_λ × S_j.
+// Summed over subtrees, the adjoints' tangents are linear in (δu, δv, α) through composite
+// matrices (Y = Σ I_k, and B, D, F below), and each Hessian entry (i, j) with i in the subtree of
+// j is a few 6-vector dot products with vectors precomputed per body i. For i a strict ancestor
+// of j, the tangents are the subtree root's plus what the edge j → λ(j) turns (S_j ×* ā_j, ...),
+// carried up unchanged except v̄'s velocity-product term.
+void rneaWeightedHessian(const Model& model, Data& data, SecondDerivativeData& d,
+                         const Eigen::Ref<const VecX>& q, const Eigen::Ref<const VecX>& qd,
+                         const Eigen::Ref<const VecX>& qdd, const Eigen::Ref<const VecX>& lambda,
                          const std::vector<Vec6>* fext) {
-  nominalSweeps(model, data, d2data, q, v, a, lambda, fext);
-  for (int j = 0; j < model.nv; ++j) {
-    tangentSweep<true>(model, data, d2data, v, j);
-    tangentSweep<false>(model, data, d2data, v, j);
+  const int n = model.nbodies;
+  const Vec6 a0 = detail::gravityOffset(model);
+  detail::sinCosAll(q, data.sinq, data.cosq);
+  for (int i = 0; i < n; ++i) {
+    Vec6& S = d.S[i];
+    detail::placeBodyTrig(model, data, i, q[i], data.sinq[i], data.cosq[i], S);
+    const int p = model.parent[i];
+    const Vec6 sqd = S * qd[i];
+    if (p >= 0) {
+      d.vp[i] = d.v[p];
+      d.ap[i] = d.a[p];
+      d.up[i] = d.u[p];
+    } else {
+      d.vp[i].setZero();
+      d.ap[i] = a0;
+      d.up[i].setZero();
+    }
+    d.v[i] = d.vp[i] + sqd;
+    d.u[i] = d.up[i] + S * lambda[i];
+    d.a[i] = d.ap[i] + S * qdd[i] + crossMotion(d.vp[i], sqd);
+    Mat6& Y = d.Y[i];
+    if (data.joint[i].massless) {
+      Y.setZero();
+      d.h[i].setZero();
+      d.f[i].setZero();
+      d.B[i].setZero();
+      d.D[i].setZero();
+      d.F[i].setZero();
+    } else {
+      worldInertia(model.inertia[i], data.oMi[i], Y);
+      d.h[i].noalias() = Y * d.v[i];
+      d.f[i].noalias() = Y * d.a[i];
+      d.f[i] += crossForce(d.v[i], d.h[i]);
+      // B = (v×*) I − I (v×) + [h]^f, D = I (u×) − (u×*) I, −E = −I (v×) − [h]^f (the start of
+      // F); (m×*) = −(m×)ᵀ and I = Iᵀ turn (m×*) I into −(I (m×))ᵀ
+      const Mat6 hf = forceCrossMatrix(d.h[i]);
+      Mat6 X;
+      X.noalias() = Y * motionCrossMatrix(d.v[i]);
+      d.B[i] = -X - X.transpose() + hf;
+      d.F[i] = -X - hf;
+      X.noalias() = Y * motionCrossMatrix(d.u[i]);
+      d.D[i] = X + X.transpose();
+    }
+    if (fext) d.f[i] -= data.oMi[i].actForce((*fext)[i]);
+    // body i's own terms of the adjoints (the reverse sweep adds the children's)
+    if (data.joint[i].massless) {
+      d.abar[i].setZero();
+      d.vbar[i].setZero();
+    } else {
+      d.abar[i].noalias() = Y * d.u[i];
+      d.vbar[i].noalias() = Y * crossMotion(d.u[i], d.v[i]);
+      d.vbar[i] -= crossForce(d.u[i], d.h[i]);
+    }
+    d.ubar[i] = d.f[i];
+  }
+  for (int i = n - 1; i >= 0; --i) {
+    const Vec6& S = d.S[i];
+    const Vec6 sqd = S * qd[i];
+    const Mat6& Y = d.Y[i];
+    Vec6& ab = d.abar[i];
+    Vec6& vb = d.vbar[i];
+    Vec6& ub = d.ubar[i];
+    // the children were added: the adjoints and Y, B, D, F are sums over the subtree of i
+    vb += crossForce(sqd, ab);
+    Mat6 X;
+    X.noalias() = d.Y[i] * motionCrossMatrix(sqd);
+    d.F[i] -= X.transpose();  // (S q̇ ×*) Y
+    const Vec6 vxS = crossMotion(d.v[i], S);
+    const Vec6 sa = crossMotion(S, d.ap[i]), sv = crossMotion(S, d.v[i]),
+               su = crossMotion(S, d.u[i]);
+    d.fa[i] = crossForce(S, ab);
+    d.fv[i] = crossForce(S, vb);
+    d.fu[i] = crossForce(S, ub);
+    d.phi_a[i] = S.dot(ab) + model.armature[i] * lambda[i];
+    d.phi_v[i] = S.dot(vb) + vxS.dot(ab);
+    d.phi_q[i] = -(ab.dot(sa) + vb.dot(sv) + ub.dot(su));
+    // the per-body functionals of (δu, δv, α) for the entries (i, j), j an ancestor of i or i
+    const Mat6& B = d.B[i];
+    const Mat6& D = d.D[i];
+    const Mat6& F = d.F[i];
+    d.YS[i].noalias() = Y * S;
+    d.Pv[i].noalias() = F.transpose() * S;
+    d.Pv[i].noalias() += Y * vxS;
+    d.Qv[i].noalias() = D * S;  // D symmetric
+    d.Qv[i] += d.fa[i];
+    d.Pq[i].noalias() = -(Y * sa);
+    d.Pq[i].noalias() -= F.transpose() * sv;
+    d.Pq[i] += d.fu[i];
+    d.Qq[i].noalias() = -(D * sv);
+    d.Qq[i].noalias() -= B.transpose() * su;
+    d.Qq[i] += d.fv[i] + crossForce(d.vp[i], d.fa[i]);
+    d.Rq[i].noalias() = -(Y * su);
+    d.Rq[i] += d.fa[i];
+    d.sa[i] = sa;
+    d.sv[i] = sv;
+    d.su[i] = su;
+    d.vxS[i] = vxS;
+    const int p = model.parent[i];
+    if (p >= 0) {
+      d.abar[p] += ab;
+      d.vbar[p] += vb;
+      d.ubar[p] += ub;
+      d.Y[p] += Y;
+      d.B[p] += B;
+      d.D[p] += D;
+      d.F[p] += F;
+    }
+  }
+  // the columns j: entries (i, j) for i in the subtree of j, then for the ancestors of j
+  for (int j = 0; j < n; ++j) {
+    const Vec6& Sj = d.S[j];
+    const Vec6& vl = d.vp[j];
+    const Vec6 du = crossMotion(d.up[j], Sj);
+    const Vec6 dv = crossMotion(vl, Sj);
+    const Vec6 alpha = crossMotion(d.ap[j], Sj) + crossMotion(vl, dv);
+    const int end = model.subtreeEnd[j];
+    for (int i = j; i < end; ++i) {
+      d.phi_qq(i, j) = d.Pq[i].dot(du) + d.Qq[i].dot(dv) + d.Rq[i].dot(alpha);
+      d.phi_qv(j, i) = d.Pv[i].dot(du) + d.Qv[i].dot(dv);
+      d.phi_qa(j, i) = d.YS[i].dot(du);
+      d.phi_vv(i, j) = d.Qv[i].dot(Sj);
+    }
+    if (model.parent[j] < 0) continue;
+    // q_j: the tangents of ā, ū and v̄ leaving the subtree through the edge j → λ(j)
+    const Vec6 A = d.Y[j] * du + d.fa[j];
+    const Vec6 U = d.Y[j] * alpha + d.B[j] * dv + d.fu[j];
+    const Vec6 V = d.F[j] * du + d.D[j] * dv + d.fv[j];
+    // v_j: ā's tangent vanishes (δu = 0), v̄'s is D_j S_j + S_j ×* ā_j
+    const Vec6 Vv = d.D[j] * Sj + d.fa[j];
+    for (int i = model.parent[j]; i >= 0; i = model.parent[i]) {
+      const Vec6& Si = d.S[i];
+      const Vec6 Vi = V + crossForce(vl - d.vp[i], A);
+      d.phi_qq(i, j) = -(A.dot(d.sa[i]) + Vi.dot(d.sv[i]) + U.dot(d.su[i]));
+      d.phi_qv(j, i) = Si.dot(Vi) + d.vxS[i].dot(A);
+      d.phi_qa(j, i) = Si.dot(A);
+      d.phi_vv(i, j) = Si.dot(Vv);
+    }
   }
 }
 

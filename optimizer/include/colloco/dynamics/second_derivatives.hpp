@@ -50,12 +50,16 @@ struct SecondDerivativeData {
   VecX phi_v;  ///< ∂φ/∂v = (∂τ/∂v)ᵀ λ
   VecX phi_a;  ///< ∂φ/∂a = M λ (armature included)
 
-  // Body-frame sweep quantities of body i (nominal values, then tangents of one direction).
-  std::vector<Vec6> v, a, ap, u, f, h;  ///< velocity, acceleration, parent's acceleration in
-                                        ///< body i's frame, λ-velocity u_i, net force, I_i v_i
-  std::vector<Vec6> abar, vbar, ubar;  ///< adjoints ∂φ/∂a_i, ∂φ/∂v_i, ∂φ/∂u_i (body i's frame)
-  std::vector<Vec6> dv, da, dap, du, df;  ///< tangents of v, a, ap, u, f
-  std::vector<Vec6> dabar, dvbar, dubar;  ///< tangents of the adjoints
+  // World-frame sweep quantities of body i (spatial vectors about the world origin).
+  std::vector<Vec6> S;           ///< joint axis S_i
+  std::vector<Vec6> v, a, u;     ///< velocity, acceleration (with gravity), λ-velocity u_i
+  std::vector<Vec6> vp, ap, up;  ///< the same of the parent (0, gravity offset, 0 at the root)
+  std::vector<Vec6> h, f;        ///< momentum I_i v_i, net force of body i
+  std::vector<Vec6> abar, vbar, ubar;  ///< adjoints ∂φ/∂a_i, ∂φ/∂v_i, ∂φ/∂u_i (subtree sums)
+  std::vector<Vec6> fa, fv, fu;              ///< S_i ×* of the three adjoints
+  std::vector<Vec6> sa, sv, su, vxS;         ///< S_i × a_λ(i), S_i × v_i, S_i × u_i, v_i × S_i
+  std::vector<Mat6> Y, B, D, F;              ///< composite matrices of subtree i (see the source)
+  std::vector<Vec6> YS, Pv, Qv, Pq, Qq, Rq;  ///< per-body functionals of the column tangents
 
   // forwardDynamicsWeightedHessian workspace.
   VecX lambda;  ///< M⁻¹ w, dim nv
