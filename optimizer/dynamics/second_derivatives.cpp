@@ -27,15 +27,59 @@ SecondDerivativeData::SecondDerivativeData(const Model& model) {
 
 namespace {
 
-// The 6×6 matrix of m× for a motion m = [ω; u]: [[ω]x 0; [u]x [ω]x].
-inline Mat6 motionCrossMatrix(const Vec6& m) {
-  Mat6 X;
-  const Mat3 w = skew(m.head<3>());
-  X.topLeftCorner<3, 3>() = w;
-  X.topRightCorner<3, 3>().setZero();
-  X.bottomLeftCorner<3, 3>() = skew(m.tail<3>());
-  X.bottomRightCorner<3, 3>() = w;
-  return X;
+// m1 × m2 for motions, component by component (always inlined, no temporaries).
+__attribute__((always_inline)) inline Vec6 cross(const Vec6& a, const Vec6& b) {
+  Vec6 o;
+  o[0] = a[1] * b[2] - a[2] * b[1];
+  o[1] = a[2] * b[0] - a[0] * b[2];
+  o[2] = a[0] * b[1] - a[1] * b[0];
+  o[3] = a[1] * b[5] - a[2] * b[4] + a[4] * b[2] - a[5] * b[1];
+  o[4] = a[2] * b[3] - a[0] * b[5] + a[5] * b[0] - a[3] * b[2];
+  o[5] = a[0] * b[4] - a[1] * b[3] + a[3] * b[1] - a[4] * b[0];
+  return o;
+}
+
+// m ×* f for a motion m and a force f, component by component.
+__attribute__((always_inline)) inline Vec6 crossF(const Vec6& a, const Vec6& f) {
+  Vec6 o;
+  o[0] = a[1] * f[2] - a[2] * f[1] + a[4] * f[5] - a[5] * f[4];
+  o[1] = a[2] * f[0] - a[0] * f[2] + a[5] * f[3] - a[3] * f[5];
+  o[2] = a[0] * f[1] - a[1] * f[0] + a[3] * f[4] - a[4] * f[3];
+  o[3] = a[1] * f[5] - a[2] * f[4];
+  o[4] = a[2] * f[3] - a[0] * f[5];
+  o[5] = a[0] * f[4] - a[1] * f[3];
+  return o;
+}
+
+// X = Y (m×) for a symmetric spatial inertia Y = [Ya Yb; Ybᵀ Yc] and a motion m = [ω; u], with
+// m× = [W 0; U W] (W = [ω]x, U = [u]x): X = [Ya W + Yb U, Yb W; Ybᵀ W + Yc U, Yc W]. Column k
+// of Z W is Z's columns crossed: (Z W) e_k = Z (ω × e_k).
+template <class Out, class In>
+__attribute__((always_inline)) inline void timesSkew(const In& Z, const Vec3& w, Out&& out) {
+  out.col(0) = Z.col(1) * w.z() - Z.col(2) * w.y();
+  out.col(1) = Z.col(2) * w.x() - Z.col(0) * w.z();
+  out.col(2) = Z.col(0) * w.y() - Z.col(1) * w.x();
+}
+
+template <class Out, class In>
+__attribute__((always_inline)) inline void addTimesSkew(const In& Z, const Vec3& w, Out&& out) {
+  out.col(0) += Z.col(1) * w.z() - Z.col(2) * w.y();
+  out.col(1) += Z.col(2) * w.x() - Z.col(0) * w.z();
+  out.col(2) += Z.col(0) * w.y() - Z.col(1) * w.x();
+}
+
+inline void inertiaTimesCross(const Mat6& Y, const Vec6& m, Mat6& X) {
+  const Vec3 w = m.head<3>(), u = m.tail<3>();
+  const auto Ya = Y.topLeftCorner<3, 3>();
+  const auto Yb = Y.topRightCorner<3, 3>();
+  const auto Ybt = Y.bottomLeftCorner<3, 3>();
+  const auto Yc = Y.bottomRightCorner<3, 3>();
+  timesSkew(Ya, w, X.topLeftCorner<3, 3>());
+  addTimesSkew(Yb, u, X.topLeftCorner<3, 3>());
+  timesSkew(Yb, w, X.topRightCorner<3, 3>());
+  timesSkew(Ybt, w, X.bottomLeftCorner<3, 3>());
+  addTimesSkew(Yc, u, X.bottomLeftCorner<3, 3>());
+  timesSkew(Yc, w, X.bottomRightCorner<3, 3>());
 }
 
 // The 6×6 matrix [h]^f with [h]^f x = x ×* h for a force h = [n; f]: −[[n]x [f]x; [f]x 0].
@@ -104,7 +148,7 @@ void rneaWeightedHessian(const Model& model, Data& data, SecondDerivativeData& d
     }
     d.v[i] = d.vp[i] + sqd;
     d.u[i] = d.up[i] + S * lambda[i];
-    d.a[i] = d.ap[i] + S * qdd[i] + crossMotion(d.vp[i], sqd);
+    d.a[i] = d.ap[i] + S * qdd[i] + cross(d.vp[i], sqd);
     Mat6& Y = d.Y[i];
     if (data.joint[i].massless) {
       Y.setZero();
@@ -117,15 +161,15 @@ void rneaWeightedHessian(const Model& model, Data& data, SecondDerivativeData& d
       worldInertia(model.inertia[i], data.oMi[i], Y);
       d.h[i].noalias() = Y * d.v[i];
       d.f[i].noalias() = Y * d.a[i];
-      d.f[i] += crossForce(d.v[i], d.h[i]);
+      d.f[i] += crossF(d.v[i], d.h[i]);
       // B = (v×*) I − I (v×) + [h]^f, D = I (u×) − (u×*) I, −E = −I (v×) − [h]^f (the start of
       // F); (m×*) = −(m×)ᵀ and I = Iᵀ turn (m×*) I into −(I (m×))ᵀ
       const Mat6 hf = forceCrossMatrix(d.h[i]);
       Mat6 X;
-      X.noalias() = Y * motionCrossMatrix(d.v[i]);
+      inertiaTimesCross(Y, d.v[i], X);
       d.B[i] = -X - X.transpose() + hf;
       d.F[i] = -X - hf;
-      X.noalias() = Y * motionCrossMatrix(d.u[i]);
+      inertiaTimesCross(Y, d.u[i], X);
       d.D[i] = X + X.transpose();
     }
     if (fext) d.f[i] -= data.oMi[i].actForce((*fext)[i]);
@@ -135,8 +179,8 @@ void rneaWeightedHessian(const Model& model, Data& data, SecondDerivativeData& d
       d.vbar[i].setZero();
     } else {
       d.abar[i].noalias() = Y * d.u[i];
-      d.vbar[i].noalias() = Y * crossMotion(d.u[i], d.v[i]);
-      d.vbar[i] -= crossForce(d.u[i], d.h[i]);
+      d.vbar[i].noalias() = Y * cross(d.u[i], d.v[i]);
+      d.vbar[i] -= crossF(d.u[i], d.h[i]);
     }
     d.ubar[i] = d.f[i];
   }
@@ -148,16 +192,15 @@ void rneaWeightedHessian(const Model& model, Data& data, SecondDerivativeData& d
     Vec6& vb = d.vbar[i];
     Vec6& ub = d.ubar[i];
     // the children were added: the adjoints and Y, B, D, F are sums over the subtree of i
-    vb += crossForce(sqd, ab);
+    vb += crossF(sqd, ab);
     Mat6 X;
-    X.noalias() = d.Y[i] * motionCrossMatrix(sqd);
+    inertiaTimesCross(Y, sqd, X);
     d.F[i] -= X.transpose();  // (S q̇ ×*) Y
-    const Vec6 vxS = crossMotion(d.v[i], S);
-    const Vec6 sa = crossMotion(S, d.ap[i]), sv = crossMotion(S, d.v[i]),
-               su = crossMotion(S, d.u[i]);
-    d.fa[i] = crossForce(S, ab);
-    d.fv[i] = crossForce(S, vb);
-    d.fu[i] = crossForce(S, ub);
+    const Vec6 vxS = cross(d.v[i], S);
+    const Vec6 sa = cross(S, d.ap[i]), sv = cross(S, d.v[i]), su = cross(S, d.u[i]);
+    d.fa[i] = crossF(S, ab);
+    d.fv[i] = crossF(S, vb);
+    d.fu[i] = crossF(S, ub);
     d.phi_a[i] = S.dot(ab) + model.armature[i] * lambda[i];
     d.phi_v[i] = S.dot(vb) + vxS.dot(ab);
     d.phi_q[i] = -(ab.dot(sa) + vb.dot(sv) + ub.dot(su));
@@ -175,7 +218,7 @@ void rneaWeightedHessian(const Model& model, Data& data, SecondDerivativeData& d
     d.Pq[i] += d.fu[i];
     d.Qq[i].noalias() = -(D * sv);
     d.Qq[i].noalias() -= B.transpose() * su;
-    d.Qq[i] += d.fv[i] + crossForce(d.vp[i], d.fa[i]);
+    d.Qq[i] += d.fv[i] + crossF(d.vp[i], d.fa[i]);
     d.Rq[i].noalias() = -(Y * su);
     d.Rq[i] += d.fa[i];
     d.sa[i] = sa;
@@ -197,9 +240,9 @@ void rneaWeightedHessian(const Model& model, Data& data, SecondDerivativeData& d
   for (int j = 0; j < n; ++j) {
     const Vec6& Sj = d.S[j];
     const Vec6& vl = d.vp[j];
-    const Vec6 du = crossMotion(d.up[j], Sj);
-    const Vec6 dv = crossMotion(vl, Sj);
-    const Vec6 alpha = crossMotion(d.ap[j], Sj) + crossMotion(vl, dv);
+    const Vec6 du = cross(d.up[j], Sj);
+    const Vec6 dv = cross(vl, Sj);
+    const Vec6 alpha = cross(d.ap[j], Sj) + cross(vl, dv);
     const int end = model.subtreeEnd[j];
     for (int i = j; i < end; ++i) {
       d.phi_qq(i, j) = d.Pq[i].dot(du) + d.Qq[i].dot(dv) + d.Rq[i].dot(alpha);
@@ -216,7 +259,7 @@ void rneaWeightedHessian(const Model& model, Data& data, SecondDerivativeData& d
     const Vec6 Vv = d.D[j] * Sj + d.fa[j];
     for (int i = model.parent[j]; i >= 0; i = model.parent[i]) {
       const Vec6& Si = d.S[i];
-      const Vec6 Vi = V + crossForce(vl - d.vp[i], A);
+      const Vec6 Vi = V + crossF(vl - d.vp[i], A);
       d.phi_qq(i, j) = -(A.dot(d.sa[i]) + Vi.dot(d.sv[i]) + U.dot(d.su[i]));
       d.phi_qv(j, i) = Si.dot(Vi) + d.vxS[i].dot(A);
       d.phi_qa(j, i) = Si.dot(A);

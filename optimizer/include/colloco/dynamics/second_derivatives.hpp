@@ -5,13 +5,17 @@
 //
 // Method. φ(q, v, a) = Σ_i λ_i S_iᵀ F_i (F_i the force transmitted by joint i) equals
 // Σ_i u_iᵀ f_i + Σ_i armature_i λ_i a_i, where f_i = I_i a_i + v_i ×* I_i v_i − fext_i is body
-// i's own net force and u_i = Σ_{j ancestor of i or i} ⁱX_j S_j λ_j is the "velocity" of body i
-// when the joint rates are λ (all in body i's frame). A reverse (adjoint) sweep of this sum over
-// the Newton–Euler recursion gives the gradient ∇φ in O(n); the tangent (forward-mode)
-// linearization of that adjoint sweep in the direction of one coordinate q_j or v_j gives one
-// column of the Hessian, exactly (the derivative of the computation, not a difference quotient).
-// The tangent of a sweep is non-zero only on the subtree of j and the ancestors of j, so a column
-// costs O(size of the subtree + depth) and the whole Hessian O(n·(n + d)) at most.
+// i's own net force and u_i = Σ_{j ancestor of i or i} S_j λ_j is the velocity body i would have
+// with the joint rates λ. A reverse (adjoint) sweep of this sum over the Newton–Euler recursion
+// gives the gradient ∇φ in O(n). Its exact derivative in the direction of one coordinate q_j or
+// v_j (the forward-mode tangent of the adjoint sweep, derived by hand): turning the subtree of j
+// changes, in axes that turn with it, only what the subtree does not carry along, by the same
+// three 6-vectors for every body of the subtree; the adjoints' tangents are then linear in those
+// through subtree composites of 6×6 matrices, so that each Hessian entry (i, j) with i in the
+// subtree of j is a few 6-vector dot products with vectors precomputed per body i, and each
+// entry with i an ancestor of j a few more. Cost O(n) 6×6 products plus O(n·d) dot products
+// (d the depth of the tree), like the first derivatives (Carpentier & Mansard's pattern). All
+// sweep quantities are world-frame spatial vectors about the world origin.
 //
 // Forward dynamics. Differentiating ID(q, v, FD(q, v, τ)) = τ twice and contracting with λ =
 // M⁻¹ w (λ held fixed, M symmetric so λᵀ ∂ID/∂a = wᵀ) gives
@@ -20,11 +24,11 @@
 // Ĉ = ∂²φ/∂z∂a (only its q rows are non-zero: Ĉ_ij = λᵀ ∂M/∂q_i e_j, the block phi_qa) and
 // a_z = [∂q̈/∂q, ∂q̈/∂v, M⁻¹] from abaDerivatives.
 //
-// Every argument q, v, a, tau, lambda, w has dimension model.nv; generalized quantities only (the
-// recursion works in the bodies' frames internally). The floating base is six 1-dof joints like
-// the others, so no Lie-group terms arise. Armature enters M's diagonal only, hence only the
-// gradient, not the Hessian. All functions are allocation-free once the SecondDerivativeData
-// (and the Data, DerivativeData) exist.
+// Every argument q, v, a, tau, lambda, w has dimension model.nv; the outputs are generalized
+// quantities (matrices indexed by coordinates). The floating base is six 1-dof joints like the
+// others, so no Lie-group terms arise. Armature enters M's diagonal only, hence only the gradient,
+// not the Hessian. All functions are allocation-free once the SecondDerivativeData (and the Data,
+// DerivativeData) exist.
 #pragma once
 
 #include <vector>
@@ -70,8 +74,7 @@ struct SecondDerivativeData {
 /// fixed, into d2data.phi_qq, phi_qv, phi_vv and phi_qa (each nv × nv; the a–a and v–a blocks are
 /// zero), and its gradient into d2data.phi_q, phi_v, phi_a (dim nv). Exact to round-off.
 /// fext: nullptr or one spatial force per body in the body's frame, as in rnea(), held fixed in
-/// the body frames. Cost O(n·(n + d)), d the depth of the tree. Uses data.liMi, oMi, sinq, cosq
-/// as workspace (left at q).
+/// the body frames. Uses data.liMi, oMi, sinq, cosq as workspace (left at q).
 void rneaWeightedHessian(const Model& model, Data& data, SecondDerivativeData& d2data,
                          const Eigen::Ref<const VecX>& q, const Eigen::Ref<const VecX>& v,
                          const Eigen::Ref<const VecX>& a, const Eigen::Ref<const VecX>& lambda,
