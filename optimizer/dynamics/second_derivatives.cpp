@@ -20,12 +20,17 @@ SecondDerivativeData::SecondDerivativeData(const Model& model) {
   for (auto* s : {&S,  &v,  &a,  &u,  &vp, &ap,  &up, &h,  &f,  &abar, &vbar, &ubar, &fa,
                   &fv, &fu, &sa, &sv, &su, &vxS, &YS, &Pv, &Qv, &Pq,   &Qq,   &Rq})
     s->assign(n, Vec6::Zero());
-  for (auto* s : {&Y, &B, &D, &F}) s->assign(n, Mat6::Zero());
+  for (auto* s : {&Y, &D, &F}) s->assign(n, Mat6::Zero());
+  B.assign(n, Mat63::Zero());
   lambda = VecX::Zero(n);
   K = MatX::Zero(n, 3 * n);
 }
 
 namespace {
+
+using Mat62 = Eigen::Matrix<double, 6, 2>;
+using Mat64 = Eigen::Matrix<double, 6, 4>;
+using Mat63 = SecondDerivativeData::Mat63;
 
 // m1 × m2 for motions, component by component (always inlined, no temporaries).
 __attribute__((always_inline)) inline Vec6 cross(const Vec6& a, const Vec6& b) {
@@ -154,34 +159,32 @@ void rneaWeightedHessian(const Model& model, Data& data, SecondDerivativeData& d
       Y.setZero();
       d.h[i].setZero();
       d.f[i].setZero();
+      d.abar[i].setZero();
+      d.vbar[i].setZero();
       d.B[i].setZero();
       d.D[i].setZero();
       d.F[i].setZero();
     } else {
       worldInertia(model.inertia[i], data.oMi[i], Y);
-      d.h[i].noalias() = Y * d.v[i];
-      d.f[i].noalias() = Y * d.a[i];
-      d.f[i] += crossF(d.v[i], d.h[i]);
+      Mat64 in, out;
+      in << d.v[i], d.a[i], d.u[i], cross(d.u[i], d.v[i]);
+      out.noalias() = Y * in;
+      d.h[i] = out.col(0);
+      d.f[i] = out.col(1) + crossF(d.v[i], d.h[i]);
+      // body i's own terms of the adjoints (the reverse sweep adds the children's)
+      d.abar[i] = out.col(2);
+      d.vbar[i] = out.col(3) - crossF(d.u[i], d.h[i]);
       // B = (v×*) I − I (v×) + [h]^f, D = I (u×) − (u×*) I, −E = −I (v×) − [h]^f (the start of
       // F); (m×*) = −(m×)ᵀ and I = Iᵀ turn (m×*) I into −(I (m×))ᵀ
       const Mat6 hf = forceCrossMatrix(d.h[i]);
       Mat6 X;
       inertiaTimesCross(Y, d.v[i], X);
-      d.B[i] = -X - X.transpose() + hf;
+      d.B[i] = (-X - X.transpose() + hf).leftCols<3>();  // the right column blocks vanish
       d.F[i] = -X - hf;
       inertiaTimesCross(Y, d.u[i], X);
       d.D[i] = X + X.transpose();
     }
     if (fext) d.f[i] -= data.oMi[i].actForce((*fext)[i]);
-    // body i's own terms of the adjoints (the reverse sweep adds the children's)
-    if (data.joint[i].massless) {
-      d.abar[i].setZero();
-      d.vbar[i].setZero();
-    } else {
-      d.abar[i].noalias() = Y * d.u[i];
-      d.vbar[i].noalias() = Y * cross(d.u[i], d.v[i]);
-      d.vbar[i] -= crossF(d.u[i], d.h[i]);
-    }
     d.ubar[i] = d.f[i];
   }
   for (int i = n - 1; i >= 0; --i) {
@@ -205,22 +208,23 @@ void rneaWeightedHessian(const Model& model, Data& data, SecondDerivativeData& d
     d.phi_v[i] = S.dot(vb) + vxS.dot(ab);
     d.phi_q[i] = -(ab.dot(sa) + vb.dot(sv) + ub.dot(su));
     // the per-body functionals of (δu, δv, α) for the entries (i, j), j an ancestor of i or i
-    const Mat6& B = d.B[i];
+    const Mat63& B = d.B[i];
     const Mat6& D = d.D[i];
     const Mat6& F = d.F[i];
-    d.YS[i].noalias() = Y * S;
-    d.Pv[i].noalias() = F.transpose() * S;
-    d.Pv[i].noalias() += Y * vxS;
-    d.Qv[i].noalias() = D * S;  // D symmetric
-    d.Qv[i] += d.fa[i];
-    d.Pq[i].noalias() = -(Y * sa);
-    d.Pq[i].noalias() -= F.transpose() * sv;
-    d.Pq[i] += d.fu[i];
-    d.Qq[i].noalias() = -(D * sv);
-    d.Qq[i].noalias() -= B.transpose() * su;
-    d.Qq[i] += d.fv[i] + crossF(d.vp[i], d.fa[i]);
-    d.Rq[i].noalias() = -(Y * su);
-    d.Rq[i] += d.fa[i];
+    Mat64 in4, Yin;
+    in4 << S, vxS, sa, su;
+    Yin.noalias() = Y * in4;
+    Mat62 in2, Fin, Din;
+    in2 << S, sv;
+    Fin.noalias() = F.transpose() * in2;
+    Din.noalias() = D * in2;  // D symmetric
+    d.YS[i] = Yin.col(0);
+    d.Pv[i] = Fin.col(0) + Yin.col(1);
+    d.Qv[i] = Din.col(0) + d.fa[i];
+    d.Pq[i] = d.fu[i] - Yin.col(2) - Fin.col(1);
+    d.Qq[i] = d.fv[i] + crossF(d.vp[i], d.fa[i]) - Din.col(1);
+    d.Qq[i].head<3>().noalias() -= B.transpose() * su;
+    d.Rq[i] = d.fa[i] - Yin.col(3);
     d.sa[i] = sa;
     d.sv[i] = sv;
     d.su[i] = su;
@@ -252,11 +256,17 @@ void rneaWeightedHessian(const Model& model, Data& data, SecondDerivativeData& d
     }
     if (model.parent[j] < 0) continue;
     // q_j: the tangents of ā, ū and v̄ leaving the subtree through the edge j → λ(j)
-    const Vec6 A = d.Y[j] * du + d.fa[j];
-    const Vec6 U = d.Y[j] * alpha + d.B[j] * dv + d.fu[j];
-    const Vec6 V = d.F[j] * du + d.D[j] * dv + d.fv[j];
-    // v_j: ā's tangent vanishes (δu = 0), v̄'s is D_j S_j + S_j ×* ā_j
-    const Vec6 Vv = d.D[j] * Sj + d.fa[j];
+    Mat62 in2, Yin;
+    in2 << du, alpha;
+    Yin.noalias() = d.Y[j] * in2;
+    const Vec6 A = Yin.col(0) + d.fa[j];
+    Vec6 U = Yin.col(1) + d.fu[j];
+    U.noalias() += d.B[j] * dv.head<3>();
+    Vec6 V = d.fv[j];
+    V.noalias() += d.F[j] * du;
+    V.noalias() += d.D[j] * dv;
+    // v_j: ā's tangent vanishes (δu = 0), v̄'s is D_j S_j + S_j ×* ā_j = Qv_j
+    const Vec6& Vv = d.Qv[j];
     for (int i = model.parent[j]; i >= 0; i = model.parent[i]) {
       const Vec6& Si = d.S[i];
       const Vec6 Vi = V + crossF(vl - d.vp[i], A);

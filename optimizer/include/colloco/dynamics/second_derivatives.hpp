@@ -60,9 +60,11 @@ struct SecondDerivativeData {
   std::vector<Vec6> vp, ap, up;  ///< the same of the parent (0, gravity offset, 0 at the root)
   std::vector<Vec6> h, f;        ///< momentum I_i v_i, net force of body i
   std::vector<Vec6> abar, vbar, ubar;  ///< adjoints ∂φ/∂a_i, ∂φ/∂v_i, ∂φ/∂u_i (subtree sums)
-  std::vector<Vec6> fa, fv, fu;              ///< S_i ×* of the three adjoints
-  std::vector<Vec6> sa, sv, su, vxS;         ///< S_i × a_λ(i), S_i × v_i, S_i × u_i, v_i × S_i
-  std::vector<Mat6> Y, B, D, F;              ///< composite matrices of subtree i (see the source)
+  std::vector<Vec6> fa, fv, fu;       ///< S_i ×* of the three adjoints
+  std::vector<Vec6> sa, sv, su, vxS;  ///< S_i × a_λ(i), S_i × v_i, S_i × u_i, v_i × S_i
+  using Mat63 = Eigen::Matrix<double, 6, 3>;
+  std::vector<Mat6> Y, D, F;  ///< composite matrices of subtree i (see the source)
+  std::vector<Mat63> B;       ///< the same, left column blocks (the right ones vanish)
   std::vector<Vec6> YS, Pv, Qv, Pq, Qq, Rq;  ///< per-body functionals of the column tangents
 
   // forwardDynamicsWeightedHessian workspace.
