@@ -125,11 +125,25 @@ inline void worldInertia(const Inertia& Ib, const SE3& oMi, Mat6& Y) {
 // same for every body k of the subtree: δu, δv, and δa_k = α + δv × v_k with
 //   q_j: δu = u_λ × S_j, δv = v_λ × S_j, α = a_λ × S_j + v_λ × δv     (λ = λ(j))
 //   v_j: δu = 0,         δv = S_j,       α = 2 v_λ × S_j.
-// Summed over subtrees, the adjoints' tangents are linear in (δu, δv, α) through composite
-// matrices (Y = Σ I_k, and B, D, F below), and each Hessian entry (i, j) with i in the subtree of
-// j is a few 6-vector dot products with vectors precomputed per body i. For i a strict ancestor
-// of j, the tangents are the subtree root's plus what the edge j → λ(j) turns (S_j ×* ā_j, ...),
-// carried up unchanged except v̄'s velocity-product term.
+// (v_j: α includes the velocity-product term v_j × S_j of a_j; v̄_j's adds S_j ×* ā_j at k = j,
+// which S_j annihilates in the subtree and the ancestors receive.) Summed over the subtree of i
+// (i in the subtree of j), with the subtree composites (h_k = I_k v_k, [h]^f x = x ×* h)
+//   Y_i = Σ I_k,
+//   B_i = Σ [(v_k×*) I_k − I_k (v_k×) + [h_k]^f],
+//   D_i = Σ [I_k (u_k×) − (u_k×*) I_k],
+//   F_i = Σ [(S_k q̇_k ×*) Y_k − I_k (v_k×) − [h_k]^f],
+// the adjoints' tangents are δā_i = Y_i δu, δū_i = Y_i α + B_i δv, δv̄_i = F_i δu + D_i δv, and
+// the Hessian entries (i, j), from the tangent of the gradient formulas above,
+//   ∂²φ/∂q_i∂q_j = Pq_i·δu + Qq_i·δv + Rq_i·α,  ∂²φ/∂v_i∂q_j = Pv_i·δu + Qv_i·δv,
+//   ∂²φ/∂a_i∂q_j = (Y_i S_i)·δu,  ∂²φ/∂v_i∂v_j = Qv_i·S_j
+// with the per-body vectors (fa = S_i ×* ā_i, fv, fu likewise, (x×*) = −(x×)ᵀ)
+//   Pq = fu − Y (S × a_λ) − Fᵀ (S × v),  Qq = fv + v_λ ×* fa − D (S × v) − Bᵀ (S × u),
+//   Rq = fa − Y (S × u),  Pv = Fᵀ S + Y (v × S),  Qv = D S + fa   (D is symmetric).
+// For i a strict ancestor of j, the forward tangents vanish and the adjoints' are those leaving
+// the subtree of j through the edge j → λ(j), which turns the subtree's adjoints:
+//   A = Y_j δu + fa_j, U = Y_j α + B_j δv + fu_j, V = F_j δu + D_j δv + fv_j   (q_j),
+// carried up unchanged but for v̄'s velocity-product terms, which add (v_λ(j) − v_λ(i)) ×* A by
+// body i; for v_j they are 0, 0 and Qv_j.
 void rneaWeightedHessian(const Model& model, Data& data, SecondDerivativeData& d,
                          const Eigen::Ref<const VecX>& q, const Eigen::Ref<const VecX>& qd,
                          const Eigen::Ref<const VecX>& qdd, const Eigen::Ref<const VecX>& lambda,
