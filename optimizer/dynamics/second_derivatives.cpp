@@ -14,11 +14,14 @@ SecondDerivativeData::SecondDerivativeData(const Model& model) {
   phi_qv = MatX::Zero(n, n);
   phi_vv = MatX::Zero(n, n);
   phi_qa = MatX::Zero(n, n);
+  phi_vq = MatX::Zero(n, n);
+  phi_aq = MatX::Zero(n, n);
+  W = RowMatX::Zero(n, 36);
   phi_q = VecX::Zero(n);
   phi_v = VecX::Zero(n);
   phi_a = VecX::Zero(n);
-  for (auto* s : {&S,  &v,  &a,  &u,  &vp, &ap,  &up, &h,  &f,  &abar, &vbar, &ubar, &fa,
-                  &fv, &fu, &sa, &sv, &su, &vxS, &YS, &Pv, &Qv, &Pq,   &Qq,   &Rq})
+  for (auto* s : {&S,    &v,    &a,  &u,  &vp, &ap, &up, &h,  &f,   &abar,
+                  &vbar, &ubar, &fa, &fv, &fu, &sa, &sv, &su, &vxS, &Qv})
     s->assign(n, Vec6::Zero());
   for (auto* s : {&Y, &D, &F}) s->assign(n, Mat6::Zero());
   B.assign(n, Mat63::Zero());
@@ -232,14 +235,18 @@ void rneaWeightedHessian(const Model& model, Data& data, SecondDerivativeData& d
     in2 << S, sv;
     Fin.noalias() = F.transpose() * in2;
     Din.noalias() = D * in2;  // D symmetric
-    d.YS[i] = Yin.col(0);
-    d.Pv[i] = Fin.col(0) + Yin.col(1);
+    Vec6 Qq = d.fv[i] + crossF(d.vp[i], d.fa[i]) - Din.col(1);
+    Qq.head<3>().noalias() -= B.transpose() * su;
     d.Qv[i] = Din.col(0) + d.fa[i];
-    d.Pq[i] = d.fu[i] - Yin.col(2) - Fin.col(1);
-    d.Qq[i] = d.fv[i] + crossF(d.vp[i], d.fa[i]) - Din.col(1);
-    d.Qq[i].head<3>().noalias() -= B.transpose() * su;
-    d.Rq[i] = d.fa[i] - Yin.col(3);
-    d.sa[i] = sa;
+    auto W = d.W.row(i);
+    W.segment<6>(0) = d.fu[i] - Yin.col(2) - Fin.col(1);  // Pq
+    W.segment<6>(6) = Qq;
+    W.segment<6>(12) = d.fa[i] - Yin.col(3);     // Rq
+    W.segment<6>(18) = Fin.col(0) + Yin.col(1);  // Pv
+    W.segment<6>(24) = d.Qv[i];
+    W.segment<6>(30) = Yin.col(0);  // Y S
+    // for the entries with j below i: S × a_λ and v_λ × (S × v) (v̄'s velocity products)
+    d.sa[i] = sa + cross(d.vp[i], sv);
     d.sv[i] = sv;
     d.su[i] = su;
     d.vxS[i] = vxS;
@@ -262,11 +269,15 @@ void rneaWeightedHessian(const Model& model, Data& data, SecondDerivativeData& d
     const Vec6 dv = cross(vl, Sj);
     const Vec6 alpha = cross(d.ap[j], Sj) + cross(vl, dv);
     const int end = model.subtreeEnd[j];
+    // the subtree's rows: dot products with the functionals, stored contiguously per body
+    Eigen::Matrix<double, 18, 1> x;
+    x << du, dv, alpha;
     for (int i = j; i < end; ++i) {
-      d.phi_qq(i, j) = d.Pq[i].dot(du) + d.Qq[i].dot(dv) + d.Rq[i].dot(alpha);
-      d.phi_qv(j, i) = d.Pv[i].dot(du) + d.Qv[i].dot(dv);
-      d.phi_qa(j, i) = d.YS[i].dot(du);
-      d.phi_vv(i, j) = d.Qv[i].dot(Sj);
+      const double* w = d.W.row(i).data();
+      d.phi_qq(i, j) = Eigen::Map<const Eigen::Matrix<double, 18, 1>>(w).dot(x);
+      d.phi_vq(i, j) = Eigen::Map<const Eigen::Matrix<double, 12, 1>>(w + 18).dot(x.head<12>());
+      d.phi_vv(i, j) = Eigen::Map<const Vec6>(w + 24).dot(Sj);
+      d.phi_aq(i, j) = Eigen::Map<const Vec6>(w + 30).dot(du);
     }
     if (model.parent[j] < 0) continue;
     // q_j: the tangents of ā, ū and v̄ leaving the subtree through the edge j → λ(j)
@@ -281,15 +292,19 @@ void rneaWeightedHessian(const Model& model, Data& data, SecondDerivativeData& d
     V.noalias() += d.D[j] * dv;
     // v_j: ā's tangent vanishes (δu = 0), v̄'s is D_j S_j + S_j ×* ā_j = Qv_j
     const Vec6& Vv = d.Qv[j];
+    // by body i, v̄'s tangent is V + (v_λ(j) − v_λ(i)) ×* A; −(v_λ(i) ×* A)·x = A·(v_λ(i) × x)
+    // and v_λ(i) × S_i = v_i × S_i
+    V += crossF(vl, A);
     for (int i = model.parent[j]; i >= 0; i = model.parent[i]) {
       const Vec6& Si = d.S[i];
-      const Vec6 Vi = V + crossF(vl - d.vp[i], A);
-      d.phi_qq(i, j) = -(A.dot(d.sa[i]) + Vi.dot(d.sv[i]) + U.dot(d.su[i]));
-      d.phi_qv(j, i) = Si.dot(Vi) + d.vxS[i].dot(A);
-      d.phi_qa(j, i) = Si.dot(A);
+      d.phi_qq(i, j) = -(A.dot(d.sa[i]) + V.dot(d.sv[i]) + U.dot(d.su[i]));
+      d.phi_vq(i, j) = Si.dot(V) + 2.0 * d.vxS[i].dot(A);
+      d.phi_aq(i, j) = Si.dot(A);
       d.phi_vv(i, j) = Si.dot(Vv);
     }
   }
+  d.phi_qv = d.phi_vq.transpose();
+  d.phi_qa = d.phi_aq.transpose();
 }
 
 void forwardDynamicsWeightedHessian(const Model& model, Data& data, DerivativeData& ddata,

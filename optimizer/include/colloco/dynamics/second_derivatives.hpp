@@ -60,12 +60,16 @@ struct SecondDerivativeData {
   std::vector<Vec6> vp, ap, up;  ///< the same of the parent (0, gravity offset, 0 at the root)
   std::vector<Vec6> h, f;        ///< momentum I_i v_i, net force of body i
   std::vector<Vec6> abar, vbar, ubar;  ///< adjoints ∂φ/∂a_i, ∂φ/∂v_i, ∂φ/∂u_i (subtree sums)
-  std::vector<Vec6> fa, fv, fu;       ///< S_i ×* of the three adjoints
-  std::vector<Vec6> sa, sv, su, vxS;  ///< S_i × a_λ(i), S_i × v_i, S_i × u_i, v_i × S_i
+  std::vector<Vec6> fa, fv, fu;  ///< S_i ×* of the three adjoints
+  /// S_i × a_λ(i) + v_λ(i) × (S_i × v_i), S_i × v_i, S_i × u_i, v_i × S_i
+  std::vector<Vec6> sa, sv, su, vxS;
   using Mat63 = Eigen::Matrix<double, 6, 3>;
   std::vector<Mat6> Y, D, F;  ///< composite matrices of subtree i (see the source)
   std::vector<Mat63> B;       ///< the same, left column blocks (the right ones vanish)
-  std::vector<Vec6> YS, Pv, Qv, Pq, Qq, Rq;  ///< per-body functionals of the column tangents
+  std::vector<Vec6> Qv;       ///< a per-body functional (see the source)
+  /// nv × 36: row i = the functionals [Pq Qq Rq Pv Qv Y_i S_i] of body i (see the source)
+  RowMatX W;
+  MatX phi_vq, phi_aq;  ///< phi_qvᵀ and phi_qaᵀ, as the columns j fill them
 
   // forwardDynamicsWeightedHessian workspace.
   VecX lambda;  ///< M⁻¹ w, dim nv
