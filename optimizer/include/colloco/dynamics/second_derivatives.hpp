@@ -49,7 +49,7 @@ struct SecondDerivativeData {
   MatX phi_qv;  ///< ∂²φ/∂q∂v: entry (i, j) = ∂²φ/∂q_i∂v_j
   MatX phi_vv;  ///< ∂²φ/∂v∂v (symmetric; independent of q̈)
   MatX phi_qa;  ///< ∂²φ/∂q∂a: entry (i, j) = λᵀ ∂M/∂q_i e_j (φ_va = φ_aa = 0)
-  // Also of rneaWeightedHessian: the gradient of φ (λᵀ ∂τ/∂q, λᵀ ∂τ/∂v, λᵀ M + ...), each dim nv.
+  // Also of rneaWeightedHessian: the gradient of φ, each dim nv.
   VecX phi_q;  ///< ∂φ/∂q = (∂τ/∂q)ᵀ λ
   VecX phi_v;  ///< ∂φ/∂v = (∂τ/∂v)ᵀ λ
   VecX phi_a;  ///< ∂φ/∂a = M λ (armature included)
@@ -90,7 +90,8 @@ void rneaWeightedHessian(const Model& model, Data& data, SecondDerivativeData& d
 /// (3 nv × 3 nv, symmetric to round-off, blocks ordered q, v, τ; the v–τ and τ–τ blocks are
 /// zero). q̈ = aba(q, v, τ, fext), fext as in rneaWeightedHessian. Calls abaDerivatives (so data
 /// and ddata hold q̈ = data.qdd, M, its factor and ∂q̈/∂(q, v, τ) at this state afterwards) and
-/// rneaWeightedHessian at a = q̈, λ = M⁻¹ w (d2data.lambda). H must be 3 nv × 3 nv.
+/// rneaWeightedHessian at a = q̈, λ = M⁻¹ w (d2data.lambda). Entry (r, c) of H has the units of
+/// w·q̈ divided by those of z_r and z_c. Throws std::invalid_argument unless H is 3 nv × 3 nv.
 void forwardDynamicsWeightedHessian(const Model& model, Data& data, DerivativeData& ddata,
                                     SecondDerivativeData& d2data, const Eigen::Ref<const VecX>& q,
                                     const Eigen::Ref<const VecX>& v,
