@@ -27,6 +27,7 @@ SecondDerivativeData::SecondDerivativeData(const Model& model) {
   B.assign(n, Mat63::Zero());
   lambda = VecX::Zero(n);
   K = MatX::Zero(n, 3 * n);
+  Pt = MatX::Zero(n, n);
 }
 
 namespace {
@@ -110,6 +111,13 @@ inline void worldInertia(const Inertia& Ib, const SE3& oMi, Mat6& Y) {
   Y.topRightCorner<3, 3>() = m * cx;
   Y.bottomLeftCorner<3, 3>() = -m * cx;
   Y.bottomRightCorner<3, 3>() = m * Mat3::Identity();
+}
+
+// Calls f(j) for every coordinate j related to c: c's ancestors, c and the bodies of its subtree.
+template <class Fn>
+inline void forRelated(const Model& model, int c, Fn&& f) {
+  for (int j = model.parent[c]; j >= 0; j = model.parent[j]) f(j);
+  for (int j = c; j < model.subtreeEnd[c]; ++j) f(j);
 }
 
 }  // namespace
@@ -319,12 +327,36 @@ void forwardDynamicsWeightedHessian(const Model& model, Data& data, DerivativeDa
   abaDerivatives(model, data, ddata, q, v, tau, fext);
   d2data.lambda.noalias() = ddata.dqdd_dtau * w;  // M⁻¹ w (M⁻¹ symmetric)
   rneaWeightedHessian(model, data, d2data, q, v, data.qdd, d2data.lambda, fext);
-  // K = C a_z with C = phi_qa; H = −(∇²φ + Ĉ a_z + a_zᵀ Ĉᵀ), Ĉ = [C; 0; 0]
-  const MatX& C = d2data.phi_qa;
+  // K = C a_z with C = phi_qa and a_z = M⁻¹ [−∂τ/∂q, −∂τ/∂v, I], as P [−∂τ/∂q, −∂τ/∂v, I] with
+  // P = C M⁻¹. C, ∂τ/∂q and ∂τ/∂v vanish between bodies on different branches, so that each
+  // column of Pᵀ = M⁻¹ Cᵀ and of P ∂τ/∂x is a sum of columns of M⁻¹ (resp. P) over the
+  // coordinates related to it (ancestors, itself, its subtree).
+  const MatX& Minv = ddata.dqdd_dtau;
+  MatX& Pt = d2data.Pt;
   MatX& K = d2data.K;
-  K.leftCols(n).noalias() = C * ddata.dqdd_dq;
-  K.middleCols(n, n).noalias() = C * ddata.dqdd_dv;
-  K.rightCols(n).noalias() = C * ddata.dqdd_dtau;
+  for (int c = 0; c < n; ++c) {
+    double* __restrict out = Pt.col(c).data();
+    for (int r = 0; r < n; ++r) out[r] = 0.0;
+    forRelated(model, c, [&](int j) {
+      const double s = d2data.phi_aq(j, c);
+      const double* __restrict m = Minv.col(j).data();
+      for (int r = 0; r < n; ++r) out[r] += s * m[r];
+    });
+  }
+  K.rightCols(n) = Pt.transpose();  // P
+  for (int c = 0; c < n; ++c) {
+    double* __restrict kq = K.col(c).data();
+    double* __restrict kv = K.col(n + c).data();
+    for (int r = 0; r < n; ++r) kq[r] = kv[r] = 0.0;
+    forRelated(model, c, [&](int j) {
+      const double sq = ddata.dtau_dq(j, c), sv = ddata.dtau_dv(j, c);
+      const double* __restrict pj = K.col(2 * n + j).data();
+      for (int r = 0; r < n; ++r) {
+        kq[r] -= sq * pj[r];
+        kv[r] -= sv * pj[r];
+      }
+    });
+  }
   H.topLeftCorner(n, n) = -(d2data.phi_qq + K.leftCols(n) + K.leftCols(n).transpose());
   H.block(0, n, n, n) = -(d2data.phi_qv + K.middleCols(n, n));
   H.block(n, 0, n, n) = H.block(0, n, n, n).transpose();

@@ -74,6 +74,7 @@ struct SecondDerivativeData {
   // forwardDynamicsWeightedHessian workspace.
   VecX lambda;  ///< M⁻¹ w, dim nv
   MatX K;       ///< phi_qa · [∂q̈/∂q, ∂q̈/∂v, M⁻¹], nv × 3 nv
+  MatX Pt;      ///< (phi_qa M⁻¹)ᵀ, nv × nv
 };
 
 /// Hessian of the weighted inverse dynamics φ(q, v, a) = λᵀ rnea(q, v, a, fext) with λ held
