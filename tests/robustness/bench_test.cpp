@@ -45,10 +45,11 @@ TEST(BenchRobustness, ReportsRatesOfOneThreadAndEveryCore) {
   EXPECT_LE(j["pass_rate"].get<double>(), 1.0);
 }
 
-// `colloco bench dynamics --json`: per benchmark model, colloco's ABA, RNEA, CRBA and derivatives
-// and MuJoCo's forward pass, mass matrix and inverse dynamics, and Bullet's inverse dynamics and
-// mass matrix, on the same model, each a positive time, with the ratios the report states, and
-// Bullet's results equal to colloco's at the benchmark's state (round-off apart).
+// `colloco bench dynamics --json`: per benchmark model, colloco's ABA, RNEA, CRBA, derivatives
+// and weighted forward-dynamics Hessian, and MuJoCo's forward pass, mass matrix and inverse
+// dynamics, and Bullet's inverse dynamics and mass matrix, on the same model, each a positive time,
+// with the ratios the report states, and Bullet's results equal to colloco's at the benchmark's
+// state (round-off apart).
 TEST(BenchDynamics, ReportsEngineMujocoAndBulletTimes) {
   const std::string buildType = COLLOCO_BUILD_TYPE;
   const auto r = test::runCommand(test::collocoBinary() + " bench dynamics --json");
