@@ -45,10 +45,11 @@ TEST(BenchRobustness, ReportsRatesOfOneThreadAndEveryCore) {
   EXPECT_LE(j["pass_rate"].get<double>(), 1.0);
 }
 
-// `colloco bench dynamics --json`: per benchmark model, colloco's ABA, RNEA, CRBA and derivatives
-// and MuJoCo's forward pass, mass matrix and inverse dynamics, and Bullet's inverse dynamics and
-// mass matrix, on the same model, each a positive time, with the ratios the report states, and
-// Bullet's results equal to colloco's at the benchmark's state (round-off apart).
+// `colloco bench dynamics --json`: per benchmark model, colloco's ABA, RNEA, CRBA, derivatives
+// and weighted forward-dynamics Hessian, and MuJoCo's forward pass, mass matrix and inverse
+// dynamics, and Bullet's inverse dynamics and mass matrix, on the same model, each a positive time,
+// with the ratios the report states, and Bullet's results equal to colloco's at the benchmark's
+// state (round-off apart).
 TEST(BenchDynamics, ReportsEngineMujocoAndBulletTimes) {
   const std::string buildType = COLLOCO_BUILD_TYPE;
   const auto r = test::runCommand(test::collocoBinary() + " bench dynamics --json");
@@ -76,6 +77,9 @@ TEST(BenchDynamics, ReportsEngineMujocoAndBulletTimes) {
                 m["bullet_mass_matrix_us"].get<double>() / m["crba_us"].get<double>(), 1e-9);
     EXPECT_GE(m["bullet_max_relative_difference"].get<double>(), 0.0) << m["model"];
     EXPECT_LT(m["bullet_max_relative_difference"].get<double>(), 1e-10) << m["model"];
+    EXPECT_GT(m["second_derivatives_us"].get<double>(), 0.0) << m["model"];
+    EXPECT_NEAR(m["second_derivatives_over_aba"].get<double>(),
+                m["second_derivatives_us"].get<double>() / m["aba_us"].get<double>(), 1e-9);
     floating += m["model"] == "quadruped18" || m["model"] == "floating38";
   }
   EXPECT_EQ(floating, 2);

@@ -1,0 +1,370 @@
+#include "colloco/dynamics/second_derivatives.hpp"
+
+#include <stdexcept>
+
+#include "joint.hpp"
+#include "sincos.hpp"
+
+namespace colloco {
+
+SecondDerivativeData::SecondDerivativeData(const Model& model) {
+  const int n = model.nv;
+  // entries between bodies on different branches are never written: they stay zero
+  phi_qq = MatX::Zero(n, n);
+  phi_qv = MatX::Zero(n, n);
+  phi_vv = MatX::Zero(n, n);
+  phi_qa = MatX::Zero(n, n);
+  phi_vq = MatX::Zero(n, n);
+  phi_aq = MatX::Zero(n, n);
+  W = RowMatX::Zero(n, 36);
+  phi_q = VecX::Zero(n);
+  phi_v = VecX::Zero(n);
+  phi_a = VecX::Zero(n);
+  for (auto* s : {&S,    &v,    &a,  &u,  &vp, &ap, &up, &h,  &f,   &abar,
+                  &vbar, &ubar, &fa, &fv, &fu, &sa, &sv, &su, &vxS, &Qv})
+    s->assign(n, Vec6::Zero());
+  for (auto* s : {&Y, &D, &F}) s->assign(n, Mat6::Zero());
+  B.assign(n, Mat63::Zero());
+  lambda = VecX::Zero(n);
+  K = MatX::Zero(n, 3 * n);
+  Pt = MatX::Zero(n, n);
+}
+
+namespace {
+
+using Mat62 = Eigen::Matrix<double, 6, 2>;
+using Mat64 = Eigen::Matrix<double, 6, 4>;
+using Mat63 = SecondDerivativeData::Mat63;
+
+// m1 × m2 for motions, component by component (always inlined, no temporaries).
+__attribute__((always_inline)) inline Vec6 cross(const Vec6& a, const Vec6& b) {
+  Vec6 o;
+  o[0] = a[1] * b[2] - a[2] * b[1];
+  o[1] = a[2] * b[0] - a[0] * b[2];
+  o[2] = a[0] * b[1] - a[1] * b[0];
+  o[3] = a[1] * b[5] - a[2] * b[4] + a[4] * b[2] - a[5] * b[1];
+  o[4] = a[2] * b[3] - a[0] * b[5] + a[5] * b[0] - a[3] * b[2];
+  o[5] = a[0] * b[4] - a[1] * b[3] + a[3] * b[1] - a[4] * b[0];
+  return o;
+}
+
+// m ×* f for a motion m and a force f, component by component.
+__attribute__((always_inline)) inline Vec6 crossF(const Vec6& a, const Vec6& f) {
+  Vec6 o;
+  o[0] = a[1] * f[2] - a[2] * f[1] + a[4] * f[5] - a[5] * f[4];
+  o[1] = a[2] * f[0] - a[0] * f[2] + a[5] * f[3] - a[3] * f[5];
+  o[2] = a[0] * f[1] - a[1] * f[0] + a[3] * f[4] - a[4] * f[3];
+  o[3] = a[1] * f[5] - a[2] * f[4];
+  o[4] = a[2] * f[3] - a[0] * f[5];
+  o[5] = a[0] * f[4] - a[1] * f[3];
+  return o;
+}
+
+// X = Y (m×) for a symmetric spatial inertia Y = [Ya Yb; Ybᵀ Yc] and a motion m = [ω; u], with
+// m× = [W 0; U W] (W = [ω]x, U = [u]x): X = [Ya W + Yb U, Yb W; Ybᵀ W + Yc U, Yc W]. Column k
+// of Z W is Z's columns crossed: (Z W) e_k = Z (ω × e_k).
+template <class Out, class In>
+__attribute__((always_inline)) inline void timesSkew(const In& Z, const Vec3& w, Out&& out) {
+  out.col(0) = Z.col(1) * w.z() - Z.col(2) * w.y();
+  out.col(1) = Z.col(2) * w.x() - Z.col(0) * w.z();
+  out.col(2) = Z.col(0) * w.y() - Z.col(1) * w.x();
+}
+
+template <class Out, class In>
+__attribute__((always_inline)) inline void addTimesSkew(const In& Z, const Vec3& w, Out&& out) {
+  out.col(0) += Z.col(1) * w.z() - Z.col(2) * w.y();
+  out.col(1) += Z.col(2) * w.x() - Z.col(0) * w.z();
+  out.col(2) += Z.col(0) * w.y() - Z.col(1) * w.x();
+}
+
+inline void inertiaTimesCross(const Mat6& Y, const Vec6& m, Mat6& X) {
+  const Vec3 w = m.head<3>(), u = m.tail<3>();
+  const auto Ya = Y.topLeftCorner<3, 3>();
+  const auto Yb = Y.topRightCorner<3, 3>();
+  const auto Ybt = Y.bottomLeftCorner<3, 3>();
+  const auto Yc = Y.bottomRightCorner<3, 3>();
+  timesSkew(Ya, w, X.topLeftCorner<3, 3>());
+  addTimesSkew(Yb, u, X.topLeftCorner<3, 3>());
+  timesSkew(Yb, w, X.topRightCorner<3, 3>());
+  timesSkew(Ybt, w, X.bottomLeftCorner<3, 3>());
+  addTimesSkew(Yc, u, X.bottomLeftCorner<3, 3>());
+  timesSkew(Yc, w, X.bottomRightCorner<3, 3>());
+}
+
+// The 6×6 matrix [h]^f with [h]^f x = x ×* h for a force h = [n; f]: −[[n]x [f]x; [f]x 0].
+inline Mat6 forceCrossMatrix(const Vec6& h) {
+  Mat6 X;
+  const Mat3 f = skew(h.tail<3>());
+  X.topLeftCorner<3, 3>() = -skew(h.head<3>());
+  X.topRightCorner<3, 3>() = -f;
+  X.bottomLeftCorner<3, 3>() = -f;
+  X.bottomRightCorner<3, 3>().setZero();
+  return X;
+}
+
+// The 6×6 world-frame inertia of body i (about the world origin) from its placement.
+inline void worldInertia(const Inertia& Ib, const SE3& oMi, Mat6& Y) {
+  const double m = Ib.mass;
+  const Vec3 c = oMi.actPoint(Ib.com);
+  const Mat3 cx = skew(c);
+  Y.topLeftCorner<3, 3>() = oMi.R * Ib.inertiaCom * oMi.R.transpose() - m * cx * cx;
+  Y.topRightCorner<3, 3>() = m * cx;
+  Y.bottomLeftCorner<3, 3>() = -m * cx;
+  Y.bottomRightCorner<3, 3>() = m * Mat3::Identity();
+}
+
+// Calls f(j) for every coordinate j related to c: c's ancestors, c and the bodies of its subtree.
+template <class Fn>
+inline void forRelated(const Model& model, int c, Fn&& f) {
+  for (int j = model.parent[c]; j >= 0; j = model.parent[j]) f(j);
+  for (int j = c; j < model.subtreeEnd[c]; ++j) f(j);
+}
+
+}  // namespace
+
+// The nominal sweeps, in the world frame (every quantity a world-frame spatial vector about the
+// world origin): the Newton–Euler recursion with the λ-velocities u (forward), then the adjoint
+// of φ = Σ uᵀ f + Σ armature λ a (reverse),
+//   ā_i = Σ_{k in subtree(i)} I_k u_k,  ū_i = Σ_k f_k,
+//   v̄_i = Σ_k [I_k (u_k × v_k) − u_k ×* I_k v_k + (S_k q̇_k) ×* ā_k],
+//   ∂φ/∂a_i = S_iᵀ ā_i + armature_i λ_i,  ∂φ/∂v_i = S_iᵀ v̄_i + (v_i × S_i)ᵀ ā_i,
+//   ∂φ/∂q_i = −[ā_iᵀ (S_i × a_λ(i)) + v̄_iᵀ (S_i × v_i) + ū_iᵀ (S_i × u_i)]
+// (q_i turns the subtree of i about S_i; a_λ(i) includes gravity).
+//
+// Tangents. The derivative in the direction of q_j or v_j, taken in axes that turn with the
+// subtree of j (so that nothing of the subtree changes but what it does not carry along), is the
+// same for every body k of the subtree: δu, δv, and δa_k = α + δv × v_k with
+//   q_j: δu = u_λ × S_j, δv = v_λ × S_j, α = a_λ × S_j + v_λ × δv     (λ = λ(j))
+//   v_j: δu = 0,         δv = S_j,       α = 2 v_λ × S_j.
+// (v_j: α includes the velocity-product term v_j × S_j of a_j; v̄_j's adds S_j ×* ā_j at k = j,
+// which S_j annihilates in the subtree and the ancestors receive.) Summed over the subtree of i
+// (i in the subtree of j), with the subtree composites (h_k = I_k v_k, [h]^f x = x ×* h)
+//   Y_i = Σ I_k,
+//   B_i = Σ [(v_k×*) I_k − I_k (v_k×) + [h_k]^f],
+//   D_i = Σ [I_k (u_k×) − (u_k×*) I_k],
+//   F_i = Σ [(S_k q̇_k ×*) Y_k − I_k (v_k×) − [h_k]^f],
+// the adjoints' tangents are δā_i = Y_i δu, δū_i = Y_i α + B_i δv, δv̄_i = F_i δu + D_i δv, and
+// the Hessian entries (i, j), from the tangent of the gradient formulas above,
+//   ∂²φ/∂q_i∂q_j = Pq_i·δu + Qq_i·δv + Rq_i·α,  ∂²φ/∂v_i∂q_j = Pv_i·δu + Qv_i·δv,
+//   ∂²φ/∂a_i∂q_j = (Y_i S_i)·δu,  ∂²φ/∂v_i∂v_j = Qv_i·S_j
+// with the per-body vectors (fa = S_i ×* ā_i, fv, fu likewise, (x×*) = −(x×)ᵀ)
+//   Pq = fu − Y (S × a_λ) − Fᵀ (S × v),  Qq = fv + v_λ ×* fa − D (S × v) − Bᵀ (S × u),
+//   Rq = fa − Y (S × u),  Pv = Fᵀ S + Y (v × S),  Qv = D S + fa   (D is symmetric).
+// For i a strict ancestor of j, the forward tangents vanish and the adjoints' are those leaving
+// the subtree of j through the edge j → λ(j), which turns the subtree's adjoints:
+//   A = Y_j δu + fa_j, U = Y_j α + B_j δv + fu_j, V = F_j δu + D_j δv + fv_j   (q_j),
+// carried up unchanged but for v̄'s velocity-product terms, which add (v_λ(j) − v_λ(i)) ×* A by
+// body i; for v_j they are 0, 0 and Qv_j.
+void rneaWeightedHessian(const Model& model, Data& data, SecondDerivativeData& d,
+                         const Eigen::Ref<const VecX>& q, const Eigen::Ref<const VecX>& qd,
+                         const Eigen::Ref<const VecX>& qdd, const Eigen::Ref<const VecX>& lambda,
+                         const std::vector<Vec6>* fext) {
+  const int n = model.nbodies;
+  const Vec6 a0 = detail::gravityOffset(model);
+  detail::sinCosAll(q, data.sinq, data.cosq);
+  for (int i = 0; i < n; ++i) {
+    Vec6& S = d.S[i];
+    detail::placeBodyTrig(model, data, i, q[i], data.sinq[i], data.cosq[i], S);
+    const int p = model.parent[i];
+    const Vec6 sqd = S * qd[i];
+    if (p >= 0) {
+      d.vp[i] = d.v[p];
+      d.ap[i] = d.a[p];
+      d.up[i] = d.u[p];
+    } else {
+      d.vp[i].setZero();
+      d.ap[i] = a0;
+      d.up[i].setZero();
+    }
+    d.v[i] = d.vp[i] + sqd;
+    d.u[i] = d.up[i] + S * lambda[i];
+    d.a[i] = d.ap[i] + S * qdd[i] + cross(d.vp[i], sqd);
+    Mat6& Y = d.Y[i];
+    if (data.joint[i].massless) {
+      Y.setZero();
+      d.h[i].setZero();
+      d.f[i].setZero();
+      d.abar[i].setZero();
+      d.vbar[i].setZero();
+      d.B[i].setZero();
+      d.D[i].setZero();
+      d.F[i].setZero();
+    } else {
+      worldInertia(model.inertia[i], data.oMi[i], Y);
+      Mat64 in, out;
+      in << d.v[i], d.a[i], d.u[i], cross(d.u[i], d.v[i]);
+      out.noalias() = Y * in;
+      d.h[i] = out.col(0);
+      d.f[i] = out.col(1) + crossF(d.v[i], d.h[i]);
+      // body i's own terms of the adjoints (the reverse sweep adds the children's)
+      d.abar[i] = out.col(2);
+      d.vbar[i] = out.col(3) - crossF(d.u[i], d.h[i]);
+      // B = (v×*) I − I (v×) + [h]^f, D = I (u×) − (u×*) I, −E = −I (v×) − [h]^f (the start of
+      // F); (m×*) = −(m×)ᵀ and I = Iᵀ turn (m×*) I into −(I (m×))ᵀ
+      const Mat6 hf = forceCrossMatrix(d.h[i]);
+      Mat6 X;
+      inertiaTimesCross(Y, d.v[i], X);
+      d.B[i] = (-X - X.transpose() + hf).leftCols<3>();  // the right column blocks vanish
+      d.F[i] = -X - hf;
+      inertiaTimesCross(Y, d.u[i], X);
+      d.D[i] = X + X.transpose();
+    }
+    if (fext) d.f[i] -= data.oMi[i].actForce((*fext)[i]);
+    d.ubar[i] = d.f[i];
+  }
+  for (int i = n - 1; i >= 0; --i) {
+    const Vec6& S = d.S[i];
+    const Vec6 sqd = S * qd[i];
+    const Mat6& Y = d.Y[i];
+    Vec6& ab = d.abar[i];
+    Vec6& vb = d.vbar[i];
+    Vec6& ub = d.ubar[i];
+    // the children were added: the adjoints and Y, B, D, F are sums over the subtree of i
+    vb += crossF(sqd, ab);
+    Mat6 X;
+    inertiaTimesCross(Y, sqd, X);
+    d.F[i] -= X.transpose();  // (S q̇ ×*) Y
+    const Vec6 vxS = cross(d.v[i], S);
+    const Vec6 sa = cross(S, d.ap[i]), sv = cross(S, d.v[i]), su = cross(S, d.u[i]);
+    d.fa[i] = crossF(S, ab);
+    d.fv[i] = crossF(S, vb);
+    d.fu[i] = crossF(S, ub);
+    d.phi_a[i] = S.dot(ab) + model.armature[i] * lambda[i];
+    d.phi_v[i] = S.dot(vb) + vxS.dot(ab);
+    d.phi_q[i] = -(ab.dot(sa) + vb.dot(sv) + ub.dot(su));
+    // the per-body functionals of (δu, δv, α) for the entries (i, j), j an ancestor of i or i
+    const Mat63& B = d.B[i];
+    const Mat6& D = d.D[i];
+    const Mat6& F = d.F[i];
+    Mat64 in4, Yin;
+    in4 << S, vxS, sa, su;
+    Yin.noalias() = Y * in4;
+    Mat62 in2, Fin, Din;
+    in2 << S, sv;
+    Fin.noalias() = F.transpose() * in2;
+    Din.noalias() = D * in2;  // D symmetric
+    Vec6 Qq = d.fv[i] + crossF(d.vp[i], d.fa[i]) - Din.col(1);
+    Qq.head<3>().noalias() -= B.transpose() * su;
+    d.Qv[i] = Din.col(0) + d.fa[i];
+    auto W = d.W.row(i);
+    W.segment<6>(0) = d.fu[i] - Yin.col(2) - Fin.col(1);  // Pq
+    W.segment<6>(6) = Qq;
+    W.segment<6>(12) = d.fa[i] - Yin.col(3);     // Rq
+    W.segment<6>(18) = Fin.col(0) + Yin.col(1);  // Pv
+    W.segment<6>(24) = d.Qv[i];
+    W.segment<6>(30) = Yin.col(0);  // Y S
+    // for the entries with j below i: S × a_λ and v_λ × (S × v) (v̄'s velocity products)
+    d.sa[i] = sa + cross(d.vp[i], sv);
+    d.sv[i] = sv;
+    d.su[i] = su;
+    d.vxS[i] = vxS;
+    const int p = model.parent[i];
+    if (p >= 0) {
+      d.abar[p] += ab;
+      d.vbar[p] += vb;
+      d.ubar[p] += ub;
+      d.Y[p] += Y;
+      d.B[p] += B;
+      d.D[p] += D;
+      d.F[p] += F;
+    }
+  }
+  // the columns j: entries (i, j) for i in the subtree of j, then for the ancestors of j
+  for (int j = 0; j < n; ++j) {
+    const Vec6& Sj = d.S[j];
+    const Vec6& vl = d.vp[j];
+    const Vec6 du = cross(d.up[j], Sj);
+    const Vec6 dv = cross(vl, Sj);
+    const Vec6 alpha = cross(d.ap[j], Sj) + cross(vl, dv);
+    const int end = model.subtreeEnd[j];
+    // the subtree's rows: dot products with the functionals, stored contiguously per body
+    Eigen::Matrix<double, 18, 1> x;
+    x << du, dv, alpha;
+    for (int i = j; i < end; ++i) {
+      const double* w = d.W.row(i).data();
+      d.phi_qq(i, j) = Eigen::Map<const Eigen::Matrix<double, 18, 1>>(w).dot(x);
+      d.phi_vq(i, j) = Eigen::Map<const Eigen::Matrix<double, 12, 1>>(w + 18).dot(x.head<12>());
+      d.phi_vv(i, j) = Eigen::Map<const Vec6>(w + 24).dot(Sj);
+      d.phi_aq(i, j) = Eigen::Map<const Vec6>(w + 30).dot(du);
+    }
+    if (model.parent[j] < 0) continue;
+    // q_j: the tangents of ā, ū and v̄ leaving the subtree through the edge j → λ(j)
+    Mat62 in2, Yin;
+    in2 << du, alpha;
+    Yin.noalias() = d.Y[j] * in2;
+    const Vec6 A = Yin.col(0) + d.fa[j];
+    Vec6 U = Yin.col(1) + d.fu[j];
+    U.noalias() += d.B[j] * dv.head<3>();
+    Vec6 V = d.fv[j];
+    V.noalias() += d.F[j] * du;
+    V.noalias() += d.D[j] * dv;
+    // v_j: ā's tangent vanishes (δu = 0), v̄'s is D_j S_j + S_j ×* ā_j = Qv_j
+    const Vec6& Vv = d.Qv[j];
+    // by body i, v̄'s tangent is V + (v_λ(j) − v_λ(i)) ×* A; −(v_λ(i) ×* A)·x = A·(v_λ(i) × x)
+    // and v_λ(i) × S_i = v_i × S_i
+    V += crossF(vl, A);
+    for (int i = model.parent[j]; i >= 0; i = model.parent[i]) {
+      const Vec6& Si = d.S[i];
+      d.phi_qq(i, j) = -(A.dot(d.sa[i]) + V.dot(d.sv[i]) + U.dot(d.su[i]));
+      d.phi_vq(i, j) = Si.dot(V) + 2.0 * d.vxS[i].dot(A);
+      d.phi_aq(i, j) = Si.dot(A);
+      d.phi_vv(i, j) = Si.dot(Vv);
+    }
+  }
+  d.phi_qv = d.phi_vq.transpose();
+  d.phi_qa = d.phi_aq.transpose();
+}
+
+void forwardDynamicsWeightedHessian(const Model& model, Data& data, DerivativeData& ddata,
+                                    SecondDerivativeData& d2data, const Eigen::Ref<const VecX>& q,
+                                    const Eigen::Ref<const VecX>& v,
+                                    const Eigen::Ref<const VecX>& tau,
+                                    const Eigen::Ref<const VecX>& w, Eigen::Ref<MatX> H,
+                                    const std::vector<Vec6>* fext) {
+  const int n = model.nv;
+  if (H.rows() != 3 * n || H.cols() != 3 * n)
+    throw std::invalid_argument("forwardDynamicsWeightedHessian: H must be 3 nv x 3 nv");
+  abaDerivatives(model, data, ddata, q, v, tau, fext);
+  d2data.lambda.noalias() = ddata.dqdd_dtau * w;  // M⁻¹ w (M⁻¹ symmetric)
+  rneaWeightedHessian(model, data, d2data, q, v, data.qdd, d2data.lambda, fext);
+  // K = C a_z with C = phi_qa and a_z = M⁻¹ [−∂τ/∂q, −∂τ/∂v, I], as P [−∂τ/∂q, −∂τ/∂v, I] with
+  // P = C M⁻¹. C, ∂τ/∂q and ∂τ/∂v vanish between bodies on different branches, so that each
+  // column of Pᵀ = M⁻¹ Cᵀ and of P ∂τ/∂x is a sum of columns of M⁻¹ (resp. P) over the
+  // coordinates related to it (ancestors, itself, its subtree).
+  const MatX& Minv = ddata.dqdd_dtau;
+  MatX& Pt = d2data.Pt;
+  MatX& K = d2data.K;
+  for (int c = 0; c < n; ++c) {
+    double* __restrict out = Pt.col(c).data();
+    for (int r = 0; r < n; ++r) out[r] = 0.0;
+    forRelated(model, c, [&](int j) {
+      const double s = d2data.phi_aq(j, c);
+      const double* __restrict m = Minv.col(j).data();
+      for (int r = 0; r < n; ++r) out[r] += s * m[r];
+    });
+  }
+  K.rightCols(n) = Pt.transpose();  // P
+  for (int c = 0; c < n; ++c) {
+    double* __restrict kq = K.col(c).data();
+    double* __restrict kv = K.col(n + c).data();
+    for (int r = 0; r < n; ++r) kq[r] = kv[r] = 0.0;
+    forRelated(model, c, [&](int j) {
+      const double sq = ddata.dtau_dq(j, c), sv = ddata.dtau_dv(j, c);
+      const double* __restrict pj = K.col(2 * n + j).data();
+      for (int r = 0; r < n; ++r) {
+        kq[r] -= sq * pj[r];
+        kv[r] -= sv * pj[r];
+      }
+    });
+  }
+  H.topLeftCorner(n, n) = -(d2data.phi_qq + K.leftCols(n) + K.leftCols(n).transpose());
+  H.block(0, n, n, n) = -(d2data.phi_qv + K.middleCols(n, n));
+  H.block(n, 0, n, n) = H.block(0, n, n, n).transpose();
+  H.block(0, 2 * n, n, n) = -K.rightCols(n);
+  H.block(2 * n, 0, n, n) = -K.rightCols(n).transpose();
+  H.block(n, n, n, n) = -d2data.phi_vv;
+  H.block(n, 2 * n, n, n).setZero();
+  H.block(2 * n, n, n, 2 * n).setZero();
+}
+
+}  // namespace colloco
