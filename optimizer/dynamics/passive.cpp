@@ -32,6 +32,19 @@ void passiveTorqueDerivative(const Model& model, const Eigen::Ref<const VecX>& v
     dtau_dv[i] = passive(model, i) ? derivative(model, i, v[i]) : 0.0;
 }
 
+void passiveTorqueSecondDerivative(const Model& model, const Eigen::Ref<const VecX>& v,
+                                   Eigen::Ref<VecX> d2tau_dv2) {
+  for (int i = 0; i < model.nv; ++i) {
+    if (!passive(model, i)) {
+      d2tau_dv2[i] = 0.0;
+      continue;
+    }
+    const double vs = model.frictionSmoothingSpeed;
+    const double th = std::tanh(v[i] / vs);
+    d2tau_dv2[i] = 2.0 * model.coulombFriction[i] / (vs * vs) * th * (1.0 - th * th);
+  }
+}
+
 void addPassiveTorqueChainRule(const Model& model, const Eigen::Ref<const VecX>& v,
                                const Eigen::Ref<const MatX>& dy_dtau, Eigen::Ref<MatX> dy_dv) {
   for (int i = 0; i < model.nv; ++i) {

@@ -14,7 +14,14 @@ MusculoskeletalDynamics::MusculoskeletalDynamics(std::shared_ptr<const Model> mo
       data_(*model_),
       ddata_(*model_),
       md_(*muscles_),
-      tau_(VecX::Zero(nv_)) {}
+      tau_(VecX::Zero(nv_)),
+      d2_(*model_),
+      wv_(VecX::Zero(nv_)),
+      passive_(VecX::Zero(nv_)),
+      hfd_(MatX::Zero(3 * nv_, 3 * nv_)),
+      T_(MatX::Zero(3 * nv_, 2 * nv_ + nm_)),
+      hT_(MatX::Zero(3 * nv_, 2 * nv_ + nm_)),
+      hm_(MatX::Zero(2 * nv_ + nm_, 2 * nv_ + nm_)) {}
 
 void MusculoskeletalDynamics::eval(double, const CVecRef& x, const CVecRef& u, const CVecRef&,
                                    VecRef xdot) {
@@ -89,6 +96,35 @@ void MusculoskeletalDynamics::addWeightedHessianRest(double, const CVecRef& x, c
     const double ratio = activationFactorSecondDerivative(x[c], muscles_->b1) / d1;
     H(c, c) += ratio * w.segment(nv_, nv_).dot(Jx.block(nv_, c, nv_, 1).col(0));
   }
+}
+
+void MusculoskeletalDynamics::weightedHessian(double, const CVecRef& x, const CVecRef&,
+                                              const CVecRef&, const CVecRef& w,
+                                              const Eigen::Ref<const Eigen::MatrixXd>&,
+                                              const Eigen::Ref<const Eigen::MatrixXd>&, MatRef H) {
+  const int nx = 2 * nv_ + nm_;
+  const auto q = x.head(nv_), v = x.segment(nv_, nv_), gamma = x.tail(nm_);
+  muscleTorques(*muscles_, md_, q, v, gamma, true);
+  tau_ = md_.torque;
+  addPassiveTorques(*model_, v, tau_);
+  wv_ = w.segment(nv_, nv_);
+  forwardDynamicsWeightedHessian(*model_, data_, ddata_, d2_, q, v, tau_, wv_, hfd_);
+  // T = ∂(q, v, τ)/∂(q, v, γ): identity on q and v, then the torque's Jacobian
+  T_.setZero();
+  for (int i = 0; i < 2 * nv_; ++i) T_(i, i) = 1.0;
+  T_.block(2 * nv_, 0, nv_, nv_) = md_.dtau_dq;
+  T_.block(2 * nv_, nv_, nv_, nv_) = md_.dtau_dv;
+  T_.block(2 * nv_, 2 * nv_, nv_, nm_) = md_.dtau_dgamma;
+  passiveTorqueDerivative(*model_, v, passive_);
+  for (int i = 0; i < nv_; ++i) T_(2 * nv_ + i, nv_ + i) += passive_[i];
+  hT_.noalias() = hfd_ * T_;
+  H.setZero();
+  H.topLeftCorner(nx, nx).noalias() = T_.transpose() * hT_;
+  // the torque's own curvature, weighted by λ = M⁻¹ w_v (= wᵀ ∂q̈/∂τ)
+  muscleTorqueWeightedHessian(*muscles_, md_, q, v, gamma, d2_.lambda, hm_);
+  H.topLeftCorner(nx, nx) += hm_;
+  passiveTorqueSecondDerivative(*model_, v, passive_);
+  for (int i = 0; i < nv_; ++i) H(nv_ + i, nv_ + i) += d2_.lambda[i] * passive_[i];
 }
 
 std::vector<std::string> MusculoskeletalDynamics::stateNames() const {

@@ -212,6 +212,11 @@ TEST(Hessian, KickTenGridPoints) {
   expectHessian(built.problem, CollocationScheme::HermiteSimpson, 0.05);
 }
 
+TEST(Hessian, ExactKickTenGridPoints) {
+  auto built = kickProblem(10);
+  expectHessian(built.problem, CollocationScheme::HermiteSimpson, 0.05, HessianOption::Exact);
+}
+
 TEST(Hessian, IpoptSecondOrderCheck) {
   auto every = test::everyTermProblem(6);
   Transcription t1(every, CollocationScheme::HermiteSimpson, {},
@@ -227,14 +232,17 @@ TEST(Hessian, IpoptSecondOrderCheck) {
   Transcription t3(kick.problem, CollocationScheme::HermiteSimpson, {},
                    HessianOption::JacobianDifferences);
   EXPECT_EQ(ipoptSecondOrderErrors(t3), 0);
+  Transcription t3exact(kick.problem, CollocationScheme::HermiteSimpson, {}, HessianOption::Exact);
+  EXPECT_EQ(ipoptSecondOrderErrors(t3exact), 0);
 }
 
 TEST(Hessian, EvaluationDoesNotAllocate) {
   auto p = test::everyTermProblem(6);
   auto kick = kickProblem(10);
-  for (auto* prob : {&p, &kick.problem}) {
-    Transcription nlp(*prob, CollocationScheme::HermiteSimpson, {},
-                      HessianOption::JacobianDifferences);
+  for (auto [prob, option] : {std::pair{&p, HessianOption::JacobianDifferences},
+                              std::pair{&kick.problem, HessianOption::JacobianDifferences},
+                              std::pair{&kick.problem, HessianOption::Exact}}) {
+    Transcription nlp(*prob, CollocationScheme::HermiteSimpson, {}, option);
     std::vector<double> x(nlp.numVariables()), lambda(nlp.numConstraints(), 0.3),
         vals(nlp.hessianNonZeros());
     nlp.initialPoint(x.data());

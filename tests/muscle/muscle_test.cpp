@@ -276,6 +276,75 @@ TEST(MusculoskeletalDynamics, JacobianMatchesCentralDifferences) {
   }
 }
 
+// The exact weighted Hessian of ẋ against central differences of wᵀ[Jx Ju] (the exact Jacobian),
+// on the kick leg as given and with URDF damping and smoothed friction on both joints, at random
+// states. h = 1e-6: truncation O(h²) and round-off O(ε |wᵀJ| / h) ≈ 1e-10 |wᵀJ|; entries reach
+// 10⁴, so the bound is 1e-6 relative to the largest. Differences for another weight must not
+// match (the check can fail).
+TEST(MusculoskeletalDynamics, WeightedHessianMatchesCentralDifferencesOfTheJacobian) {
+  for (bool friction : {false, true}) {
+    auto base = loadUrdf(kLeg);
+    if (friction)
+      for (int i = 0; i < base.nv; ++i) {
+        base.damping[i] = 0.7;
+        base.coulombFriction[i] = 2.0;
+      }
+    auto model = std::make_shared<Model>(base);
+    auto mm = std::make_shared<MuscleModel>(loadMuscles(kMuscles, *model));
+    MusculoskeletalDynamics dyn(model, mm);
+    ASSERT_TRUE(dyn.hasWeightedHessian());
+    const int nx = dyn.nx(), nu = dyn.nu(), s = nx + nu;
+    std::mt19937 rng(friction ? 5 : 4);
+    VecX p(0), f(nx);
+    MatX Jx(nx, nx), Ju(nx, nu), Jp(nx, 0);
+    auto weightedJacobian = [&](const VecX& z, const VecX& w) {
+      dyn.jacobian(0.0, z.head(nx), z.tail(nu), p, f, Jx, Ju, Jp);
+      VecX g(s);
+      g << Jx.transpose() * w, Ju.transpose() * w;
+      return g;
+    };
+    for (int trial = 0; trial < 20; ++trial) {
+      VecX z(s);
+      z << randomVector(rng, 1, -0.4, 1.5), randomVector(rng, 1, 0.1, 2.0),
+          randomVector(rng, 2, friction ? -0.5 : -8, friction ? 0.5 : 8),
+          randomVector(rng, 5, 0.01, 0.9), randomVector(rng, 5, 0.0, 1.0);
+      const VecX w = randomVector(rng, nx, -1.0, 1.0), other = w + VecX::Constant(nx, 0.2);
+      dyn.jacobian(0.0, z.head(nx), z.tail(nu), p, f, Jx, Ju, Jp);
+      MatX H(s, s);
+      dyn.weightedHessian(0.0, z.head(nx), z.tail(nu), p, w, Jx, Ju, H);
+      const double h = 1e-6;
+      MatX Hfd(s, s), HfdOther(s, s);
+      for (int k = 0; k < s; ++k) {
+        VecX zp = z, zm = z;
+        zp[k] += h;
+        zm[k] -= h;
+        Hfd.col(k) = (weightedJacobian(zp, w) - weightedJacobian(zm, w)) / (2 * h);
+        HfdOther.col(k) = (weightedJacobian(zp, other) - weightedJacobian(zm, other)) / (2 * h);
+      }
+      const double scale = std::max(1.0, Hfd.cwiseAbs().maxCoeff());
+      EXPECT_LT((H - H.transpose()).cwiseAbs().maxCoeff(), 1e-12 * scale) << "symmetric";
+      EXPECT_LT((H - Hfd).cwiseAbs().maxCoeff(), 1e-6 * scale)
+          << (friction ? "friction, " : "") << "trial " << trial << "\n"
+          << H << "\n\n"
+          << Hfd;
+      EXPECT_GT((H - HfdOther).cwiseAbs().maxCoeff(), 1e-3 * scale) << "another weight passes";
+    }
+  }
+}
+
+TEST(MusculoskeletalDynamics, WeightedHessianDoesNotAllocate) {
+  auto model = std::make_shared<Model>(loadUrdf(kLeg));
+  auto mm = std::make_shared<MuscleModel>(loadMuscles(kMuscles, *model));
+  MusculoskeletalDynamics dyn(model, mm);
+  VecX x = VecX::Constant(9, 0.3), u = VecX::Constant(5, 0.5), p(0), f(9), w = VecX::Ones(9);
+  MatX Jx(9, 9), Ju(9, 5), Jp(9, 0), H(14, 14);
+  dyn.jacobian(0.0, x, u, p, f, Jx, Ju, Jp);
+  dyn.weightedHessian(0.0, x, u, p, w, Jx, Ju, H);
+  test::AllocationGuard guard;
+  dyn.weightedHessian(0.0, x, u, p, w, Jx, Ju, H);
+  EXPECT_EQ(guard.count(), 0u);
+}
+
 TEST(MusculoskeletalDynamics, NoHeapAllocation) {
   auto model = std::make_shared<Model>(loadUrdf(kLeg));
   auto mm = std::make_shared<MuscleModel>(loadMuscles(kMuscles, *model));

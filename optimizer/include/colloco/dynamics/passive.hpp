@@ -25,6 +25,11 @@ void addPassiveTorques(const Model& model, const Eigen::Ref<const VecX>& v, Eige
 void passiveTorqueDerivative(const Model& model, const Eigen::Ref<const VecX>& v,
                              Eigen::Ref<VecX> dtau_dv);
 
+/// The diagonal of ∂²τ_p/∂v² at v into d2tau_dv2 (dim nv): 2 (f_i / v_s²) tanh (1 − tanh²) of
+/// v_i / v_s (the viscous term is linear); 0 where d_i = f_i = 0.
+void passiveTorqueSecondDerivative(const Model& model, const Eigen::Ref<const VecX>& v,
+                                   Eigen::Ref<VecX> d2tau_dv2);
+
 /// Chain rule for a quantity y(q, v, τ) evaluated at τ = τ_a + τ_p(v):
 ///   dy_dv += dy_dtau · diag(∂τ_p/∂v)   (column i of dy_dv gains ∂τ_p,i/∂v_i · column i of dy_dtau)
 /// dy_dtau, dy_dv: the same number of rows (any), nv columns. Columns with d_i = f_i = 0 are

@@ -7,13 +7,16 @@
 //
 // The Jacobian is exact: ∂q̈/∂q = ∂ABA/∂q + M⁻¹ ∂τ/∂q, ∂q̈/∂v = ∂ABA/∂v + M⁻¹ (∂τ/∂v +
 // diag(∂τ_p/∂v)), ∂q̈/∂γ = M⁻¹ ∂τ/∂γ, from the analytic ABA derivatives and the muscle model's
-// derivatives.
+// derivatives. The weighted Hessian (weightedHessian) is exact too: the forward dynamics' second
+// derivatives in (q, v, τ) (second_derivatives.hpp) chained through τ(q, v, γ), plus the Hessian
+// of λᵀτ (λ = M⁻¹ w_v) from the muscle model and the URDF friction.
 #pragma once
 
 #include <memory>
 
 #include "colloco/dynamics/data.hpp"
 #include "colloco/dynamics/derivatives.hpp"
+#include "colloco/dynamics/second_derivatives.hpp"
 #include "colloco/muscle/muscle.hpp"
 #include "colloco/ocp/dynamics.hpp"
 
@@ -36,6 +39,13 @@ class MusculoskeletalDynamics : public Dynamics {
   void addWeightedHessianRest(double t, const CVecRef& x, const CVecRef& u, const CVecRef& p,
                               const CVecRef& w, const Eigen::Ref<const Eigen::MatrixXd>& Jx,
                               const Eigen::Ref<const Eigen::MatrixXd>& Ju, MatRef H) override;
+  bool hasWeightedHessian() const override { return true; }
+  /// Exact: with w_v the weights of q̈ and λ = M⁻¹ w_v, T = ∂(q, v, τ)/∂(q, v, γ),
+  ///   H_xx = Tᵀ H_FD T + ∇²(λᵀ τ)(q, v, γ),  H_xu = H_uu = 0
+  /// (H_FD = Σ w_v,k ∂²q̈_k/∂(q, v, τ)²; γ̇ and the v rows of f are linear).
+  void weightedHessian(double t, const CVecRef& x, const CVecRef& u, const CVecRef& p,
+                       const CVecRef& w, const Eigen::Ref<const Eigen::MatrixXd>& Jx,
+                       const Eigen::Ref<const Eigen::MatrixXd>& Ju, MatRef H) override;
 
   /// State names: joint names, then "<joint>_velocity", then "<muscle>_calcium".
   std::vector<std::string> stateNames() const;
@@ -55,6 +65,13 @@ class MusculoskeletalDynamics : public Dynamics {
   DerivativeData ddata_;
   MuscleData md_;
   VecX tau_;  ///< nv: τ_muscle + τ_p, the torque given to ABA
+  // weightedHessian workspace
+  SecondDerivativeData d2_;
+  VecX wv_, passive_;  ///< nv
+  MatX hfd_;           ///< 3 nv square: H_FD
+  MatX T_;             ///< 3 nv × nx
+  MatX hT_;            ///< 3 nv × nx: H_FD T
+  MatX hm_;            ///< nx square: ∇²(λᵀ τ_muscle)
 };
 
 }  // namespace colloco
