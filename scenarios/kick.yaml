@@ -21,17 +21,18 @@ phase:
 objective: time
 guess:
   controls: 0.3
-# The Hessian of the Lagrangian from differences of the exact Jacobian (along hip and knee angles
-# and velocities; the calcium block is analytic, u enters linearly), and multiplier steps that
-# minimise the dual infeasibility: from this guess the multipliers otherwise jump (dual
-# infeasibility 3e5 after one step), the Hessian they weight turns strongly indefinite and Ipopt
-# regularises it for ~50 iterations. Measured (10 / 60 grid points): 31 / 30 iterations, against
-# 93 / 114 with Ipopt's default multiplier step and 42 / 43 with limited-memory BFGS.
-# colloco's factorization is accurate to ~1e-16 (backward error), so the iterative refinement
-# Ipopt does by default on every step and the second-order corrections of rejected steps are
-# skipped: same solution, 29 / 30 iterations, about a third less time at 10 points.
+# The exact Hessian of the Lagrangian (the muscle-driven dynamics' second derivatives), and
+# multiplier steps that minimise the dual infeasibility: from this guess the multipliers otherwise
+# jump (dual infeasibility 3e5 after one step), the Hessian they weight turns strongly indefinite
+# and Ipopt regularises it for ~50 iterations. colloco's factorization is accurate to ~1e-16
+# (backward error), so the iterative refinement Ipopt does by default on every step and the
+# second-order corrections of rejected steps are skipped. Measured in one run of
+# `colloco bench gaits --scenario scenarios/kick.yaml --hessian ...` (20 points): exact 33
+# iterations, 17.9 ms; jacobian_differences (differences of the exact Jacobian) 38, 22.4 ms;
+# limited_memory 45, 37.9 ms. At 10 / 60 points (`colloco bench kick`): exact 35 / 29 iterations,
+# 10.2 / 43.3 ms; jacobian_differences 29 / 30, 9.2 / 50.7 ms.
 solver:
-  hessian: jacobian_differences
+  hessian: exact
   ipopt: {alpha_for_y: min-dual-infeas, min_refinement_steps: 0, max_soc: 0}
 # Replay in MuJoCo with the muscles in the loop: the bridge integrates the calcium from the
 # planned excitations and applies the muscle torques at MuJoCo's own state; PD torques are the
