@@ -6,6 +6,7 @@
 #include "colloco/dynamics/kinematics.hpp"
 #include "colloco/dynamics/rnea.hpp"
 #include "joint.hpp"
+#include "spatial_cross.hpp"
 
 namespace colloco {
 
@@ -77,30 +78,8 @@ inline void kinematicsStep(const Model& model, const Data& data, DerivativeData&
   }
 }
 
-// Spatial cross products written out component-wise (always inlined, no temporaries).
-// m1 × m2 for motions.
-inline Vec6 motionCross(const Vec6& a, const Vec6& b) {
-  Vec6 o;
-  o[0] = a[1] * b[2] - a[2] * b[1];
-  o[1] = a[2] * b[0] - a[0] * b[2];
-  o[2] = a[0] * b[1] - a[1] * b[0];
-  o[3] = a[1] * b[5] - a[2] * b[4] + a[4] * b[2] - a[5] * b[1];
-  o[4] = a[2] * b[3] - a[0] * b[5] + a[5] * b[0] - a[3] * b[2];
-  o[5] = a[0] * b[4] - a[1] * b[3] + a[3] * b[1] - a[4] * b[0];
-  return o;
-}
-
-// m ×* f for a motion m and a force f.
-inline Vec6 forceCross(const Vec6& a, const Vec6& f) {
-  Vec6 o;
-  o[0] = a[1] * f[2] - a[2] * f[1] + a[4] * f[5] - a[5] * f[4];
-  o[1] = a[2] * f[0] - a[0] * f[2] + a[5] * f[3] - a[3] * f[5];
-  o[2] = a[0] * f[1] - a[1] * f[0] + a[3] * f[4] - a[4] * f[3];
-  o[3] = a[1] * f[5] - a[2] * f[4];
-  o[4] = a[2] * f[3] - a[0] * f[5];
-  o[5] = a[0] * f[4] - a[1] * f[3];
-  return o;
-}
+using detail::forceCross;
+using detail::motionCross;
 
 inline bool massless(const Inertia& I) {
   return I.mass <= 0.0 && I.inertiaCom.isZero(0.0);
@@ -579,8 +558,7 @@ void contactDynamicsDerivatives(const Model& model, Data& data, ContactData& cda
     // the frame plus the moment (−r e_z) × f (world axes)
     const double r = cdata.rolling[c];
     if (r != 0.0)
-      cd.fext[body].head<3>() +=
-          data.oMi[body].R.transpose() * (-r * Vec3::UnitZ()).cross(f);
+      cd.fext[body].head<3>() += data.oMi[body].R.transpose() * (-r * Vec3::UnitZ()).cross(f);
   }
   velocityPasses(model, data, ddata, q, v, &cd.fext, false);
   accelerationPasses(model, data, ddata, data.qdd);

@@ -4,6 +4,7 @@
 
 #include "joint.hpp"
 #include "sincos.hpp"
+#include "spatial_cross.hpp"
 
 namespace colloco {
 
@@ -35,30 +36,6 @@ namespace {
 using Mat62 = Eigen::Matrix<double, 6, 2>;
 using Mat64 = Eigen::Matrix<double, 6, 4>;
 using Mat63 = SecondDerivativeData::Mat63;
-
-// m1 × m2 for motions, component by component (always inlined, no temporaries).
-__attribute__((always_inline)) inline Vec6 cross(const Vec6& a, const Vec6& b) {
-  Vec6 o;
-  o[0] = a[1] * b[2] - a[2] * b[1];
-  o[1] = a[2] * b[0] - a[0] * b[2];
-  o[2] = a[0] * b[1] - a[1] * b[0];
-  o[3] = a[1] * b[5] - a[2] * b[4] + a[4] * b[2] - a[5] * b[1];
-  o[4] = a[2] * b[3] - a[0] * b[5] + a[5] * b[0] - a[3] * b[2];
-  o[5] = a[0] * b[4] - a[1] * b[3] + a[3] * b[1] - a[4] * b[0];
-  return o;
-}
-
-// m ×* f for a motion m and a force f, component by component.
-__attribute__((always_inline)) inline Vec6 crossF(const Vec6& a, const Vec6& f) {
-  Vec6 o;
-  o[0] = a[1] * f[2] - a[2] * f[1] + a[4] * f[5] - a[5] * f[4];
-  o[1] = a[2] * f[0] - a[0] * f[2] + a[5] * f[3] - a[3] * f[5];
-  o[2] = a[0] * f[1] - a[1] * f[0] + a[3] * f[4] - a[4] * f[3];
-  o[3] = a[1] * f[5] - a[2] * f[4];
-  o[4] = a[2] * f[3] - a[0] * f[5];
-  o[5] = a[0] * f[4] - a[1] * f[3];
-  return o;
-}
 
 // X = Y (m×) for a symmetric spatial inertia Y = [Ya Yb; Ybᵀ Yc] and a motion m = [ω; u], with
 // m× = [W 0; U W] (W = [ω]x, U = [u]x): X = [Ya W + Yb U, Yb W; Ybᵀ W + Yc U, Yc W]. Column k
@@ -178,7 +155,7 @@ void rneaWeightedHessian(const Model& model, Data& data, SecondDerivativeData& d
     }
     d.v[i] = d.vp[i] + sqd;
     d.u[i] = d.up[i] + S * lambda[i];
-    d.a[i] = d.ap[i] + S * qdd[i] + cross(d.vp[i], sqd);
+    d.a[i] = d.ap[i] + S * qdd[i] + detail::motionCross(d.vp[i], sqd);
     Mat6& Y = d.Y[i];
     if (data.joint[i].massless) {
       Y.setZero();
@@ -192,13 +169,13 @@ void rneaWeightedHessian(const Model& model, Data& data, SecondDerivativeData& d
     } else {
       worldInertia(model.inertia[i], data.oMi[i], Y);
       Mat64 in, out;
-      in << d.v[i], d.a[i], d.u[i], cross(d.u[i], d.v[i]);
+      in << d.v[i], d.a[i], d.u[i], detail::motionCross(d.u[i], d.v[i]);
       out.noalias() = Y * in;
       d.h[i] = out.col(0);
-      d.f[i] = out.col(1) + crossF(d.v[i], d.h[i]);
+      d.f[i] = out.col(1) + detail::forceCross(d.v[i], d.h[i]);
       // body i's own terms of the adjoints (the reverse sweep adds the children's)
       d.abar[i] = out.col(2);
-      d.vbar[i] = out.col(3) - crossF(d.u[i], d.h[i]);
+      d.vbar[i] = out.col(3) - detail::forceCross(d.u[i], d.h[i]);
       // B = (v×*) I − I (v×) + [h]^f, D = I (u×) − (u×*) I, −E = −I (v×) − [h]^f (the start of
       // F); (m×*) = −(m×)ᵀ and I = Iᵀ turn (m×*) I into −(I (m×))ᵀ
       const Mat6 hf = forceCrossMatrix(d.h[i]);
@@ -220,15 +197,16 @@ void rneaWeightedHessian(const Model& model, Data& data, SecondDerivativeData& d
     Vec6& vb = d.vbar[i];
     Vec6& ub = d.ubar[i];
     // the children were added: the adjoints and Y, B, D, F are sums over the subtree of i
-    vb += crossF(sqd, ab);
+    vb += detail::forceCross(sqd, ab);
     Mat6 X;
     inertiaTimesCross(Y, sqd, X);
     d.F[i] -= X.transpose();  // (S q̇ ×*) Y
-    const Vec6 vxS = cross(d.v[i], S);
-    const Vec6 sa = cross(S, d.ap[i]), sv = cross(S, d.v[i]), su = cross(S, d.u[i]);
-    d.fa[i] = crossF(S, ab);
-    d.fv[i] = crossF(S, vb);
-    d.fu[i] = crossF(S, ub);
+    const Vec6 vxS = detail::motionCross(d.v[i], S);
+    const Vec6 sa = detail::motionCross(S, d.ap[i]), sv = detail::motionCross(S, d.v[i]),
+               su = detail::motionCross(S, d.u[i]);
+    d.fa[i] = detail::forceCross(S, ab);
+    d.fv[i] = detail::forceCross(S, vb);
+    d.fu[i] = detail::forceCross(S, ub);
     d.phi_a[i] = S.dot(ab) + model.armature[i] * lambda[i];
     d.phi_v[i] = S.dot(vb) + vxS.dot(ab);
     d.phi_q[i] = -(ab.dot(sa) + vb.dot(sv) + ub.dot(su));
@@ -243,7 +221,7 @@ void rneaWeightedHessian(const Model& model, Data& data, SecondDerivativeData& d
     in2 << S, sv;
     Fin.noalias() = F.transpose() * in2;
     Din.noalias() = D * in2;  // D symmetric
-    Vec6 Qq = d.fv[i] + crossF(d.vp[i], d.fa[i]) - Din.col(1);
+    Vec6 Qq = d.fv[i] + detail::forceCross(d.vp[i], d.fa[i]) - Din.col(1);
     Qq.head<3>().noalias() -= B.transpose() * su;
     d.Qv[i] = Din.col(0) + d.fa[i];
     auto W = d.W.row(i);
@@ -254,7 +232,7 @@ void rneaWeightedHessian(const Model& model, Data& data, SecondDerivativeData& d
     W.segment<6>(24) = d.Qv[i];
     W.segment<6>(30) = Yin.col(0);  // Y S
     // for the entries with j below i: S × a_λ and v_λ × (S × v) (v̄'s velocity products)
-    d.sa[i] = sa + cross(d.vp[i], sv);
+    d.sa[i] = sa + detail::motionCross(d.vp[i], sv);
     d.sv[i] = sv;
     d.su[i] = su;
     d.vxS[i] = vxS;
@@ -273,9 +251,9 @@ void rneaWeightedHessian(const Model& model, Data& data, SecondDerivativeData& d
   for (int j = 0; j < n; ++j) {
     const Vec6& Sj = d.S[j];
     const Vec6& vl = d.vp[j];
-    const Vec6 du = cross(d.up[j], Sj);
-    const Vec6 dv = cross(vl, Sj);
-    const Vec6 alpha = cross(d.ap[j], Sj) + cross(vl, dv);
+    const Vec6 du = detail::motionCross(d.up[j], Sj);
+    const Vec6 dv = detail::motionCross(vl, Sj);
+    const Vec6 alpha = detail::motionCross(d.ap[j], Sj) + detail::motionCross(vl, dv);
     const int end = model.subtreeEnd[j];
     // the subtree's rows: dot products with the functionals, stored contiguously per body
     Eigen::Matrix<double, 18, 1> x;
@@ -302,7 +280,7 @@ void rneaWeightedHessian(const Model& model, Data& data, SecondDerivativeData& d
     const Vec6& Vv = d.Qv[j];
     // by body i, v̄'s tangent is V + (v_λ(j) − v_λ(i)) ×* A; −(v_λ(i) ×* A)·x = A·(v_λ(i) × x)
     // and v_λ(i) × S_i = v_i × S_i
-    V += crossF(vl, A);
+    V += detail::forceCross(vl, A);
     for (int i = model.parent[j]; i >= 0; i = model.parent[i]) {
       const Vec6& Si = d.S[i];
       d.phi_qq(i, j) = -(A.dot(d.sa[i]) + V.dot(d.sv[i]) + U.dot(d.su[i]));

@@ -25,6 +25,7 @@
 #include "colloco/dynamics/kinematics.hpp"
 #include "colloco/dynamics/rnea.hpp"
 #include "support/alloc_counter.hpp"
+#include "support/jacobian_check.hpp"
 #include "support/mujoco_reference.hpp"
 #include "support/random_tree.hpp"
 
@@ -35,19 +36,9 @@ constexpr double kStep = 5e-5;
 constexpr double kTolerance = 1e-7;
 
 /// Fourth-order central-difference Jacobian of f: R^n → R^m at x:
-/// f'(x) ≈ (8 (f(x + h) − f(x − h)) − (f(x + 2h) − f(x − 2h))) / 12h.
+/// f'(x) by the fourth-order central difference with step kStep.
 MatX centralDifference(const std::function<VecX(const VecX&)>& f, const VecX& x) {
-  const VecX f0 = f(x);
-  MatX J(f0.size(), x.size());
-  for (int j = 0; j < x.size(); ++j) {
-    auto at = [&](double t) {
-      VecX y = x;
-      y[j] += t;
-      return f(y);
-    };
-    J.col(j) = (8.0 * (at(kStep) - at(-kStep)) - (at(2 * kStep) - at(-2 * kStep))) / (12 * kStep);
-  }
-  return J;
+  return test::fourthOrderDifference(f, x, kStep);
 }
 
 // Random tree number `index`: 3..30 links, fixed base for even, floating base for odd indices,

@@ -24,6 +24,7 @@
 #include "colloco/dynamics/derivatives.hpp"
 #include "colloco/dynamics/second_derivatives.hpp"
 #include "support/alloc_counter.hpp"
+#include "support/jacobian_check.hpp"
 #include "support/mujoco_reference.hpp"
 #include "support/random_tree.hpp"
 
@@ -39,17 +40,7 @@ constexpr double kSymmetryTolerance = 1e-9;
 /// Fourth-order central-difference Jacobian of g: R^n → R^m at x.
 MatX centralDifference(const std::function<VecX(const VecX&)>& g, const VecX& x,
                        double h = kInverseStep) {
-  const VecX g0 = g(x);
-  MatX J(g0.size(), x.size());
-  for (int j = 0; j < x.size(); ++j) {
-    auto at = [&](double t) {
-      VecX y = x;
-      y[j] += t;
-      return g(y);
-    };
-    J.col(j) = (8.0 * (at(h) - at(-h)) - (at(2 * h) - at(-2 * h))) / (12 * h);
-  }
-  return J;
+  return test::fourthOrderDifference(g, x, h);
 }
 
 // Random tree number `index`: 3..30 links, fixed base for even, floating base for odd indices,

@@ -13,6 +13,24 @@
 
 namespace colloco::test {
 
+/// The Jacobian of f at x by the fourth-order central difference
+///   f'(x) ≈ (8 (f(x + h) − f(x − h)) − (f(x + 2h) − f(x − 2h))) / 12h,
+/// column by column (truncation O(h⁴ f⁽⁵⁾), round-off O(ε |f| / h)).
+template <class F>
+Eigen::MatrixXd fourthOrderDifference(F&& f, const Eigen::VectorXd& x, double h) {
+  const Eigen::VectorXd f0 = f(x);
+  Eigen::MatrixXd J(f0.size(), x.size());
+  for (int j = 0; j < x.size(); ++j) {
+    auto at = [&](double t) {
+      Eigen::VectorXd y = x;
+      y[j] += t;
+      return Eigen::VectorXd(f(y));
+    };
+    J.col(j) = (8.0 * (at(h) - at(-h)) - (at(2 * h) - at(-2 * h))) / (12 * h);
+  }
+  return J;
+}
+
 /// Central differences of a PointConstraint with respect to x and u (and t when it is
 /// time-dependent); returns the max error of the analytic Jacobian relative to 1 + |numeric|.
 /// x: dim nx, u: dim nu, no parameters.
