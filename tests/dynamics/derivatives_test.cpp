@@ -41,18 +41,10 @@ MatX centralDifference(const std::function<VecX(const VecX&)>& f, const VecX& x)
   return test::fourthOrderDifference(f, x, kStep);
 }
 
-// Random tree number `index`: 3..30 links, fixed base for even, floating base for odd indices,
-// with revolute, prismatic and fixed (merged) joints.
+// Random tree number `index` (test::numberedRandomTree) with a frame off the origin of the last
+// body, besides the links merged as frames.
 Model randomModel(std::mt19937& rng, int index) {
-  test::RandomTreeOptions opt;
-  opt.links = 3 + (index * 7) % 28;
-  if (index == 0) opt.links = 30;
-  Model model = loadUrdfString(test::randomTreeUrdf(rng, opt), {index % 2 == 1});
-  // every third tree has drives: a reflected rotor inertia on each actuated joint
-  if (index % 3 == 0)
-    for (int i = 0; i < model.nv; ++i)
-      if (model.actuated[i]) model.armature[i] = test::randomVector(rng, 1, 0.001, 0.05)[0];
-  // a frame off the origin of the last body, besides the links merged as frames
+  Model model = test::numberedRandomTree(rng, index);
   model.addFrame("tip", model.bodyName.back(), SE3(Mat3::Identity(), Vec3(0.1, -0.05, 0.2)));
   return model;
 }

@@ -43,17 +43,8 @@ MatX centralDifference(const std::function<VecX(const VecX&)>& g, const VecX& x,
   return test::fourthOrderDifference(g, x, h);
 }
 
-// Random tree number `index`: 3..30 links, fixed base for even, floating base for odd indices,
-// revolute, prismatic and fixed (merged) joints; every third tree has armature.
 Model randomModel(std::mt19937& rng, int index) {
-  test::RandomTreeOptions opt;
-  opt.links = 3 + (index * 7) % 28;
-  if (index == 0) opt.links = 30;
-  Model model = loadUrdfString(test::randomTreeUrdf(rng, opt), {index % 2 == 1});
-  if (index % 3 == 0)
-    for (int i = 0; i < model.nv; ++i)
-      if (model.actuated[i]) model.armature[i] = test::randomVector(rng, 1, 0.001, 0.05)[0];
-  return model;
+  return test::numberedRandomTree(rng, index);
 }
 
 std::vector<Vec6> randomForces(std::mt19937& rng, int n) {
