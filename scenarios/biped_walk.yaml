@@ -19,6 +19,15 @@
 # - bounds: the effort optimum otherwise rolls the trunk to its bounds and swings the knee to
 #   1.7 rad; the trunk's roll and pitch stay within ±0.05 rad, knees 0.2–1.2 rad, hip roll and yaw
 #   within ±0.3 rad, the pelvis 0.65–0.78 m above the floor (legs straight at zero: 0.79 m).
+# - objective velocity 3e-3 and Ipopt tol 1e-6: the replay is joint tracking without balance
+#   feedback, so its trunk-orientation error amplifies plan differences far below the solver's
+#   tolerance. With the velocity term (all rates, the base's angular rates included) at 3e-3 Ipopt
+#   finds the same optimum (objective 357.864) from every perturbation below; at 1e-3 two close
+#   optima (357.56 and 357.19) compete and round-off decides between them. tol 1e-6 pins the plan
+#   down within the optimum, so the replays of perturbed solves stay close. Across 15
+#   perturbations of the guess (1e-10) and of single masses and inertias (1e-12 relative) the
+#   replay's orientation RMS stays within 0.019–0.035 rad (limit 0.05); with 1e-3 and tol 1e-4 it
+#   spans 0.018–0.041, with 1e-2 or 3e-4 it exceeds 0.05 for some perturbations.
 # - cop_margin 0.025: the centre of pressure stays 5 mm either side of the sole's centre line
 #   (sole 0.06 m wide), leaving the sole's width to the replay's feedback.
 # - replay gains per joint: stance joints must be stiffer than gravity's m g h ≈ 240 N·m/rad, so
@@ -62,7 +71,7 @@ phases:
     initial: {positions: {base_x: 0.0}}
 linkages:
   - {type: mirror, shift: {base_x: 0.15}}
-objective: {effort: 1.0, velocity: 1.0e-3}
+objective: {effort: 1.0, velocity: 3.0e-3}
 guess:
   base_height: 0.74
   sway: 0.03
@@ -70,7 +79,7 @@ guess:
          left_ankle_pitch: -0.3, right_ankle_pitch: -0.3, left_hip_roll: 0.0, right_hip_roll: 0.0}
 solver:
   ipopt:
-    tol: 1e-4
+    tol: 1e-6
     constr_viol_tol: 1e-6
     mu_strategy: adaptive
     max_iter: 1000
