@@ -51,7 +51,44 @@ PointContactDynamics::PointContactDynamics(std::shared_ptr<const Model> model,
                                            std::vector<double> rollingRadii)
     : ContactEliminatedDynamics(std::move(model)),
       cdata_(*model_, std::move(contactFrames), std::move(rollingRadii)),
-      cddata_(*model_, cdata_) {}
+      cddata_(*model_, cdata_),
+      d2_(*model_),
+      c2_(*model_, cdata_),
+      tauH_(VecX::Zero(model_->nv)),
+      wv_(VecX::Zero(model_->nv)),
+      nuZero_(VecX::Zero(3 * static_cast<Eigen::Index>(cdata_.frames.size()))),
+      passive_(VecX::Zero(model_->nv)),
+      hz_(MatX::Zero(3 * model_->nv, 3 * model_->nv)),
+      T_(MatX::Zero(3 * model_->nv, 2 * model_->nv + static_cast<Eigen::Index>(actuated_.size()))),
+      hT_(MatX::Zero(3 * model_->nv,
+                     2 * model_->nv + static_cast<Eigen::Index>(actuated_.size()))) {}
+
+void PointContactDynamics::weightedHessian(double, const CVecRef& x, const CVecRef& u,
+                                           const CVecRef&, const CVecRef& w,
+                                           const Eigen::Ref<const Eigen::MatrixXd>&,
+                                           const Eigen::Ref<const Eigen::MatrixXd>&, MatRef H) {
+  const int nv = model_->nv;
+  const int nz = 2 * nv + static_cast<int>(actuated_.size());
+  const auto q = x.head(nv), v = x.segment(nv, nv);
+  tauH_.setZero();
+  for (size_t c = 0; c < actuated_.size(); ++c) tauH_[actuated_[c]] = u[c];
+  addPassiveTorques(*model_, v, tauH_);
+  wv_ = w.segment(nv, nv);
+  contactDynamicsWeightedHessian(*model_, data_, ddata_, cdata_, cddata_, d2_, c2_, q, v, tauH_,
+                                 wv_, nuZero_, hz_);
+  // T = ∂(q, v, τ)/∂(q, v, u): identity on q and v, τ = S u + τ_p(v)
+  T_.setZero();
+  for (int i = 0; i < 2 * nv; ++i) T_(i, i) = 1.0;
+  passiveTorqueDerivative(*model_, v, passive_);
+  for (int i = 0; i < nv; ++i) T_(2 * nv + i, nv + i) = passive_[i];
+  for (size_t c = 0; c < actuated_.size(); ++c)
+    T_(2 * nv + actuated_[c], 2 * nv + static_cast<int>(c)) = 1.0;
+  hT_.noalias() = hz_ * T_;
+  H.topLeftCorner(nz, nz).noalias() = T_.transpose() * hT_;
+  // the passive torques' curvature, weighted by λ = (∂q̈/∂τ)ᵀ w_v (the adjoint)
+  passiveTorqueSecondDerivative(*model_, v, passive_);
+  for (int i = 0; i < nv; ++i) H(nv + i, nv + i) += c2_.lambda[i] * passive_[i];
+}
 
 ContactEliminatedDynamics::Accelerations PointContactDynamics::accelerations(const CVecRef& q,
                                                                              const CVecRef& v,

@@ -16,8 +16,10 @@
 #include <vector>
 
 #include "colloco/dynamics/contact.hpp"
+#include "colloco/dynamics/contact_second_derivatives.hpp"
 #include "colloco/dynamics/data.hpp"
 #include "colloco/dynamics/derivatives.hpp"
+#include "colloco/dynamics/second_derivatives.hpp"
 #include "colloco/model/model.hpp"
 #include "colloco/model/names.hpp"
 #include "colloco/ocp/constraints.hpp"
@@ -81,12 +83,26 @@ class PointContactDynamics : public ContactEliminatedDynamics {
   /// `contactFrames`), world axes [N].
   const VecX& contactForces() const { return cdata_.force; }
 
+  /// Exact: contactDynamicsWeightedHessian (contact_second_derivatives.hpp) at τ = S u + τ_p(v),
+  /// chained through ∂τ/∂(v, u) = [diag(∂τ_p/∂v), S], plus the passive torques' own curvature
+  /// λ_i ∂²τ_p,i/∂v_i² (λ = (∂q̈/∂τ)ᵀ w_v). The v rows of ẋ = [v; q̈] are linear.
+  bool hasWeightedHessian() const override { return true; }
+  void weightedHessian(double t, const CVecRef& x, const CVecRef& u, const CVecRef& p,
+                       const CVecRef& w, const Eigen::Ref<const Eigen::MatrixXd>& Jx,
+                       const Eigen::Ref<const Eigen::MatrixXd>& Ju, MatRef H) override;
+
  private:
   Accelerations accelerations(const CVecRef& q, const CVecRef& v, const VecX& tau,
                               bool derivatives) override;
 
   ContactData cdata_;
   ContactDerivativeData cddata_;
+  // weightedHessian workspace
+  SecondDerivativeData d2_;
+  ContactSecondDerivativeData c2_;
+  VecX tauH_, wv_, nuZero_, passive_;  ///< nv, nv, 3k, nv
+  MatX hz_;                            ///< 3 nv × 3 nv, Hessian over (q, v, τ)
+  MatX T_, hT_;                        ///< 3 nv × (2 nv + nu), ∂(q, v, τ)/∂(x, u) and hz_ T_
 };
 
 /// Unilateral normal force and linearized friction pyramid, per contact frame k (5 rows each):
