@@ -14,6 +14,7 @@
 
 #include "bullet_dynamics.hpp"
 #include "colloco/dynamics/aba.hpp"
+#include "colloco/dynamics/contact_second_derivatives.hpp"
 #include "colloco/dynamics/crba.hpp"
 #include "colloco/dynamics/derivatives.hpp"
 #include "colloco/dynamics/rnea.hpp"
@@ -118,6 +119,41 @@ nlohmann::json benchDynamics(const BenchModel& bm) {
   });
   j["second_derivatives_us"] = secondUs;
   j["second_derivatives_over_aba"] = secondUs / abaUs;
+  // floating models: the point-contact dynamics' weighted Hessian (contact_second_derivatives.hpp)
+  // with a contact point on each of two leaves on different branches, as a ratio to one
+  // contactDynamicsDerivatives call at the same state
+  if (bm.floating) {
+    Model contactModel = model;
+    std::vector<int> frames;
+    for (int i = contactModel.nbodies - 1; i >= 6 && frames.size() < 2; --i) {
+      if (!contactModel.children[i].empty()) continue;
+      bool independent = true;
+      for (int c : frames) independent &= !contactModel.isAncestor(i, contactModel.frames[c].body);
+      if (independent)
+        frames.push_back(contactModel.addFrame("bench_contact" + std::to_string(i),
+                                               contactModel.bodyName[i],
+                                               SE3(Mat3::Identity(), Vec3(0.05, -0.02, -0.1))));
+    }
+    Data cdataData(contactModel);
+    DerivativeData cdd(contactModel);
+    ContactData cdata(contactModel, frames);
+    ContactDerivativeData cddata(contactModel, cdata);
+    SecondDerivativeData cd2(contactModel);
+    ContactSecondDerivativeData c2(contactModel, cdata);
+    MatX contactHessian(3 * model.nv, 3 * model.nv);
+    const VecX forceWeights = randomVector(weightRng, 3 * static_cast<int>(frames.size()), -1, 1);
+    const double contactUs = microsecondsPerCall([&] {
+      contactDynamicsDerivatives(contactModel, cdataData, cdata, cdd, cddata, q, v, tau);
+    });
+    const double contactSecondUs = microsecondsPerCall([&] {
+      contactDynamicsWeightedHessian(contactModel, cdataData, cdd, cdata, cddata, cd2, c2, q, v,
+                                     tau, weights, forceWeights, contactHessian);
+    });
+    j["contact_points"] = frames.size();
+    j["contact_derivatives_us"] = contactUs;
+    j["contact_second_derivatives_us"] = contactSecondUs;
+    j["contact_second_derivatives_over_derivatives"] = contactSecondUs / contactUs;
+  }
 
   // MuJoCo on the MJCF exported from the same model, contacts and constraints disabled
   mj::MjcfOptions options;
@@ -500,6 +536,11 @@ void addBenchCommand(CLI::App& app, int& exitCode) {
                   << m["bullet_mass_matrix_over_crba"] << "x CRBA)\n";
         std::cout << "  weighted forward-dynamics Hessian " << m["second_derivatives_us"] << " us ("
                   << m["second_derivatives_over_aba"] << "x ABA)\n";
+        if (m.contains("contact_second_derivatives_us"))
+          std::cout << "  point-contact dynamics (" << m["contact_points"]
+                    << " points): derivatives " << m["contact_derivatives_us"]
+                    << " us, weighted Hessian " << m["contact_second_derivatives_us"] << " us ("
+                    << m["contact_second_derivatives_over_derivatives"] << "x the derivatives)\n";
       }
     }
     exitCode = kOk;
