@@ -1,5 +1,6 @@
 #include "colloco/dynamics/contact_second_derivatives.hpp"
 
+#include <algorithm>
 #include <stdexcept>
 #include <string>
 
@@ -23,6 +24,9 @@ ContactSecondDerivativeData::ContactSecondDerivativeData(const Model& model,
   chain.assign(n, 0);
   axis.assign(n, Vec6::Zero());
   pointDq.assign(n, Vec3::Zero());
+  prefixL.assign(n + 1, Vec6::Zero());
+  prefixV.assign(n + 1, Vec6::Zero());
+  prefixA.assign(n + 1, Vec6::Zero());
 }
 
 namespace {
@@ -98,8 +102,14 @@ class ContactTerm {
       : c2_(c2), d_(d), p_(p), r_(r), v_(v), a_(a), lambda_(lambda), f_(f), mu_(mu) {}
 
   double mixed(Var x, Var y) const {
-    HV Lw, Ll, Vw, Vl, Aw, Al;  // Σ S λ, velocity V and acceleration A of the chain, world
-    for (int s = 0; s < d_; ++s) {
+    // Σ S λ, velocity V and acceleration A of the chain (world): up to the first joint whose
+    // terms depend on x or y (q_t: the joints beyond t; v_s, a_s: joint s on) they are the
+    // constants in c2.prefix*
+    const int start = std::min(first(x), first(y));
+    HV Lw = constant(c2_.prefixL[start].head<3>()), Ll = constant(c2_.prefixL[start].tail<3>());
+    HV Vw = constant(c2_.prefixV[start].head<3>()), Vl = constant(c2_.prefixV[start].tail<3>());
+    HV Aw = constant(c2_.prefixA[start].head<3>()), Al = constant(c2_.prefixA[start].tail<3>());
+    for (int s = start; s < d_; ++s) {
       const Vec6 S = axis(s);
       Vec6 d1 = Vec6::Zero(), d2 = Vec6::Zero(), d12 = Vec6::Zero();
       if (x.kind == Kind::Q) d1 = axisDq(s, x.index);
@@ -144,6 +154,19 @@ class ContactTerm {
   }
 
  private:
+  int first(Var x) const {
+    switch (x.kind) {
+      case Kind::Q:
+        return x.index + 1;
+      case Kind::V:
+      case Kind::A:
+        return x.index;
+      case Kind::F:
+        break;
+    }
+    return d_;
+  }
+  static HV constant(const Vec3& x) { return seed(x, Vec3::Zero(), Vec3::Zero(), Vec3::Zero()); }
   const Vec6& axis(int s) const { return c2_.axis[s]; }
   // ∂S_s/∂q_t
   Vec6 axisDq(int s, int t) const {
@@ -216,10 +239,17 @@ void contactDynamicsWeightedHessian(const Model& model, Data& data, DerivativeDa
     int s = d;
     for (int j = body; j >= 0; j = model.parent[j]) c2.chain[--s] = j;
     const Vec3 p = data.oMi[body].actPoint(fr.placement.p);
+    c2.prefixL[0].setZero();
+    c2.prefixV[0].setZero();
+    c2.prefixA[0].setZero();
     for (s = 0; s < d; ++s) {
-      const Vec6& S = ddata.oS[c2.chain[s]];
+      const int b = c2.chain[s];
+      const Vec6& S = ddata.oS[b];
       c2.axis[s] = S;
       c2.pointDq[s] = S.tail<3>() + S.head<3>().cross(p);
+      c2.prefixL[s + 1] = c2.prefixL[s] + S * c2.lambda[b];
+      c2.prefixA[s + 1] = c2.prefixA[s] + S * c2.qdd[b] + crossMotion(c2.prefixV[s], S) * v[b];
+      c2.prefixV[s + 1] = c2.prefixV[s] + S * v[b];
     }
     const ContactTerm term(c2, d, p, cdata.rolling[c], v, c2.qdd, c2.lambda,
                            cdata.force.segment<3>(3 * c), c2.mu.segment<3>(3 * c));

@@ -57,6 +57,9 @@ struct ContactSecondDerivativeData {
   std::vector<int> chain;     ///< dim ≤ nv
   std::vector<Vec6> axis;     ///< S of each chain joint (world, about the world origin)
   std::vector<Vec3> pointDq;  ///< ∂p/∂q of each chain joint
+  /// Σ_{r<s} S_r λ_r, the velocity Σ_{r<s} S_r v_r and acceleration (a = q̈, no gravity) of the
+  /// chain's first s joints (world, about the world origin), s = 0..d, dim nv + 1
+  std::vector<Vec6> prefixL, prefixV, prefixA;
 };
 
 /// H = Σ_k w_k ∂²q̈_k/∂z² + Σ_j ν_j ∂²f_j/∂z² over z = (q, v, τ) of the point-contact dynamics
