@@ -515,7 +515,8 @@ BuiltProblem buildProblem(const Scenario& sc, int gridOverride) {
                              "dynamics, which phase '" +
                              ph.name +
                              "' does not have (they exist for muscle-driven models without "
-                             "contacts); use jacobian_differences or limited_memory");
+                             "contacts and for phases with point contacts); use "
+                             "jacobian_differences or limited_memory");
   }
   try {
     out.problem.validate();
