@@ -217,6 +217,16 @@ TEST(Hessian, ExactKickTenGridPoints) {
   expectHessian(built.problem, CollocationScheme::HermiteSimpson, 0.05, HessianOption::Exact);
 }
 
+// The trot (18-dof floating base, rolling point contacts, contact-force and clearance path
+// constraints, mirror linkage) on 4 points per phase, with the point-contact dynamics' exact
+// second derivatives.
+TEST(Hessian, ExactTrotFourGridPoints) {
+  const auto sc = scenario::loadScenario(std::string(COLLOCO_SOURCE_DIR) + "/scenarios/trot.yaml");
+  auto built = scenario::buildProblem(sc, 4);
+  for (const Phase& ph : built.problem.phases) ASSERT_TRUE(ph.dynamics->hasWeightedHessian());
+  expectHessian(built.problem, CollocationScheme::HermiteSimpson, 0.01, HessianOption::Exact);
+}
+
 TEST(Hessian, IpoptSecondOrderCheck) {
   auto every = test::everyTermProblem(6);
   Transcription t1(every, CollocationScheme::HermiteSimpson, {},
