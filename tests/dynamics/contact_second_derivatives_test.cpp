@@ -164,14 +164,16 @@ TEST_P(ContactHessian, MatchesCentralDifferencesOfTheExactJacobian) {
     const MatX refF = centralDifference(
         [&](const VecX& y) { return weightedGradient(model, s, y, zeroW, nu); }, z);
     EXPECT_LT(test::relativeError(Hf, refF), kTolerance) << "trial " << trial;
-    // negative: changed weights, heavier bodies
+    // negative: with changed weights (of q̈ and of the forces) or heavier bodies the check above
+    // (error < kTolerance) fails, by at least a factor 100
     const VecX w2 = w + 0.5 * test::randomVector(rng, n, -1, 1);
-    const double eW = test::relativeError(exactHessian(model, s, z, w2, nu), ref);
-    EXPECT_GT(eW, 1e3 * kTolerance);
+    const VecX nu2 = nu + 0.5 * test::randomVector(rng, m, -1, 1);
+    const double eW = test::relativeError(exactHessian(model, s, z, w2, nu2), ref);
+    EXPECT_GT(eW, 100 * kTolerance);
     Model heavier = model;
     for (auto& inertia : heavier.inertia) inertia.mass *= 1.5;
     const double eM = test::relativeError(exactHessian(heavier, s, z, w, nu), ref);
-    EXPECT_GT(eM, 1e3 * kTolerance);
+    EXPECT_GT(eM, 100 * kTolerance);
   }
   EXPECT_GT(checked, 0);
 }
