@@ -32,16 +32,13 @@ void passiveTorqueDerivative(const Model& model, const Eigen::Ref<const VecX>& v
     dtau_dv[i] = passive(model, i) ? derivative(model, i, v[i]) : 0.0;
 }
 
-void passiveTorqueSecondDerivative(const Model& model, const Eigen::Ref<const VecX>& v,
-                                   Eigen::Ref<VecX> d2tau_dv2) {
+void addPassiveTorqueCurvature(const Model& model, const Eigen::Ref<const VecX>& v,
+                               const Eigen::Ref<const VecX>& lambda, Eigen::Ref<MatX> Hvv) {
   for (int i = 0; i < model.nv; ++i) {
-    if (!passive(model, i)) {
-      d2tau_dv2[i] = 0.0;
-      continue;
-    }
+    if (!passive(model, i)) continue;
     const double vs = model.frictionSmoothingSpeed;
     const double th = std::tanh(v[i] / vs);
-    d2tau_dv2[i] = 2.0 * model.coulombFriction[i] / (vs * vs) * th * (1.0 - th * th);
+    Hvv(i, i) += lambda[i] * 2.0 * model.coulombFriction[i] / (vs * vs) * th * (1.0 - th * th);
   }
 }
 

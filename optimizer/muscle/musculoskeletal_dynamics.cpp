@@ -123,8 +123,7 @@ void MusculoskeletalDynamics::weightedHessian(double, const CVecRef& x, const CV
   // the torque's own curvature, weighted by λ = M⁻¹ w_v (= wᵀ ∂q̈/∂τ)
   muscleTorqueWeightedHessian(*muscles_, md_, q, v, gamma, d2_.lambda, hm_);
   H.topLeftCorner(nx, nx) += hm_;
-  passiveTorqueSecondDerivative(*model_, v, passive_);
-  for (int i = 0; i < nv_; ++i) H(nv_ + i, nv_ + i) += d2_.lambda[i] * passive_[i];
+  addPassiveTorqueCurvature(*model_, v, d2_.lambda, H.block(nv_, nv_, nv_, nv_));
 }
 
 std::vector<std::string> MusculoskeletalDynamics::stateNames() const {

@@ -86,8 +86,7 @@ void PointContactDynamics::weightedHessian(double, const CVecRef& x, const CVecR
   hT_.noalias() = hz_ * T_;
   H.topLeftCorner(nz, nz).noalias() = T_.transpose() * hT_;
   // the passive torques' curvature, weighted by λ = (∂q̈/∂τ)ᵀ w_v (the adjoint)
-  passiveTorqueSecondDerivative(*model_, v, passive_);
-  for (int i = 0; i < nv; ++i) H(nv + i, nv + i) += c2_.lambda[i] * passive_[i];
+  addPassiveTorqueCurvature(*model_, v, c2_.lambda, H.block(nv, nv, nv, nv));
 }
 
 ContactEliminatedDynamics::Accelerations PointContactDynamics::accelerations(const CVecRef& q,

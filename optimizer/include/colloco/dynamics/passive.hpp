@@ -25,10 +25,12 @@ void addPassiveTorques(const Model& model, const Eigen::Ref<const VecX>& v, Eige
 void passiveTorqueDerivative(const Model& model, const Eigen::Ref<const VecX>& v,
                              Eigen::Ref<VecX> dtau_dv);
 
-/// The diagonal of ∂²τ_p/∂v² at v into d2tau_dv2 (dim nv): 2 (f_i / v_s²) tanh (1 − tanh²) of
-/// v_i / v_s (the viscous term is linear); 0 where d_i = f_i = 0.
-void passiveTorqueSecondDerivative(const Model& model, const Eigen::Ref<const VecX>& v,
-                                   Eigen::Ref<VecX> d2tau_dv2);
+/// Second-order chain rule for a scalar weighted by λ (dim nv) through τ = τ_a + τ_p(v):
+///   Hvv(i, i) += λ_i ∂²τ_p,i/∂v_i² = λ_i 2 (f_i / v_s²) tanh (1 − tanh²) of v_i / v_s
+/// (the viscous term is linear; Hvv: nv × nv, the v–v block of a Hessian).
+/// Coordinates with d_i = f_i = 0 are left untouched.
+void addPassiveTorqueCurvature(const Model& model, const Eigen::Ref<const VecX>& v,
+                               const Eigen::Ref<const VecX>& lambda, Eigen::Ref<MatX> Hvv);
 
 /// Chain rule for a quantity y(q, v, τ) evaluated at τ = τ_a + τ_p(v):
 ///   dy_dv += dy_dtau · diag(∂τ_p/∂v)   (column i of dy_dv gains ∂τ_p,i/∂v_i · column i of dy_dtau)
