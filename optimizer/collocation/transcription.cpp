@@ -1244,7 +1244,13 @@ bool Transcription::hessianValues(const double* x, bool newX, double sigma, cons
         for (auto& cw : list) {
           const Block& blk = cw.blocks[b];
           const Eigen::Map<const Eigen::VectorXd> lc(lambda + blk.row0, blk.rows);
-          if (lc.isZero(0.0) || cw.hessianDirections.list.empty()) continue;
+          if (lc.isZero(0.0)) continue;
+          if (exact && cw.c->hasWeightedHessian()) {
+            cw.c->weightedHessian(t, d.xSeg(w, j), d.uSeg(w, j), p, lc, hw.Hc);
+            hw.Hn += hw.Hc;
+            continue;
+          }
+          if (cw.hessianDirections.list.empty()) continue;
           differenceHessian(
               hw, d.xSeg(w, j), d.uSeg(w, j), cw.hessianDirections, central, hw.Hc,
               [&](const Eigen::VectorXd& xs, const Eigen::VectorXd& us, Eigen::VectorXd& out) {

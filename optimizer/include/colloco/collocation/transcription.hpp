@@ -42,8 +42,10 @@ enum class CollocationScheme { HermiteSimpson, Trapezoidal };
 ///    ~1e-10 central, relative).
 ///  - Exact: as JacobianDifferences, but each node's Hessian of the dynamics is
 ///    Dynamics::weightedHessian(), the exact second derivatives (every phase's dynamics must
-///    provide them: the constructor throws otherwise). Costs without an analytic Hessian, point
-///    constraints and the duration and parameter columns are still differenced as above.
+///    provide them: the constructor throws otherwise), and each point constraint's is
+///    PointConstraint::weightedHessian() where it has one. Costs without an analytic Hessian,
+///    point constraints without weightedHessian() and the duration and parameter columns are
+///    still differenced as above.
 enum class HessianOption { LimitedMemory, JacobianDifferences, Exact };
 
 /// A normalised grid per phase: increasing, from 0 to 1, >= 2 points.

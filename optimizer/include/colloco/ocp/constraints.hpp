@@ -33,6 +33,16 @@ class PointConstraint {
   virtual std::vector<int> hessianDifferenceCoordinates(int nx, int nu) const {
     return coordinateRange(0, nx + nu);
   }
+  /// Whether weightedHessian() is implemented; HessianOption::Exact then uses it instead of
+  /// differences.
+  virtual bool hasWeightedHessian() const { return false; }
+  /// H = Σ_r λ_r ∂²g_r/∂z², z = [x; u], at (t, x, u, p): (nx + nu) square, symmetric, both
+  /// triangles written. lambda: dim size(). Exact second derivatives (not differences). Only
+  /// called when hasWeightedHessian(); must not allocate.
+  virtual void weightedHessian(double /*t*/, const CVecRef& /*x*/, const CVecRef& /*u*/,
+                               const CVecRef& /*p*/, const CVecRef& /*lambda*/, MatRef H) {
+    H.setZero();
+  }
 
   Eigen::VectorXd lower, upper;  ///< dim size()
 
@@ -104,6 +114,11 @@ class LinearPointConstraint : public PointConstraint {
   }
   std::string name() const override { return name_; }
   std::vector<int> hessianDifferenceCoordinates(int, int) const override { return {}; }
+  bool hasWeightedHessian() const override { return true; }
+  void weightedHessian(double, const CVecRef&, const CVecRef&, const CVecRef&, const CVecRef&,
+                       MatRef H) override {
+    H.setZero();
+  }
 
  private:
   Eigen::MatrixXd A_, B_;
