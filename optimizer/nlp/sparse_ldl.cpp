@@ -10,13 +10,23 @@
 #include <stdexcept>
 #include <string>
 
+// The dense kernels below are compiled twice where the compiler can dispatch at load time: for
+// x86-64-v3 (AVX2 and FMA: four doubles per instruction) and for the baseline the build targets,
+// so that one binary runs everywhere and uses the wider units where the processor has them.
+#if defined(__GNUC__) && !defined(__clang__) && defined(__x86_64__) && defined(__linux__)
+#define COLLOCO_WIDE_CLONES __attribute__((target_clones("arch=x86-64-v3", "default")))
+#else
+#define COLLOCO_WIDE_CLONES
+#endif
+
 namespace colloco {
 namespace {
 
 // y[r] -= sum over j < w of A[j * ld + r] * t[j], for r in [r0, r1): the columns of a dense
 // column-major block combined four at a time (one pass over y per four columns); a group of
 // columns whose weights are all zero is skipped.
-void subtractColumns(const double* A, long ld, int w, const double* t, int r0, int r1, double* y) {
+COLLOCO_WIDE_CLONES void subtractColumns(const double* A, long ld, int w, const double* t, int r0,
+                                         int r1, double* y) {
   int j = 0;
   for (; j + 4 <= w; j += 4) {
     const double t0 = t[j], t1 = t[j + 1], t2 = t[j + 2], t3 = t[j + 3];
@@ -36,8 +46,9 @@ void subtractColumns(const double* A, long ld, int w, const double* t, int r0, i
 }
 
 // The same for two targets at once, y0 with weights t0 and y1 with t1, sharing the loads of A.
-void subtractColumns2(const double* A, long ld, int w, const double* t0, const double* t1, int r0,
-                      int r1, double* y0, double* y1) {
+COLLOCO_WIDE_CLONES void subtractColumns2(const double* A, long ld, int w, const double* t0,
+                                          const double* t1, int r0, int r1, double* y0,
+                                          double* y1) {
   int j = 0;
   for (; j + 4 <= w; j += 4) {
     const double p0 = t0[j], p1 = t0[j + 1], p2 = t0[j + 2], p3 = t0[j + 3];
@@ -330,7 +341,7 @@ void SparseLdl::symbolic() {
   work_.assign(n, 0.0);
 }
 
-SparseLdl::Status SparseLdl::factorize(const double* values) {
+COLLOCO_WIDE_CLONES SparseLdl::Status SparseLdl::factorize(const double* values) {
   if (!ordered_) order(values);
   const int ns = static_cast<int>(snStart_.size()) - 1;
   negative_ = 0;
@@ -364,6 +375,23 @@ SparseLdl::Status SparseLdl::factorize(const double* values) {
       const double* Ld = panel + snPanelPtr_[d] + first;
       const int* rel = updRel_.data() + updRelPtr_[u];
       const int m1 = nrd - first, m2 = last - first;
+      if (wd <= 2) {
+        // a narrow descendant (one or two columns, as the variables of a diagonal (1,1) block
+        // give): each target entry gets its one or two products directly
+        const double* L0 = Ld;
+        const double* L1 = Ld + nrd;
+        const double d0 = d_[fd], d1 = wd == 2 ? d_[fd + 1] : 0.0;
+        for (int c = 0; c < m2; ++c) {
+          const double s0 = d0 * L0[c], s1 = wd == 2 ? d1 * L1[c] : 0.0;
+          if (s0 == 0.0 && s1 == 0.0) continue;
+          double* pc = P + static_cast<long>(rel[c]) * nr;
+          if (wd == 2)
+            for (int r = c; r < m1; ++r) pc[rel[r]] -= L0[r] * s0 + L1[r] * s1;
+          else
+            for (int r = c; r < m1; ++r) pc[rel[r]] -= L0[r] * s0;
+        }
+        continue;
+      }
       // two target columns c, c + 1 at a time (rows from c + 1 shared), then a last single one
       double* scale1 = scale + wd;
       double* tmp1 = tmp + m1;

@@ -39,8 +39,8 @@ struct Triplets {
 // random Hessian H (possibly indefinite) and a sparse full-rank Jacobian J (m <= nx). Some
 // diagonal entries are split into two triplets, and the constraint diagonal is present with value
 // dc (zero by default), as in Ipopt's augmented system.
-Triplets randomKkt(std::mt19937& rng, int nx, int m, double delta, bool indefinite,
-                   double dc = 0.0) {
+Triplets randomKkt(std::mt19937& rng, int nx, int m, double delta, bool indefinite, double dc = 0.0,
+                   bool coupled = true) {
   std::uniform_real_distribution<double> u(-1.0, 1.0);
   std::uniform_int_distribution<int> pick(0, nx - 1);
   Triplets k;
@@ -49,7 +49,7 @@ Triplets randomKkt(std::mt19937& rng, int nx, int m, double delta, bool indefini
     const double h = indefinite ? u(rng) : 1.0 + std::abs(u(rng));
     k.add(i, i, 0.5 * (h + delta));
     k.add(i, i, 0.5 * (h + delta));  // duplicate: summed
-    if (i > 0 && u(rng) > 0.3) k.add(i, i - 1, 0.3 * u(rng));
+    if (coupled && i > 0 && u(rng) > 0.3) k.add(i, i - 1, 0.3 * u(rng));
   }
   for (int c = 0; c < m; ++c) {
     const int row = nx + c;
@@ -83,6 +83,28 @@ TEST(SparseLdl, SolvesRandomKktSystemsAndCountsTheirInertia) {
     // growth |L| |D| |L'| / |A|, which for KKT matrices grows with |J|^2 / lambda_min(H) and the
     // conditioning of J rather than staying at machine precision; over these 40 trials it
     // reached 3.1e-12. Bound 1e-11 (Ipopt refines its solutions iteratively).
+    const double scale = (A.cwiseAbs() * x.cwiseAbs() + b.cwiseAbs()).maxCoeff();
+    EXPECT_LT((A * x - b).cwiseAbs().maxCoeff() / scale, 1e-11) << "trial " << trial;
+  }
+}
+
+// A diagonal (1,1) block, as a limited-memory Hessian's, makes every variable a one- or
+// two-column supernode whose updates take the narrow path of the factorization; the solution and
+// the inertia must be those of the dense matrix as for the coupled Hessians above.
+TEST(SparseLdl, SolvesKktSystemsWithADiagonalHessian) {
+  std::mt19937 rng(11);
+  for (int trial = 0; trial < 20; ++trial) {
+    const int nx = 20 + 3 * trial, m = 5 + trial;
+    const bool indefinite = trial % 2 == 1;
+    Triplets k = randomKkt(rng, nx, m, indefinite ? 0.2 : 0.0, indefinite, 0.0, false);
+    SparseLdl ldl;
+    ldl.analyze(k.n, static_cast<int>(k.rows.size()), k.rows.data(), k.cols.data());
+    const Eigen::MatrixXd A = k.dense();
+    ASSERT_EQ(ldl.factorize(k.values.data()), SparseLdl::Status::Ok) << "trial " << trial;
+    EXPECT_EQ(ldl.negativeEigenvalues(), denseNegativeEigenvalues(A)) << "trial " << trial;
+    Eigen::VectorXd b = Eigen::VectorXd::Random(k.n), x = b;
+    ldl.solve(x.data());
+    // the backward-error bound of the test above, for the same reason
     const double scale = (A.cwiseAbs() * x.cwiseAbs() + b.cwiseAbs()).maxCoeff();
     EXPECT_LT((A * x - b).cwiseAbs().maxCoeff() / scale, 1e-11) << "trial " << trial;
   }
