@@ -19,8 +19,8 @@ MusculoskeletalDynamics::MusculoskeletalDynamics(std::shared_ptr<const Model> mo
       wv_(VecX::Zero(nv_)),
       passive_(VecX::Zero(nv_)),
       hfd_(MatX::Zero(3 * nv_, 3 * nv_)),
-      T_(MatX::Zero(3 * nv_, 2 * nv_ + nm_)),
-      hT_(MatX::Zero(3 * nv_, 2 * nv_ + nm_)),
+      T_(MatX::Zero(nv_, 2 * nv_ + nm_)),
+      hT_(MatX::Zero(nv_, 2 * nv_ + nm_)),
       hm_(MatX::Zero(2 * nv_ + nm_, 2 * nv_ + nm_)) {}
 
 void MusculoskeletalDynamics::eval(double, const CVecRef& x, const CVecRef& u, const CVecRef&,
@@ -109,17 +109,25 @@ void MusculoskeletalDynamics::weightedHessian(double, const CVecRef& x, const CV
   addPassiveTorques(*model_, v, tau_);
   wv_ = w.segment(nv_, nv_);
   forwardDynamicsWeightedHessian(*model_, data_, ddata_, d2_, q, v, tau_, wv_, hfd_);
-  // T = ∂(q, v, τ)/∂(q, v, γ): identity on q and v, then the torque's Jacobian
-  T_.setZero();
-  for (int i = 0; i < 2 * nv_; ++i) T_(i, i) = 1.0;
-  T_.block(2 * nv_, 0, nv_, nv_) = md_.dtau_dq;
-  T_.block(2 * nv_, nv_, nv_, nv_) = md_.dtau_dv;
-  T_.block(2 * nv_, 2 * nv_, nv_, nm_) = md_.dtau_dgamma;
+  // T = ∂(q, v, τ)/∂(q, v, γ) = [I 0 0; 0 I 0; T_τ] with T_τ = [∂τ/∂q, ∂τ/∂v, ∂τ/∂γ] (the
+  // torque rows, stored in T_). H_FD's v–τ and τ–τ blocks vanish (q̈ is affine in τ, with a
+  // matrix of q alone), so Tᵀ H_FD T needs only the products of H_qτ with T_τ:
+  //   H_qq = H_FD,qq + P_q + P_qᵀ, H_qv = H_FD,qv + P_v, H_vv = H_FD,vv, H_qγ = P_γ,
+  // P = H_FD,qτ T_τ (nv × nx); the v–γ and γ–γ blocks vanish.
+  const int n = nv_;
+  T_.block(0, 0, n, n) = md_.dtau_dq;
+  T_.block(0, n, n, n) = md_.dtau_dv;
+  T_.block(0, 2 * n, n, nm_) = md_.dtau_dgamma;
   passiveTorqueDerivative(*model_, v, passive_);
-  for (int i = 0; i < nv_; ++i) T_(2 * nv_ + i, nv_ + i) += passive_[i];
-  hT_.noalias() = hfd_ * T_;
+  for (int i = 0; i < n; ++i) T_(i, n + i) += passive_[i];
+  hT_.noalias() = hfd_.block(0, 2 * n, n, n) * T_;
   H.setZero();
-  H.topLeftCorner(nx, nx).noalias() = T_.transpose() * hT_;
+  H.topLeftCorner(n, n) = hfd_.topLeftCorner(n, n) + hT_.leftCols(n) + hT_.leftCols(n).transpose();
+  H.block(0, n, n, n) = hfd_.block(0, n, n, n) + hT_.middleCols(n, n);
+  H.block(n, 0, n, n) = H.block(0, n, n, n).transpose();
+  H.block(n, n, n, n) = hfd_.block(n, n, n, n);
+  H.block(0, 2 * n, n, nm_) = hT_.rightCols(nm_);
+  H.block(2 * n, 0, nm_, n) = hT_.rightCols(nm_).transpose();
   // the torque's own curvature, weighted by λ = M⁻¹ w_v (= wᵀ ∂q̈/∂τ)
   muscleTorqueWeightedHessian(*muscles_, md_, q, v, gamma, d2_.lambda, hm_);
   H.topLeftCorner(nx, nx) += hm_;

@@ -69,8 +69,8 @@ class MusculoskeletalDynamics : public Dynamics {
   SecondDerivativeData d2_;
   VecX wv_, passive_;  ///< nv
   MatX hfd_;           ///< 3 nv square: H_FD
-  MatX T_;             ///< 3 nv × nx
-  MatX hT_;            ///< 3 nv × nx: H_FD T
+  MatX T_;             ///< nv × nx: the torque rows of ∂(q, v, τ)/∂(q, v, γ)
+  MatX hT_;            ///< nv × nx: H_FD,qτ T_
   MatX hm_;            ///< nx square: ∇²(λᵀ τ_muscle)
 };
 
