@@ -58,10 +58,29 @@ PointContactDynamics::PointContactDynamics(std::shared_ptr<const Model> model,
       wv_(VecX::Zero(model_->nv)),
       nuZero_(VecX::Zero(3 * static_cast<Eigen::Index>(cdata_.frames.size()))),
       passive_(VecX::Zero(model_->nv)),
-      hz_(MatX::Zero(3 * model_->nv, 3 * model_->nv)),
-      T_(MatX::Zero(3 * model_->nv, 2 * model_->nv + static_cast<Eigen::Index>(actuated_.size()))),
-      hT_(MatX::Zero(3 * model_->nv,
-                     2 * model_->nv + static_cast<Eigen::Index>(actuated_.size()))) {}
+      hz_(MatX::Zero(3 * model_->nv, 3 * model_->nv)) {}
+
+void contactHessianToStateControl(const Model& model, const std::vector<int>& actuated,
+                                  const Eigen::Ref<const VecX>& v, const Eigen::Ref<const MatX>& Hz,
+                                  const Eigen::Ref<const VecX>& lambda, Eigen::Ref<VecX> dtaup_dv,
+                                  MatRef H) {
+  const int nv = model.nv, nu = static_cast<int>(actuated.size());
+  passiveTorqueDerivative(model, v, dtaup_dv);
+  H.setZero();
+  H.topLeftCorner(nv, nv) = Hz.topLeftCorner(nv, nv);
+  H.block(0, nv, nv, nv) = Hz.block(0, nv, nv, nv);
+  for (int i = 0; i < nv; ++i)
+    if (dtaup_dv[i] != 0.0)
+      H.block(0, nv + i, nv, 1) += dtaup_dv[i] * Hz.block(0, 2 * nv + i, nv, 1);
+  H.block(nv, 0, nv, nv) = H.block(0, nv, nv, nv).transpose();
+  H.block(nv, nv, nv, nv) = Hz.block(nv, nv, nv, nv);
+  for (int c = 0; c < nu; ++c) {
+    H.block(0, 2 * nv + c, nv, 1) = Hz.block(0, 2 * nv + actuated[c], nv, 1);
+    H.block(2 * nv + c, 0, 1, nv) = H.block(0, 2 * nv + c, nv, 1).transpose();
+  }
+  // the passive torques' curvature, weighted by λ = ∂F/∂τ
+  addPassiveTorqueCurvature(model, v, lambda, H.block(nv, nv, nv, nv));
+}
 
 void PointContactDynamics::weightedHessian(double, const CVecRef& x, const CVecRef& u,
                                            const CVecRef&, const CVecRef& w,
@@ -76,17 +95,8 @@ void PointContactDynamics::weightedHessian(double, const CVecRef& x, const CVecR
   wv_ = w.segment(nv, nv);
   contactDynamicsWeightedHessian(*model_, data_, ddata_, cdata_, cddata_, d2_, c2_, q, v, tauH_,
                                  wv_, nuZero_, hz_);
-  // T = ∂(q, v, τ)/∂(q, v, u): identity on q and v, τ = S u + τ_p(v)
-  T_.setZero();
-  for (int i = 0; i < 2 * nv; ++i) T_(i, i) = 1.0;
-  passiveTorqueDerivative(*model_, v, passive_);
-  for (int i = 0; i < nv; ++i) T_(2 * nv + i, nv + i) = passive_[i];
-  for (size_t c = 0; c < actuated_.size(); ++c)
-    T_(2 * nv + actuated_[c], 2 * nv + static_cast<int>(c)) = 1.0;
-  hT_.noalias() = hz_ * T_;
-  H.topLeftCorner(nz, nz).noalias() = T_.transpose() * hT_;
-  // the passive torques' curvature, weighted by λ = (∂q̈/∂τ)ᵀ w_v (the adjoint)
-  addPassiveTorqueCurvature(*model_, v, c2_.lambda, H.block(nv, nv, nv, nv));
+  contactHessianToStateControl(*model_, actuated_, v, hz_, c2_.lambda, passive_,
+                               H.topLeftCorner(nz, nz));
 }
 
 ContactEliminatedDynamics::Accelerations PointContactDynamics::accelerations(const CVecRef& q,

@@ -71,6 +71,20 @@ class ContactEliminatedDynamics : public Dynamics {
   VecX tau_;  ///< nv, S u
 };
 
+/// The Hessian over (x, u) = (q, v, u) of a scalar F(q, v, τ) of a contact-eliminated dynamics
+/// (a weighted sum of q̈ and of the contact forces), evaluated at τ = S u + τ_p(v) (S: selection
+/// of the actuated joints `actuated`, τ_p the passive torques of passive.hpp), from its Hessian
+/// Hz over z = (q, v, τ) (3 nv × 3 nv, blocks q, v, τ; its v–τ and τ–τ blocks must vanish, as
+/// they do for q̈ and f, which are linear in τ with q-dependent coefficients) and its gradient
+/// lambda = ∂F/∂τ (dim nv; ContactSecondDerivativeData::lambda):
+///   H_qq = Hz_qq,  H_qv = Hz_qτ D + Hz_qv,  H_vv = Hz_vv + diag(λ_i ∂²τ_p,i/∂v_i²),
+///   H_qu = Hz_qτ S,  H_vu = 0,  H_uu = 0,   D = diag(∂τ_p/∂v),
+/// into H ((2 nv + nu) square, both triangles). v: dim nv; dtaup_dv: nv scratch. No allocation.
+void contactHessianToStateControl(const Model& model, const std::vector<int>& actuated,
+                                  const Eigen::Ref<const VecX>& v, const Eigen::Ref<const MatX>& Hz,
+                                  const Eigen::Ref<const VecX>& lambda, Eigen::Ref<VecX> dtaup_dv,
+                                  MatRef H);
+
 /// ẋ = [v; q̈] under holonomic point contacts at the origins of the frames `contactFrames` (may
 /// be empty: no contact, the free-floating dynamics), or, where rollingRadii[k] > 0, spheres of
 /// that radius centred at the origins rolling on the ground (colloco/dynamics/contact.hpp).
@@ -102,7 +116,6 @@ class PointContactDynamics : public ContactEliminatedDynamics {
   ContactSecondDerivativeData c2_;
   VecX tauH_, wv_, nuZero_, passive_;  ///< nv, nv, 3k, nv
   MatX hz_;                            ///< 3 nv × 3 nv, Hessian over (q, v, τ)
-  MatX T_, hT_;                        ///< 3 nv × (2 nv + nu), ∂(q, v, τ)/∂(x, u) and hz_ T_
 };
 
 /// Unilateral normal force and linearized friction pyramid, per contact frame k (5 rows each):
