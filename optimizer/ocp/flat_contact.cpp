@@ -1,6 +1,8 @@
 #include "colloco/ocp/flat_contact.hpp"
 
 #include <limits>
+#include <stdexcept>
+#include <string>
 
 #include "colloco/dynamics/contact.hpp"
 #include "colloco/dynamics/crba.hpp"
@@ -137,10 +139,63 @@ void flatContactDerivatives(const Model& model, Data& data, DerivativeData& ddat
   data.qdd = sd.qdd;
 }
 
+ContactSecondDerivativeData flatContactSecondDerivativeData(const Model& model,
+                                                            const FlatContactData& sd) {
+  return ContactSecondDerivativeData(model, sd.frames,
+                                     std::vector<ContactRowMap>(sd.k, ContactRowMap::flat()));
+}
+
+void flatContactWeightedHessian(const Model& model, Data& data, DerivativeData& ddata,
+                                FlatContactData& sd, SecondDerivativeData& d2data,
+                                ContactSecondDerivativeData& c2, const Eigen::Ref<const VecX>& q,
+                                const Eigen::Ref<const VecX>& v, const Eigen::Ref<const VecX>& tau,
+                                const Eigen::Ref<const VecX>& w, const Eigen::Ref<const VecX>& nu,
+                                Eigen::Ref<MatX> H) {
+  const int n = model.nv, m = 6 * sd.k;
+  if (H.rows() != 3 * n || H.cols() != 3 * n || w.size() != n || nu.size() != m || c2.m != m ||
+      c2.frames != sd.frames || c2.lambda.size() != n)
+    throw std::invalid_argument("flatContactWeightedHessian: needs w of dim nv = " +
+                                std::to_string(n) + ", nu of dim 6k = " + std::to_string(m) +
+                                ", H of 3 nv × 3 nv and a workspace of this model and contact set");
+  flatContactDerivatives(model, data, ddata, sd, q, v, tau);
+  c2.qdd = sd.qdd;
+  // adjoint: μ = A⁻¹ (ν + J M⁻¹ w), λ = M⁻¹ w − M⁻¹ Jᵀ μ (data.Mfac: the factor of M(q))
+  c2.lambda = w;
+  choleskySolve(model, data, c2.lambda);
+  c2.mu = nu;
+  c2.mu.noalias() += sd.J * c2.lambda;
+  sd.llt.solveInPlace(c2.mu);
+  c2.lambda.noalias() -= sd.MinvJt * c2.mu;
+  contactEliminatedWeightedHessian(model, data, ddata, d2data, c2, q, v, sd.wrench, sd.dqdd_dq,
+                                   sd.dqdd_dv, sd.dqdd_dtau, sd.dw_dq, sd.dw_dv, sd.dw_dtau, H);
+}
+
 // ---------------------------------------------------------------------------------------------
 FlatContactDynamics::FlatContactDynamics(std::shared_ptr<const Model> model,
                                          std::vector<int> contactFrames)
-    : ContactEliminatedDynamics(std::move(model)), sd_(*model_, std::move(contactFrames)) {}
+    : ContactEliminatedDynamics(std::move(model)),
+      sd_(*model_, std::move(contactFrames)),
+      d2_(*model_),
+      c2_(flatContactSecondDerivativeData(*model_, sd_)),
+      tauH_(VecX::Zero(model_->nv)),
+      wv_(VecX::Zero(model_->nv)),
+      nuZero_(VecX::Zero(6 * sd_.k)),
+      passive_(VecX::Zero(model_->nv)),
+      hz_(MatX::Zero(3 * model_->nv, 3 * model_->nv)) {}
+
+void FlatContactDynamics::weightedHessian(double, const CVecRef& x, const CVecRef& u,
+                                          const CVecRef&, const CVecRef& w,
+                                          const Eigen::Ref<const Eigen::MatrixXd>&,
+                                          const Eigen::Ref<const Eigen::MatrixXd>&, MatRef H) {
+  const int nv = model_->nv;
+  const auto q = x.head(nv), v = x.segment(nv, nv);
+  tauH_.setZero();
+  for (size_t c = 0; c < actuated_.size(); ++c) tauH_[actuated_[c]] = u[c];
+  addPassiveTorques(*model_, v, tauH_);
+  wv_ = w.segment(nv, nv);
+  flatContactWeightedHessian(*model_, data_, ddata_, sd_, d2_, c2_, q, v, tauH_, wv_, nuZero_, hz_);
+  contactHessianToStateControl(*model_, actuated_, v, hz_, c2_.lambda, passive_, H);
+}
 
 FlatContactDynamics::FlatContactDynamics(std::shared_ptr<const Model> model, int contactFrame)
     : FlatContactDynamics(std::move(model), std::vector<int>{contactFrame}) {}
@@ -185,7 +240,15 @@ FlatContactWrenchConstraint::FlatContactWrenchConstraint(std::shared_ptr<const M
       dw_dq_(MatX::Zero(6, model_->nv)),
       dw_dv_(MatX::Zero(6, model_->nv)),
       dw_dtau_(MatX::Zero(6, model_->nv)),
-      dn_dq_(3, model_->nv) {
+      dn_dq_(3, model_->nv),
+      d2_(*model_),
+      c2_(flatContactSecondDerivativeData(*model_, sd_)),
+      nu_(VecX::Zero(6 * sd_.k)),
+      zero_(VecX::Zero(model_->nv)),
+      passive_(VecX::Zero(model_->nv)),
+      hz_(MatX::Zero(3 * model_->nv, 3 * model_->nv)),
+      cross_(MatX::Zero(model_->nv, 3 * model_->nv)),
+      db_dq_(3, model_->nv) {
   lower = Eigen::VectorXd::Zero(size());
   upper = Eigen::VectorXd::Constant(size(), std::numeric_limits<double>::infinity());
 }
@@ -265,6 +328,45 @@ void FlatContactWrenchConstraint::jacobian(double, const CVecRef& x, const CVecR
   for (size_t c = 0; c < actuated_.size(); ++c)
     Gu.col(c).noalias() = C * dw_dtau_.col(actuated_[c]);
   Gp.setZero();
+}
+
+void FlatContactWrenchConstraint::weightedHessian(double, const CVecRef& x, const CVecRef& u,
+                                                  const CVecRef&, const CVecRef& lambda, MatRef H) {
+  const int nv = model_->nv;
+  const auto q = x.head(nv), v = x.segment(nv, nv);
+  for (size_t c = 0; c < actuated_.size(); ++c) tau_[actuated_[c]] = u[c];
+  addPassiveTorques(*model_, v, tau_);
+  // weights of the wrench: λᵀ g = bᵀ n + c_fᵀ f + const, b = c_x R e_x + c_y R e_y + c_z e_z
+  forwardKinematics(*model_, data_, q);
+  R_ = framePlacement(*model_, data_, frame_).R;
+  Eigen::Matrix<double, 11, 6> C;
+  Eigen::Matrix<double, 11, 1> g0;
+  wrenchRows(lim_, C, g0);
+  const Vec6 c = C.transpose() * lambda;
+  const Vec3 bTurning = c[0] * R_.col(0) + c[1] * R_.col(1);  // b', turns with the frame
+  const int r0 = 6 * index_;
+  nu_.setZero();
+  nu_.segment<3>(r0) = bTurning + c[2] * Vec3::UnitZ();
+  nu_.segment<3>(r0 + 3) = c.tail<3>();
+  flatContactWeightedHessian(*model_, data_, ddata_, sd_, d2_, c2_, q, v, tau_, zero_, nu_, hz_);
+  // the rotation of b: ∂b/∂q_t = ω_t × b' = −[b']× J_ω, and its products with ∂n/∂z
+  db_dq_.noalias() = -skew(bTurning) * sd_.J.middleRows(r0, 3);
+  cross_.leftCols(nv).noalias() = db_dq_.transpose() * sd_.dw_dq.middleRows(r0, 3);
+  cross_.middleCols(nv, nv).noalias() = db_dq_.transpose() * sd_.dw_dv.middleRows(r0, 3);
+  cross_.rightCols(nv).noalias() = db_dq_.transpose() * sd_.dw_dtau.middleRows(r0, 3);
+  hz_.topRows(nv) += cross_;
+  hz_.leftCols(nv) += cross_.transpose();
+  // nᵀ ∂²b/∂q_u∂q_t = n · (ω_u × (ω_t × b')) for u at or above t on the frame's chain
+  const Vec3 n = sd_.wrench.segment<3>(r0);
+  for (int t = model_->frames[frame_].body; t >= 0; t = model_->parent[t]) {
+    const Vec3 wtb = ddata_.oS[t].head<3>().cross(bTurning);
+    for (int s = t; s >= 0; s = model_->parent[s]) {
+      const double h = n.dot(ddata_.oS[s].head<3>().cross(wtb));
+      hz_(s, t) += h;
+      if (s != t) hz_(t, s) += h;
+    }
+  }
+  contactHessianToStateControl(*model_, actuated_, v, hz_, c2_.lambda, passive_, H);
 }
 
 Eigen::Vector2d FlatContactWrenchConstraint::centerOfPressure() const {

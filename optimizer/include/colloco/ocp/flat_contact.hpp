@@ -24,8 +24,10 @@
 
 #include <Eigen/Cholesky>
 
+#include "colloco/dynamics/contact_second_derivatives.hpp"
 #include "colloco/dynamics/data.hpp"
 #include "colloco/dynamics/derivatives.hpp"
+#include "colloco/dynamics/second_derivatives.hpp"
 #include "colloco/dynamics/spatial.hpp"
 #include "colloco/model/model.hpp"
 #include "colloco/ocp/constraints.hpp"
@@ -84,6 +86,28 @@ void flatContactDerivatives(const Model& model, Data& data, DerivativeData& ddat
                             FlatContactData& sd, const Eigen::Ref<const VecX>& q,
                             const Eigen::Ref<const VecX>& v, const Eigen::Ref<const VecX>& tau);
 
+/// The workspace of flatContactWeightedHessian for the contact set of sd (six rows per frame,
+/// ContactRowMap::flat).
+ContactSecondDerivativeData flatContactSecondDerivativeData(const Model& model,
+                                                            const FlatContactData& sd);
+
+/// H = Σ_k w_k ∂²q̈_k/∂z² + Σ_j ν_j ∂²w_j/∂z² over z = (q, v, τ) of the flat-contact dynamics
+/// (flatContactDynamics; w_j the stacked wrenches, world axes, each held fixed in world axes),
+/// exact, into H (3 nv × 3 nv, both triangles; the v–τ and τ–τ blocks are zero). The point-contact
+/// Hessian's method (contact_second_derivatives.hpp) with each frame's six rows: its contact
+/// terms are the point terms at the frame origin plus the angular ones μ_angᵀ ω̇ − nᵀ ω_λ. With
+/// w = 0 it is the Hessian of νᵀ w alone. Calls flatContactDerivatives (sd and data hold q̈, the
+/// wrenches and their first derivatives afterwards) and rneaWeightedHessian (d2data);
+/// c2data.lambda holds wᵀ ∂q̈/∂τ + νᵀ ∂w/∂τ afterwards (dim nv). w: dim nv, nu: dim 6k;
+/// c2data from flatContactSecondDerivativeData(model, sd). Throws std::invalid_argument for
+/// wrong dimensions and ContactError like flatContactDynamics. Allocation-free.
+void flatContactWeightedHessian(const Model& model, Data& data, DerivativeData& ddata,
+                                FlatContactData& sd, SecondDerivativeData& d2data,
+                                ContactSecondDerivativeData& c2data,
+                                const Eigen::Ref<const VecX>& q, const Eigen::Ref<const VecX>& v,
+                                const Eigen::Ref<const VecX>& tau, const Eigen::Ref<const VecX>& w,
+                                const Eigen::Ref<const VecX>& nu, Eigen::Ref<MatX> H);
+
 /// ẋ = [v; q̈(q, v, S u)] with the frames `contactFrames` held flat (S: selection of the actuated
 /// joints; the state layout and Jacobians of ContactEliminatedDynamics).
 class FlatContactDynamics : public ContactEliminatedDynamics {
@@ -95,11 +119,25 @@ class FlatContactDynamics : public ContactEliminatedDynamics {
   /// origins, world axes, 6 per frame in the order of `contactFrames` (dim 6k).
   const VecX& wrench() const { return sd_.wrench; }
 
+  /// Exact: flatContactWeightedHessian at τ = S u + τ_p(v), chained through
+  /// ∂τ/∂(v, u) = [diag(∂τ_p/∂v), S], plus the passive torques' own curvature
+  /// λ_i ∂²τ_p,i/∂v_i² (λ = (∂q̈/∂τ)ᵀ w_v) (contactHessianToStateControl). The v rows of
+  /// ẋ = [v; q̈] are linear.
+  bool hasWeightedHessian() const override { return true; }
+  void weightedHessian(double t, const CVecRef& x, const CVecRef& u, const CVecRef& p,
+                       const CVecRef& w, const Eigen::Ref<const Eigen::MatrixXd>& Jx,
+                       const Eigen::Ref<const Eigen::MatrixXd>& Ju, MatRef H) override;
+
  private:
   Accelerations accelerations(const CVecRef& q, const CVecRef& v, const VecX& tau,
                               bool derivatives) override;
 
   FlatContactData sd_;
+  // weightedHessian workspace
+  SecondDerivativeData d2_;
+  ContactSecondDerivativeData c2_;
+  VecX tauH_, wv_, nuZero_, passive_;  ///< nv, nv, 6k, nv
+  MatX hz_;                            ///< 3 nv × 3 nv, Hessian over (q, v, τ)
 };
 
 /// Patch dimensions and friction for the wrench constraint. The member defaults are only
@@ -136,6 +174,16 @@ class FlatContactWrenchConstraint : public PointConstraint {
   std::vector<int> hessianDifferenceCoordinates(int nx, int) const override {
     return coordinateRange(0, nx);
   }
+  /// Exact. λᵀ g = cᵀ [n'_x; n'_y; n_z; f] + const with c = Cᵀ λ (C the rows' fixed
+  /// coefficients) and n'_x,y = R_s e_x,y · n, so λᵀ g = bᵀ n + c_fᵀ f with b = c_x R_s e_x +
+  /// c_y R_s e_y + c_z e_z turning with the frame: the flat-contact Hessian with weights [b; c_f]
+  /// on this contact's wrench (none on q̈ or the other wrenches), plus the rotation's terms
+  /// ∂bᵀ/∂q ∂n/∂z + (its transpose) + nᵀ ∂²b/∂q² (∂b/∂q_t = ω_t × b', ∂²b/∂q_u∂q_t =
+  /// ω_u × (ω_t × b') for joint u at or above t, b' = b − c_z e_z, ω_t the world axis of joint t),
+  /// chained to (x, u) like FlatContactDynamics::weightedHessian.
+  bool hasWeightedHessian() const override { return true; }
+  void weightedHessian(double t, const CVecRef& x, const CVecRef& u, const CVecRef& p,
+                       const CVecRef& lambda, MatRef H) override;
   /// Wrench w = [n; f] of the constrained contact at the last evaluation, at its frame origin,
   /// world axes.
   Vec6 wrench() const { return sd_.wrenchOf(index_); }
@@ -155,6 +203,13 @@ class FlatContactWrenchConstraint : public PointConstraint {
   Eigen::Matrix3d R_;             ///< contact frame orientation of the last evaluation
   MatX dw_dq_, dw_dv_, dw_dtau_;  ///< 6 × nv: derivatives of [n'; f] (moment in frame axes)
   Eigen::Matrix<double, 3, Eigen::Dynamic> dn_dq_;  ///< 3 × nv scratch
+  // weightedHessian workspace
+  SecondDerivativeData d2_;
+  ContactSecondDerivativeData c2_;
+  VecX nu_, zero_, passive_;                        ///< 6k, nv, nv
+  MatX hz_;                                         ///< 3 nv × 3 nv, Hessian over (q, v, τ)
+  MatX cross_;                                      ///< nv × 3 nv: (∂b/∂q)ᵀ ∂n/∂z
+  Eigen::Matrix<double, 3, Eigen::Dynamic> db_dq_;  ///< 3 × nv: ∂b/∂q
 };
 
 /// A frame flat on the ground plane z = 0: g = [z_s; R_s(2,0); R_s(2,1)] (world height of the
