@@ -23,6 +23,7 @@
 #include "colloco/mujoco/handle.hpp"
 #include "colloco/mujoco/mjcf.hpp"
 #include "colloco/ocp/finite_difference_dynamics.hpp"
+#include "colloco/ocp/flat_contact.hpp"
 #include "colloco/run/robustness.hpp"
 #include "colloco/scenario/builder.hpp"
 #include "colloco/scenario/scenario.hpp"
@@ -153,6 +154,22 @@ nlohmann::json benchDynamics(const BenchModel& bm) {
     j["contact_derivatives_us"] = contactUs;
     j["contact_second_derivatives_us"] = contactSecondUs;
     j["contact_second_derivatives_over_derivatives"] = contactSecondUs / contactUs;
+    // the first of these frames held flat (a 6-D contact, ocp/flat_contact.hpp; both would be
+    // 12 rows, more than two three-joint legs of quadruped18 can move): the flat-contact
+    // dynamics' weighted Hessian with weights on q̈ and on the wrench, as a ratio to one
+    // flatContactDerivatives call at the same state
+    FlatContactData sd(contactModel, frames.front());
+    ContactSecondDerivativeData c2flat = flatContactSecondDerivativeData(contactModel, sd);
+    const VecX wrenchWeights = randomVector(weightRng, 6 * sd.k, -1, 1);
+    const double flatUs = microsecondsPerCall(
+        [&] { flatContactDerivatives(contactModel, cdataData, cdd, sd, q, v, tau); });
+    const double flatSecondUs = microsecondsPerCall([&] {
+      flatContactWeightedHessian(contactModel, cdataData, cdd, sd, cd2, c2flat, q, v, tau, weights,
+                                 wrenchWeights, contactHessian);
+    });
+    j["flat_contact_derivatives_us"] = flatUs;
+    j["flat_contact_second_derivatives_us"] = flatSecondUs;
+    j["flat_contact_second_derivatives_over_derivatives"] = flatSecondUs / flatUs;
   }
 
   // MuJoCo on the MJCF exported from the same model, contacts and constraints disabled
@@ -541,6 +558,12 @@ void addBenchCommand(CLI::App& app, int& exitCode) {
                     << " points): derivatives " << m["contact_derivatives_us"]
                     << " us, weighted Hessian " << m["contact_second_derivatives_us"] << " us ("
                     << m["contact_second_derivatives_over_derivatives"] << "x the derivatives)\n";
+        if (m.contains("flat_contact_second_derivatives_us"))
+          std::cout << "  flat-contact dynamics (the first of those frames held flat): derivatives "
+                    << m["flat_contact_derivatives_us"] << " us, weighted Hessian "
+                    << m["flat_contact_second_derivatives_us"] << " us ("
+                    << m["flat_contact_second_derivatives_over_derivatives"]
+                    << "x the derivatives)\n";
       }
     }
     exitCode = kOk;

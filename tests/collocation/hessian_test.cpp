@@ -227,6 +227,17 @@ TEST(Hessian, ExactTrotFourGridPoints) {
   expectHessian(built.problem, CollocationScheme::HermiteSimpson, 0.01, HessianOption::Exact);
 }
 
+// The humanoid walk (floating base, flat soles: single and double support with the 6-D contact
+// dynamics and the wrench constraints) on 4 points per phase, with the flat-contact dynamics' and
+// the wrench constraints' exact second derivatives.
+TEST(Hessian, ExactHumanoidWalkFourGridPoints) {
+  const auto sc =
+      scenario::loadScenario(std::string(COLLOCO_SOURCE_DIR) + "/scenarios/humanoid_walk.yaml");
+  auto built = scenario::buildProblem(sc, 4);
+  for (const Phase& ph : built.problem.phases) ASSERT_TRUE(ph.dynamics->hasWeightedHessian());
+  expectHessian(built.problem, CollocationScheme::HermiteSimpson, 0.01, HessianOption::Exact);
+}
+
 TEST(Hessian, IpoptSecondOrderCheck) {
   auto every = test::everyTermProblem(6);
   Transcription t1(every, CollocationScheme::HermiteSimpson, {},
