@@ -515,7 +515,7 @@ BuiltProblem buildProblem(const Scenario& sc, int gridOverride) {
                              "dynamics, which phase '" +
                              ph.name +
                              "' does not have (they exist for muscle-driven models without "
-                             "contacts and for phases with point contacts); use "
+                             "contacts and for phases with point or flat contacts); use "
                              "jacobian_differences or limited_memory");
   }
   try {
