@@ -132,6 +132,9 @@ void addContactTerms(const Model& model, const Data& data, const DerivativeData&
   const Vec6 Lam = c2.Lgt[0] + S[0] * lam[b0];
   const Vec6 Acc = Agt + S[0] * a[b0] + v[b0] * motionCross(S[0], c2.Vgt[0]);
   const Vec3 w = ang(V), pd = lin(V) + w.cross(p);
+  // ψ_c = φ1 + φ2 − φ3: φ1 = 𝒜 · W, φ2 = μ̃_lin · (ω × ṗ), φ3 = Λ · F, with the weights as forces
+  // about the world origin W = [μ̃_ang + p × μ̃_lin; μ̃_lin], F = [f̃_ang + p × f̃_lin; f̃_lin]
+  // (∂W/∂q_t = [j_t × μ̃_lin; 0], ∂²W/∂q_u∂q_t = [(S_u,ang × j_t) × μ̃_lin; 0], F likewise)
   Vec6 W, F;
   W << mua + p.cross(mul), mul;
   F << fa + p.cross(fl), fl;
