@@ -6,6 +6,7 @@
 
 #include <nlohmann/json.hpp>
 #include <string>
+#include <vector>
 
 #include "support/run_command.hpp"
 
@@ -46,7 +47,8 @@ TEST(BenchRobustness, ReportsRatesOfOneThreadAndEveryCore) {
 }
 
 // `colloco bench dynamics --json`: per benchmark model, colloco's ABA, RNEA, CRBA, derivatives
-// and weighted forward-dynamics Hessian, and MuJoCo's forward pass, mass matrix and inverse
+// and weighted forward-dynamics Hessian (floating models: also the point- and flat-contact
+// dynamics' derivatives and weighted Hessians), and MuJoCo's forward pass, mass matrix and inverse
 // dynamics, and Bullet's inverse dynamics and mass matrix, on the same model, each a positive time,
 // with the ratios the report states, and Bullet's results equal to colloco's at the benchmark's
 // state (round-off apart).
@@ -80,7 +82,20 @@ TEST(BenchDynamics, ReportsEngineMujocoAndBulletTimes) {
     EXPECT_GT(m["second_derivatives_us"].get<double>(), 0.0) << m["model"];
     EXPECT_NEAR(m["second_derivatives_over_aba"].get<double>(),
                 m["second_derivatives_us"].get<double>() / m["aba_us"].get<double>(), 1e-9);
-    floating += m["model"] == "quadruped18" || m["model"] == "floating38";
+    const bool isFloating = m["model"] == "quadruped18" || m["model"] == "floating38";
+    floating += isFloating;
+    // the floating models' contact Hessians: two point contacts, and the first of their frames
+    // held flat, each as a ratio to the first derivatives of the same dynamics
+    for (const std::string& kind : std::vector<std::string>{"contact", "flat_contact"}) {
+      ASSERT_EQ(m.contains(kind + "_second_derivatives_us"), isFloating) << m["model"];
+      if (!isFloating) continue;
+      EXPECT_GT(m[kind + "_derivatives_us"].get<double>(), 0.0) << m["model"] << " " << kind;
+      EXPECT_GT(m[kind + "_second_derivatives_us"].get<double>(), 0.0) << m["model"] << " " << kind;
+      EXPECT_NEAR(m[kind + "_second_derivatives_over_derivatives"].get<double>(),
+                  m[kind + "_second_derivatives_us"].get<double>() /
+                      m[kind + "_derivatives_us"].get<double>(),
+                  1e-9);
+    }
   }
   EXPECT_EQ(floating, 2);
 }
