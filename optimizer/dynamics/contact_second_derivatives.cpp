@@ -276,7 +276,7 @@ void contactDynamicsWeightedHessian(const Model& model, Data& data, DerivativeDa
   const int n = model.nv;
   const int m = 3 * static_cast<int>(cdata.frames.size());
   if (H.rows() != 3 * n || H.cols() != 3 * n || w.size() != n || nu.size() != m || c2.m != m ||
-      c2.lambda.size() != n)
+      c2.frames != cdata.frames || c2.lambda.size() != n)
     throw std::invalid_argument("contactDynamicsWeightedHessian: needs w of dim nv = " +
                                 std::to_string(n) + ", nu of dim 3k = " + std::to_string(m) +
                                 ", H of 3 nv × 3 nv and a workspace of this "

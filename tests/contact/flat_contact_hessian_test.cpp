@@ -236,6 +236,26 @@ TEST(FlatContactHessianNegative, WrongDimensionsThrow) {
                std::invalid_argument);
 }
 
+// The point-contact Hessian refuses a workspace made for other contact frames too.
+TEST(ContactHessianWorkspace, OfAnotherPointContactSetThrows) {
+  const FlatSetup s = humanoidSetup(true);
+  const Model& model = s.model;
+  const int n = model.nv;
+  Data data(model);
+  DerivativeData ddata(model);
+  ContactData left(model, {s.frames[0]}), right(model, {s.frames[1]});
+  ContactDerivativeData cd(model, left);
+  SecondDerivativeData d2(model);
+  ContactSecondDerivativeData c2Right(model, right), c2Left(model, left);
+  const VecX x = VecX::Zero(n), nu = VecX::Zero(3);
+  MatX H(3 * n, 3 * n);
+  EXPECT_THROW(
+      contactDynamicsWeightedHessian(model, data, ddata, left, cd, d2, c2Right, x, x, x, x, nu, H),
+      std::invalid_argument);
+  EXPECT_NO_THROW(
+      contactDynamicsWeightedHessian(model, data, ddata, left, cd, d2, c2Left, x, x, x, x, nu, H));
+}
+
 TEST(FlatContactHessianAllocation, DoesNotAllocate) {
   const FlatSetup s = humanoidSetup(true);
   const Model& model = s.model;
