@@ -91,9 +91,10 @@ struct ContactSecondDerivativeData {
   MatX psi_qf;                          ///< nv × m: ∂²ψ/∂q_i∂f_j
   MatX K;                               ///< nv × 3 nv: ψ_qa ∂q̈/∂z + ψ_qf ∂f/∂z
 
-  // Per-contact chain scratch (root first), each of dimension nv: bodies, world axes S_s, the
-  // velocity j_s of the contact point under joint s, prefix sums V_{≤s}, suffix sums V_{>s},
-  // Λ_{>s}, 𝒜_{>s}, and the first derivatives of ψ_c's ingredients in q_s.
+  // Per-contact chain scratch (chain positions s root first), each of dimension nv: the bodies
+  // (chain), world axes S_s (axis), prefix sums V_{≤s} (Vle), suffix sums V_{>s}, Λ_{>s} (Vgt,
+  // Lgt), S_s × 𝒜_{>s} (Xa), the first derivatives in q_s of V, Λ, 𝒜 and [ω; ṗ] (dV, dL, dA,
+  // dPd), and the velocity j_s of the contact point under joint s (pointDq).
   std::vector<int> chain;
   std::vector<Vec6> axis, Vle, Vgt, Lgt, Xa, dV, dL, dA, dPd;
   std::vector<Vec3> pointDq;
