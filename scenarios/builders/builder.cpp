@@ -630,21 +630,24 @@ Trajectory parseGuess(const std::string& text, const Scenario& sc,
   return guess;
 }
 
-ScenarioSolution optimizeScenario(const Scenario& sc, int gridOverride,
-                                  std::function<bool(const IterationInfo&)> progress) {
-  const auto start = Clock::now();
-  BuiltProblem built = buildProblem(sc, gridOverride);
-  built.collocation.solver.iterationCallback = std::move(progress);
-  std::optional<Trajectory> guess;
+std::optional<Trajectory> scenarioGuess(const Scenario& sc, const BuiltProblem& built) {
   if (!sc.guess.trajectory.empty()) {
     std::string text;
     const std::string error = readWholeFile(sc.guess.trajectory, text);
     if (!error.empty())
       throw InputFileError(sc.guess.mark.message("cannot use guess trajectory '" +
                                                  sc.guess.trajectory + "': " + error));
-    guess = parseGuess(text, sc, built.problem);
+    return parseGuess(text, sc, built.problem);
   }
-  if (!guess && built.guess) guess = built.guess;
+  return built.guess;
+}
+
+ScenarioSolution optimizeScenario(const Scenario& sc, int gridOverride,
+                                  std::function<bool(const IterationInfo&)> progress) {
+  const auto start = Clock::now();
+  BuiltProblem built = buildProblem(sc, gridOverride);
+  built.collocation.solver.iterationCallback = std::move(progress);
+  const std::optional<Trajectory> guess = scenarioGuess(sc, built);
   ScenarioSolution sol;
   const ScenarioPhase& first = sc.phases.front();
   if (first.refine) {

@@ -383,8 +383,11 @@ nlohmann::json benchGaits(const std::vector<std::string>& files,
     for (const std::string& hessian : hessians) {
       sc.solver.hessian = hessian;
       scenario::BuiltProblem built = scenario::buildProblem(sc);
-      const CollocationResult r =
-          bestOf(repeats, [&] { return solveCollocation(built.problem, built.collocation); });
+      // from the guess `colloco optimize` starts from
+      const std::optional<Trajectory> guess = scenario::scenarioGuess(sc, built);
+      const CollocationResult r = bestOf(repeats, [&] {
+        return solveCollocation(built.problem, built.collocation, guess ? &*guess : nullptr);
+      });
       g[hessian] = solveJson(r.report, trajectoryDuration(r.trajectory));
     }
     // wall time of each Hessian over that of each other one: "a_over_b" = wall(a) / wall(b)

@@ -40,6 +40,11 @@ BuiltProblem buildProblem(const Scenario& scenario, int gridOverride = 0);
 /// mirrored, x_b(t) = P (x_a(t − T) + shift), u_b = P_u u_a).
 Trajectory completeCycle(const Scenario& scenario, const Trajectory& solved);
 
+/// The guess optimizeScenario starts from: the scenario's guess.trajectory file if it names one
+/// (parseGuess), else built.guess (empty: the problem's own guess). Throws InputFileError as
+/// parseGuess does, or when the file cannot be read.
+std::optional<Trajectory> scenarioGuess(const Scenario& scenario, const BuiltProblem& built);
+
 /// The scenario's guess.trajectory from its text (a solution document, or the "trajectory"
 /// object of one), its rows matched to `problem`'s state and control names phase by phase.
 /// Throws InputFileError naming the scenario's guess key and the guess file (a guess for another
