@@ -1,6 +1,7 @@
 #include "colloco/dynamics/passive.hpp"
 
 #include <cmath>
+#include <utility>
 
 namespace colloco {
 
@@ -48,6 +49,28 @@ void addPassiveTorqueChainRule(const Model& model, const Eigen::Ref<const VecX>&
     if (!passive(model, i)) continue;
     dy_dv.col(i) += derivative(model, i, v[i]) * dy_dtau.col(i);
   }
+}
+
+ActuatedTorqueChain::ActuatedTorqueChain(const Model& model, std::vector<int> actuatedJoints)
+    : actuated(std::move(actuatedJoints)),
+      T(MatX::Zero(3 * model.nv, 2 * model.nv + static_cast<Eigen::Index>(actuated.size()))),
+      HzT(MatX::Zero(3 * model.nv, T.cols())),
+      passive(VecX::Zero(model.nv)) {
+  for (int i = 0; i < 2 * model.nv; ++i) T(i, i) = 1.0;
+  for (size_t c = 0; c < actuated.size(); ++c)
+    T(2 * model.nv + actuated[c], 2 * model.nv + static_cast<Eigen::Index>(c)) = 1.0;
+}
+
+void ActuatedTorqueChain::apply(const Model& model, const Eigen::Ref<const VecX>& v,
+                                const Eigen::Ref<const MatX>& Hz,
+                                const Eigen::Ref<const VecX>& lambda, Eigen::Ref<MatX> H) {
+  const int nv = model.nv;
+  const Eigen::Index nz = T.cols();
+  passiveTorqueDerivative(model, v, passive);
+  for (int i = 0; i < nv; ++i) T(2 * nv + i, nv + i) = passive[i];
+  HzT.noalias() = Hz * T;
+  H.topLeftCorner(nz, nz).noalias() = T.transpose() * HzT;
+  addPassiveTorqueCurvature(model, v, lambda, H.block(nv, nv, nv, nv));
 }
 
 }  // namespace colloco

@@ -46,47 +46,46 @@ void ContactEliminatedDynamics::jacobian(double, const CVecRef& x, const CVecRef
 }
 
 // ---------------------------------------------------------------------------------------------
+PointContactHessian::PointContactHessian(const Model& model, const ContactData& cdata,
+                                         std::vector<int> actuated)
+    : d2_(model),
+      c2_(model, cdata),
+      tau_(VecX::Zero(model.nv)),
+      hz_(MatX::Zero(3 * model.nv, 3 * model.nv)),
+      chain_(model, std::move(actuated)) {}
+
+void PointContactHessian::compute(const Model& model, Data& data, DerivativeData& ddata,
+                                  ContactData& cdata, ContactDerivativeData& cddata,
+                                  const CVecRef& x, const CVecRef& u, const CVecRef& w,
+                                  const CVecRef& nu, MatRef H) {
+  const int nv = model.nv;
+  const auto q = x.head(nv), v = x.segment(nv, nv);
+  tau_.setZero();
+  for (size_t c = 0; c < chain_.actuated.size(); ++c) tau_[chain_.actuated[c]] = u[c];
+  addPassiveTorques(model, v, tau_);
+  contactDynamicsWeightedHessian(model, data, ddata, cdata, cddata, d2_, c2_, q, v, tau_, w, nu,
+                                 hz_);
+  // c2_.lambda is the adjoint ∂(wᵀ q̈ + νᵀ f)/∂τ
+  chain_.apply(model, v, hz_, c2_.lambda, H);
+}
+
+// ---------------------------------------------------------------------------------------------
 PointContactDynamics::PointContactDynamics(std::shared_ptr<const Model> model,
                                            std::vector<int> contactFrames,
                                            std::vector<double> rollingRadii)
     : ContactEliminatedDynamics(std::move(model)),
       cdata_(*model_, std::move(contactFrames), std::move(rollingRadii)),
       cddata_(*model_, cdata_),
-      d2_(*model_),
-      c2_(*model_, cdata_),
-      tauH_(VecX::Zero(model_->nv)),
+      hess_(*model_, cdata_, actuated_),
       wv_(VecX::Zero(model_->nv)),
-      nuZero_(VecX::Zero(3 * static_cast<Eigen::Index>(cdata_.frames.size()))),
-      passive_(VecX::Zero(model_->nv)),
-      hz_(MatX::Zero(3 * model_->nv, 3 * model_->nv)),
-      T_(MatX::Zero(3 * model_->nv, 2 * model_->nv + static_cast<Eigen::Index>(actuated_.size()))),
-      hT_(MatX::Zero(3 * model_->nv,
-                     2 * model_->nv + static_cast<Eigen::Index>(actuated_.size()))) {}
+      nuZero_(VecX::Zero(3 * static_cast<Eigen::Index>(cdata_.frames.size()))) {}
 
 void PointContactDynamics::weightedHessian(double, const CVecRef& x, const CVecRef& u,
                                            const CVecRef&, const CVecRef& w,
                                            const Eigen::Ref<const Eigen::MatrixXd>&,
                                            const Eigen::Ref<const Eigen::MatrixXd>&, MatRef H) {
-  const int nv = model_->nv;
-  const int nz = 2 * nv + static_cast<int>(actuated_.size());
-  const auto q = x.head(nv), v = x.segment(nv, nv);
-  tauH_.setZero();
-  for (size_t c = 0; c < actuated_.size(); ++c) tauH_[actuated_[c]] = u[c];
-  addPassiveTorques(*model_, v, tauH_);
-  wv_ = w.segment(nv, nv);
-  contactDynamicsWeightedHessian(*model_, data_, ddata_, cdata_, cddata_, d2_, c2_, q, v, tauH_,
-                                 wv_, nuZero_, hz_);
-  // T = ∂(q, v, τ)/∂(q, v, u): identity on q and v, τ = S u + τ_p(v)
-  T_.setZero();
-  for (int i = 0; i < 2 * nv; ++i) T_(i, i) = 1.0;
-  passiveTorqueDerivative(*model_, v, passive_);
-  for (int i = 0; i < nv; ++i) T_(2 * nv + i, nv + i) = passive_[i];
-  for (size_t c = 0; c < actuated_.size(); ++c)
-    T_(2 * nv + actuated_[c], 2 * nv + static_cast<int>(c)) = 1.0;
-  hT_.noalias() = hz_ * T_;
-  H.topLeftCorner(nz, nz).noalias() = T_.transpose() * hT_;
-  // the passive torques' curvature, weighted by λ = (∂q̈/∂τ)ᵀ w_v (the adjoint)
-  addPassiveTorqueCurvature(*model_, v, c2_.lambda, H.block(nv, nv, nv, nv));
+  wv_ = w.segment(model_->nv, model_->nv);  // the q rows of ẋ = [v; q̈] are linear
+  hess_.compute(*model_, data_, ddata_, cdata_, cddata_, x, u, wv_, nuZero_, H);
 }
 
 ContactEliminatedDynamics::Accelerations PointContactDynamics::accelerations(const CVecRef& q,
@@ -115,7 +114,10 @@ PointContactForceConstraint::PointContactForceConstraint(std::shared_ptr<const M
       ddata_(*model_),
       cdata_(*model_, std::move(contactFrames), std::move(rollingRadii)),
       cddata_(*model_, cdata_),
-      tau_(VecX::Zero(model_->nv)) {
+      tau_(VecX::Zero(model_->nv)),
+      hess_(*model_, cdata_, actuated_),
+      wZero_(VecX::Zero(model_->nv)),
+      nu_(VecX::Zero(3 * static_cast<Eigen::Index>(frames_.size()))) {
   lower = Eigen::VectorXd::Zero(size());
   upper = Eigen::VectorXd::Constant(size(), std::numeric_limits<double>::infinity());
 }
@@ -168,6 +170,18 @@ void PointContactForceConstraint::jacobian(double, const CVecRef& x, const CVecR
   }
 }
 
+void PointContactForceConstraint::weightedHessian(double, const CVecRef& x, const CVecRef& u,
+                                                  const CVecRef&, const CVecRef& lambda, MatRef H) {
+  // ν = Cᵀ λ for the rows of eval(): g = [f_z; μ f_z − f_x; μ f_z + f_x; μ f_z − f_y; μ f_z + f_y]
+  for (size_t k = 0; k < frames_.size(); ++k) {
+    const auto l = lambda.segment<5>(5 * static_cast<Eigen::Index>(k));
+    nu_[3 * k] = l[2] - l[1];
+    nu_[3 * k + 1] = l[4] - l[3];
+    nu_[3 * k + 2] = l[0] + mu_ * (l[1] + l[2] + l[3] + l[4]);
+  }
+  hess_.compute(*model_, data_, ddata_, cdata_, cddata_, x, u, wZero_, nu_, H);
+}
+
 // ---------------------------------------------------------------------------------------------
 FrameHeightConstraint::FrameHeightConstraint(std::shared_ptr<const Model> model,
                                              std::vector<int> frames, double z0, double height,
@@ -179,7 +193,8 @@ FrameHeightConstraint::FrameHeightConstraint(std::shared_ptr<const Model> model,
       margin_(margin),
       duration_(duration),
       data_(*model_),
-      Jp_(MatX::Zero(3, model_->nv)) {
+      Jp_(MatX::Zero(3, model_->nv)),
+      kd_(*model_) {
   lower = Eigen::VectorXd::Zero(size());
   upper = Eigen::VectorXd::Constant(size(), std::numeric_limits<double>::infinity());
 }
@@ -214,6 +229,16 @@ void FrameHeightConstraint::jacobian(double t, const CVecRef& x, const CVecRef&,
   }
 }
 
+void FrameHeightConstraint::weightedHessian(double, const CVecRef& x, const CVecRef&,
+                                            const CVecRef&, const CVecRef& lambda, MatRef H) {
+  const int nv = model_->nv;
+  forwardKinematics(*model_, data_, x.head(nv));
+  H.setZero();
+  for (size_t k = 0; k < frames_.size(); ++k)
+    addFramePoseHessian(*model_, data_, kd_, frames_[k], lambda[k] * Vec3::UnitZ(), Mat3::Zero(),
+                        H.topLeftCorner(nv, nv));
+}
+
 // ---------------------------------------------------------------------------------------------
 FrameVelocityConstraint::FrameVelocityConstraint(std::shared_ptr<const Model> model,
                                                  std::vector<int> frames,
@@ -225,7 +250,8 @@ FrameVelocityConstraint::FrameVelocityConstraint(std::shared_ptr<const Model> mo
       ddata_(*model_),
       dvdq_(MatX::Zero(6, model_->nv)),
       dvdv_(MatX::Zero(6, model_->nv)),
-      zero_(VecX::Zero(model_->nv)) {
+      zero_(VecX::Zero(model_->nv)),
+      kd_(*model_) {
   if (rolling_.empty()) rolling_.assign(frames_.size(), 0.0);
   if (rolling_.size() != frames_.size())
     throw std::invalid_argument("frame velocity: one rolling radius per frame expected");
@@ -258,6 +284,20 @@ void FrameVelocityConstraint::jacobian(double, const CVecRef& x, const CVecRef&,
       rollingRows(dvdq_, rolling_[k], Gx.block(3 * k, 0, 3, nv));
       rollingRows(dvdv_, rolling_[k], Gx.block(3 * k, nv, 3, nv));
     }
+  }
+}
+
+void FrameVelocityConstraint::weightedHessian(double, const CVecRef& x, const CVecRef&,
+                                              const CVecRef&, const CVecRef& lambda, MatRef H) {
+  const int nv = model_->nv;
+  forwardKinematics(*model_, data_, x.head(nv));
+  H.setZero();
+  for (size_t k = 0; k < frames_.size(); ++k) {
+    const Vec3 wLin = lambda.segment<3>(3 * static_cast<Eigen::Index>(k));
+    // λ · (r e_z × ω) = ω · (r λ × e_z)
+    const Vec3 wAng = rolling_[k] * wLin.cross(Vec3::UnitZ());
+    addFrameVelocityHessian(*model_, data_, kd_, frames_[k], x.segment(nv, nv), wAng, wLin,
+                            H.topLeftCorner(2 * nv, 2 * nv));
   }
 }
 

@@ -278,7 +278,8 @@ FlatOnGroundConstraint::FlatOnGroundConstraint(std::shared_ptr<const Model> mode
     : model_(std::move(model)),
       frame_(checkedFrame(*model_, contactFrame)),
       data_(*model_),
-      J_(MatX::Zero(6, model_->nv)) {
+      J_(MatX::Zero(6, model_->nv)),
+      kd_(*model_) {
   lower = upper = Eigen::VectorXd::Zero(3);
 }
 
@@ -305,6 +306,18 @@ void FlatOnGroundConstraint::jacobian(double, const CVecRef& x, const CVecRef&, 
     Gx.row(1 + c).head(nv) = s.R(1, c) * J_.row(0) - s.R(0, c) * J_.row(1);
 }
 
+void FlatOnGroundConstraint::weightedHessian(double, const CVecRef& x, const CVecRef&,
+                                             const CVecRef&, const CVecRef& lambda, MatRef H) {
+  const int nv = model_->nv;
+  forwardKinematics(*model_, data_, x.head(nv));
+  H.setZero();
+  Mat3 wAxes = Mat3::Zero();
+  wAxes(2, 0) = lambda[1];
+  wAxes(2, 1) = lambda[2];
+  addFramePoseHessian(*model_, data_, kd_, frame_, lambda[0] * Vec3::UnitZ(), wAxes,
+                      H.topLeftCorner(nv, nv));
+}
+
 // ---------------------------------------------------------------------------------------------
 FrameSpatialVelocityConstraint::FrameSpatialVelocityConstraint(std::shared_ptr<const Model> model,
                                                                int contactFrame)
@@ -314,7 +327,8 @@ FrameSpatialVelocityConstraint::FrameSpatialVelocityConstraint(std::shared_ptr<c
       ddata_(*model_),
       dvdq_(MatX::Zero(6, model_->nv)),
       dvdv_(MatX::Zero(6, model_->nv)),
-      zero_(VecX::Zero(model_->nv)) {
+      zero_(VecX::Zero(model_->nv)),
+      kd_(*model_) {
   lower = upper = Eigen::VectorXd::Zero(6);
 }
 
@@ -337,6 +351,16 @@ void FrameSpatialVelocityConstraint::jacobian(double, const CVecRef& x, const CV
   Gp.setZero();
 }
 
+void FrameSpatialVelocityConstraint::weightedHessian(double, const CVecRef& x, const CVecRef&,
+                                                     const CVecRef&, const CVecRef& lambda,
+                                                     MatRef H) {
+  const int nv = model_->nv;
+  forwardKinematics(*model_, data_, x.head(nv));
+  H.setZero();
+  addFrameVelocityHessian(*model_, data_, kd_, frame_, x.segment(nv, nv), lambda.head<3>(),
+                          lambda.tail<3>(), H.topLeftCorner(2 * nv, 2 * nv));
+}
+
 // ---------------------------------------------------------------------------------------------
 LateralSeparationConstraint::LateralSeparationConstraint(std::shared_ptr<const Model> model,
                                                          int leftFrame, int rightFrame,
@@ -346,7 +370,8 @@ LateralSeparationConstraint::LateralSeparationConstraint(std::shared_ptr<const M
       right_(checkedFrame(*model_, rightFrame)),
       data_(*model_),
       Jl_(MatX::Zero(3, model_->nv)),
-      Jr_(MatX::Zero(3, model_->nv)) {
+      Jr_(MatX::Zero(3, model_->nv)),
+      kd_(*model_) {
   lower = Eigen::VectorXd::Constant(1, minimum);
   upper = Eigen::VectorXd::Constant(1, std::numeric_limits<double>::infinity());
 }
@@ -367,6 +392,17 @@ void LateralSeparationConstraint::jacobian(double, const CVecRef& x, const CVecR
   Gu.setZero();
   Gp.setZero();
   Gx.row(0).head(nv) = Jl_.row(1) - Jr_.row(1);
+}
+
+void LateralSeparationConstraint::weightedHessian(double, const CVecRef& x, const CVecRef&,
+                                                  const CVecRef&, const CVecRef& lambda, MatRef H) {
+  const int nv = model_->nv;
+  forwardKinematics(*model_, data_, x.head(nv));
+  H.setZero();
+  addFramePoseHessian(*model_, data_, kd_, left_, lambda[0] * Vec3::UnitY(), Mat3::Zero(),
+                      H.topLeftCorner(nv, nv));
+  addFramePoseHessian(*model_, data_, kd_, right_, -lambda[0] * Vec3::UnitY(), Mat3::Zero(),
+                      H.topLeftCorner(nv, nv));
 }
 
 }  // namespace colloco

@@ -515,7 +515,7 @@ BuiltProblem buildProblem(const Scenario& sc, int gridOverride) {
                              "dynamics, which phase '" +
                              ph.name +
                              "' does not have (they exist for muscle-driven models without "
-                             "contacts and for phases with point contacts); use "
+                             "contacts, for phases with point contacts and for flight phases); use "
                              "jacobian_differences or limited_memory");
   }
   try {

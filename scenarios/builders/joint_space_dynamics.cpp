@@ -2,13 +2,44 @@
 
 #include "colloco/dynamics/aba.hpp"
 #include "colloco/dynamics/passive.hpp"
+#include "colloco/dynamics/second_derivatives.hpp"
 
 namespace colloco::scenario {
 
+namespace {
+
+std::vector<int> actuatedOf(const Model& model) {
+  std::vector<int> a;
+  for (int i = 0; i < model.nv; ++i)
+    if (model.actuated[i]) a.push_back(i);
+  return a;
+}
+
+}  // namespace
+
 JointSpaceDynamics::JointSpaceDynamics(std::shared_ptr<const Model> model)
-    : model_(std::move(model)), data_(*model_), ddata_(*model_), tau_(VecX::Zero(model_->nv)) {
-  for (int i = 0; i < model_->nv; ++i)
-    if (model_->actuated[i]) actuated_.push_back(i);
+    : model_(std::move(model)),
+      actuated_(actuatedOf(*model_)),
+      data_(*model_),
+      ddata_(*model_),
+      tau_(VecX::Zero(model_->nv)),
+      d2_(*model_),
+      wv_(VecX::Zero(model_->nv)),
+      hz_(MatX::Zero(3 * model_->nv, 3 * model_->nv)),
+      chain_(*model_, actuated_) {}
+
+void JointSpaceDynamics::weightedHessian(double, const CVecRef& x, const CVecRef& u, const CVecRef&,
+                                         const CVecRef& w, const Eigen::Ref<const Eigen::MatrixXd>&,
+                                         const Eigen::Ref<const Eigen::MatrixXd>&, MatRef H) {
+  const int nv = model_->nv;
+  tau_.setZero();
+  for (size_t c = 0; c < actuated_.size(); ++c) tau_[actuated_[c]] = u[c];
+  addPassiveTorques(*model_, x.segment(nv, nv), tau_);
+  wv_ = w.segment(nv, nv);
+  forwardDynamicsWeightedHessian(*model_, data_, ddata_, d2_, x.head(nv), x.segment(nv, nv), tau_,
+                                 wv_, hz_);
+  // d2_.lambda = M⁻¹ w_v is the adjoint ∂(w_vᵀ q̈)/∂τ
+  chain_.apply(*model_, x.segment(nv, nv), hz_, d2_.lambda, H);
 }
 
 void JointSpaceDynamics::eval(double, const CVecRef& x, const CVecRef& u, const CVecRef&,

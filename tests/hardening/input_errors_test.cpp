@@ -323,18 +323,27 @@ TEST(Findings, WallClockLimitStopsTheSolve) {
   EXPECT_NE(bad.err.find("key 'solver.max_wall_time'"), std::string::npos) << bad.err;
 }
 
-// solver.hessian: an unknown name, and 'exact' for dynamics without second derivatives, exit 2
-// naming the file and the key, before anything is solved.
+// solver.hessian: an unknown name, and 'exact' for dynamics without second derivatives (the
+// flat-contact phases of the humanoid walk), exit 2 naming the file and the key, before anything
+// is solved.
 TEST(Findings, HessianNamesTheKeyAndWhatIsMissing) {
   const std::string dir = test::makeTempDir("colloco-hessian");
   const std::string sc = brysonDenham();
-  test::writeFile(dir + "/exact.yaml", replaced(sc, "solver:\n", "solver:\n  hessian: exact\n"));
+  const std::string walk =
+      replaced(replaced(readText(kSource + "/scenarios/humanoid_walk.yaml"),
+                        "../models/humanoid/humanoid.urdf", kModels + "/humanoid/humanoid.urdf"),
+               "../models/humanoid/actuators.yaml", kModels + "/humanoid/actuators.yaml");
+  test::writeFile(dir + "/exact.yaml", replaced(walk, "solver:\n", "solver:\n  hessian: exact\n"));
   const auto exact = colloco("optimize " + dir + "/exact.yaml --out " + dir + "/out --quiet");
   EXPECT_EQ(exact.exitCode, 2) << exact.err;
   EXPECT_NE(exact.err.find(dir + "/exact.yaml"), std::string::npos) << exact.err;
   EXPECT_NE(exact.err.find("solver.hessian"), std::string::npos) << exact.err;
   EXPECT_NE(exact.err.find("second derivatives of the dynamics"), std::string::npos) << exact.err;
   EXPECT_FALSE(fs::exists(dir + "/out/solution.json"));
+  // the joint-space dynamics without contacts (a flight phase's) have them
+  test::writeFile(dir + "/free.yaml", replaced(sc, "solver:\n", "solver:\n  hessian: exact\n"));
+  const auto free = colloco("optimize " + dir + "/free.yaml --out " + dir + "/free --quiet");
+  EXPECT_EQ(free.exitCode, 0) << free.err;
   test::writeFile(dir + "/newton.yaml", replaced(sc, "solver:\n", "solver:\n  hessian: newton\n"));
   const auto newton = colloco("optimize " + dir + "/newton.yaml --out " + dir + "/out --quiet");
   EXPECT_EQ(newton.exitCode, 2) << newton.err;

@@ -12,6 +12,8 @@
 // Every vector has dimension model.nv; no function allocates.
 #pragma once
 
+#include <vector>
+
 #include <Eigen/Core>
 
 #include "colloco/model/model.hpp"
@@ -38,5 +40,24 @@ void addPassiveTorqueCurvature(const Model& model, const Eigen::Ref<const VecX>&
 /// left untouched.
 void addPassiveTorqueChainRule(const Model& model, const Eigen::Ref<const VecX>& v,
                                const Eigen::Ref<const MatX>& dy_dtau, Eigen::Ref<MatX> dy_dv);
+
+/// Second-order chain rule of a scalar φ(q, v, τ) through τ = S u + τ_p(v), S the selection of
+/// the actuated joints (u_c drives joint actuated[c]): from the Hessian Hz of φ over (q, v, τ)
+/// and its adjoint λ = ∂φ/∂τ to the Hessian over z = (q, v, u),
+///   H = Tᵀ Hz T + diag over v of λ_i ∂²τ_p,i/∂v_i²,   T = ∂(q, v, τ)/∂(q, v, u)
+/// (identity on q and v; ∂τ/∂v = diag(∂τ_p/∂v), ∂τ/∂u = S). Workspace for one model and one set
+/// of actuated joints; apply() does not allocate.
+struct ActuatedTorqueChain {
+  ActuatedTorqueChain(const Model& model, std::vector<int> actuated);
+  /// Hz: 3 nv × 3 nv (blocks q, v, τ); v, lambda: dim nv; H: at least (2 nv + nu) square, its
+  /// leading (2 nv + nu) block written (both triangles).
+  void apply(const Model& model, const Eigen::Ref<const VecX>& v, const Eigen::Ref<const MatX>& Hz,
+             const Eigen::Ref<const VecX>& lambda, Eigen::Ref<MatX> H);
+
+  std::vector<int> actuated;  ///< the joint of each control
+  MatX T;                     ///< 3 nv × (2 nv + nu)
+  MatX HzT;                   ///< Hz T
+  VecX passive;               ///< the diagonal of ∂τ_p/∂v, dim nv
+};
 
 }  // namespace colloco

@@ -19,6 +19,8 @@
 #include "colloco/dynamics/contact_second_derivatives.hpp"
 #include "colloco/dynamics/data.hpp"
 #include "colloco/dynamics/derivatives.hpp"
+#include "colloco/dynamics/kinematic_second_derivatives.hpp"
+#include "colloco/dynamics/passive.hpp"
 #include "colloco/dynamics/second_derivatives.hpp"
 #include "colloco/model/model.hpp"
 #include "colloco/model/names.hpp"
@@ -71,6 +73,31 @@ class ContactEliminatedDynamics : public Dynamics {
   VecX tau_;  ///< nv, S u
 };
 
+/// Exact Hessian over z = [x; u] = [q; v; u] of the scalar wᵀ q̈ + νᵀ f of the point-contact
+/// dynamics (contactDynamics) at τ = S u + τ_p(v): contactDynamicsWeightedHessian over (q, v, τ)
+/// chained through ∂τ/∂(v, u) = [diag(∂τ_p/∂v), S], plus the passive torques' own curvature
+/// λ_i ∂²τ_p,i/∂v_i² with λ = ∂(wᵀ q̈ + νᵀ f)/∂τ (the adjoint). Shared by the dynamics (weights on
+/// q̈) and the contact-force constraint (weights on f). Workspace for one model and contact set.
+class PointContactHessian {
+ public:
+  PointContactHessian(const Model& model, const ContactData& cdata, std::vector<int> actuated);
+  /// H: (2 nv + nu) square, both triangles written. x: dim 2 nv, u: dim nu (the torques of the
+  /// joints `actuated` given at construction, in that order), w: dim nv (weights of q̈), nu: dim 3k
+  /// (weights of the contact forces, world axes, in the order of cdata.frames). data, ddata, cdata,
+  /// cddata: the caller's dynamics workspace (overwritten: they hold q̈, f and their derivatives at
+  /// this state afterwards). Does not allocate.
+  void compute(const Model& model, Data& data, DerivativeData& ddata, ContactData& cdata,
+               ContactDerivativeData& cddata, const CVecRef& x, const CVecRef& u, const CVecRef& w,
+               const CVecRef& nu, MatRef H);
+
+ private:
+  SecondDerivativeData d2_;
+  ContactSecondDerivativeData c2_;
+  VecX tau_;                   ///< nv
+  MatX hz_;                    ///< 3 nv × 3 nv, Hessian over (q, v, τ)
+  ActuatedTorqueChain chain_;  ///< from (q, v, τ) to (x, u)
+};
+
 /// ẋ = [v; q̈] under holonomic point contacts at the origins of the frames `contactFrames` (may
 /// be empty: no contact, the free-floating dynamics), or, where rollingRadii[k] > 0, spheres of
 /// that radius centred at the origins rolling on the ground (colloco/dynamics/contact.hpp).
@@ -98,11 +125,8 @@ class PointContactDynamics : public ContactEliminatedDynamics {
   ContactData cdata_;
   ContactDerivativeData cddata_;
   // weightedHessian workspace
-  SecondDerivativeData d2_;
-  ContactSecondDerivativeData c2_;
-  VecX tauH_, wv_, nuZero_, passive_;  ///< nv, nv, 3k, nv
-  MatX hz_;                            ///< 3 nv × 3 nv, Hessian over (q, v, τ)
-  MatX T_, hT_;                        ///< 3 nv × (2 nv + nu), ∂(q, v, τ)/∂(x, u) and hz_ T_
+  PointContactHessian hess_;
+  VecX wv_, nuZero_;  ///< nv, 3k
 };
 
 /// Unilateral normal force and linearized friction pyramid, per contact frame k (5 rows each):
@@ -123,6 +147,11 @@ class PointContactForceConstraint : public PointConstraint {
   std::vector<int> hessianDifferenceCoordinates(int nx, int) const override {
     return coordinateRange(0, nx);
   }
+  /// Exact: g = C f with C constant, so Σ λ_r ∂²g_r/∂z² is the Hessian of νᵀ f, ν = Cᵀ λ
+  /// (PointContactHessian with zero weights on q̈).
+  bool hasWeightedHessian() const override { return true; }
+  void weightedHessian(double t, const CVecRef& x, const CVecRef& u, const CVecRef& p,
+                       const CVecRef& lambda, MatRef H) override;
 
   /// Forces of the last evaluation, 3 per contact frame (world axes).
   const VecX& forces() const { return cdata_.force; }
@@ -136,6 +165,9 @@ class PointContactForceConstraint : public PointConstraint {
   ContactData cdata_;
   ContactDerivativeData cddata_;
   VecX tau_;
+  // weightedHessian workspace
+  PointContactHessian hess_;
+  VecX wZero_, nu_;  ///< nv zeros, 3k force weights
 };
 
 /// Heights of frame origins above a time profile, one row per frame k of `frames`:
@@ -158,6 +190,10 @@ class FrameHeightConstraint : public PointConstraint {
   std::vector<int> hessianDifferenceCoordinates(int nx, int) const override {
     return coordinateRange(0, nx / 2);
   }
+  /// Exact: Σ_k λ_k ∂²z_k/∂q² (addFramePoseHessian); h(t) does not depend on x.
+  bool hasWeightedHessian() const override { return true; }
+  void weightedHessian(double t, const CVecRef& x, const CVecRef& u, const CVecRef& p,
+                       const CVecRef& lambda, MatRef H) override;
   /// h(t) [m].
   double profile(double t) const;
 
@@ -167,6 +203,7 @@ class FrameHeightConstraint : public PointConstraint {
   double z0_, height_, margin_, duration_;
   Data data_;
   MatX Jp_;  ///< 3 × nv
+  KinematicSecondDerivativeData kd_;
 };
 
 /// World linear velocity of frame origins, 3 rows per frame k of `frames`: g = J_p,k(q) v [m/s]
@@ -186,6 +223,11 @@ class FrameVelocityConstraint : public PointConstraint {
   std::vector<int> hessianDifferenceCoordinates(int nx, int) const override {
     return coordinateRange(0, nx / 2);
   }
+  /// Exact: addFrameVelocityHessian per frame, with the angular weights r (λ_k × e_z) of the
+  /// rolling term.
+  bool hasWeightedHessian() const override { return true; }
+  void weightedHessian(double t, const CVecRef& x, const CVecRef& u, const CVecRef& p,
+                       const CVecRef& lambda, MatRef H) override;
 
  private:
   std::shared_ptr<const Model> model_;
@@ -195,6 +237,7 @@ class FrameVelocityConstraint : public PointConstraint {
   DerivativeData ddata_;
   MatX dvdq_, dvdv_;  ///< 6 × nv
   VecX zero_;
+  KinematicSecondDerivativeData kd_;
 };
 
 }  // namespace colloco

@@ -26,6 +26,7 @@
 
 #include "colloco/dynamics/data.hpp"
 #include "colloco/dynamics/derivatives.hpp"
+#include "colloco/dynamics/kinematic_second_derivatives.hpp"
 #include "colloco/dynamics/spatial.hpp"
 #include "colloco/model/model.hpp"
 #include "colloco/ocp/constraints.hpp"
@@ -172,12 +173,18 @@ class FlatOnGroundConstraint : public PointConstraint {
   std::vector<int> hessianDifferenceCoordinates(int nx, int) const override {
     return coordinateRange(0, nx / 2);
   }
+  /// Exact: addFramePoseHessian with the weights λ_0 on the origin's z and λ_1, λ_2 on the z
+  /// components of the frame's x and y axes.
+  bool hasWeightedHessian() const override { return true; }
+  void weightedHessian(double t, const CVecRef& x, const CVecRef& u, const CVecRef& p,
+                       const CVecRef& lambda, MatRef H) override;
 
  private:
   std::shared_ptr<const Model> model_;
   int frame_;
   Data data_;
   MatX J_;  ///< 6 × nv
+  KinematicSecondDerivativeData kd_;
 };
 
 /// A frame's world-aligned spatial velocity g = [ω; ṗ] (6 rows: angular [rad/s], then the
@@ -195,6 +202,10 @@ class FrameSpatialVelocityConstraint : public PointConstraint {
   std::vector<int> hessianDifferenceCoordinates(int nx, int) const override {
     return coordinateRange(0, nx / 2);
   }
+  /// Exact: addFrameVelocityHessian with the weights λ_0..2 on ω and λ_3..5 on ṗ.
+  bool hasWeightedHessian() const override { return true; }
+  void weightedHessian(double t, const CVecRef& x, const CVecRef& u, const CVecRef& p,
+                       const CVecRef& lambda, MatRef H) override;
 
  private:
   std::shared_ptr<const Model> model_;
@@ -203,6 +214,7 @@ class FrameSpatialVelocityConstraint : public PointConstraint {
   DerivativeData ddata_;
   MatX dvdq_, dvdv_;
   VecX zero_;
+  KinematicSecondDerivativeData kd_;
 };
 
 /// Lateral separation of two frames g = y_left − y_right (world y of the two frame origins [m]),
@@ -221,12 +233,17 @@ class LateralSeparationConstraint : public PointConstraint {
   std::vector<int> hessianDifferenceCoordinates(int nx, int) const override {
     return coordinateRange(0, nx / 2);
   }
+  /// Exact: addFramePoseHessian of the two origins' y, weighted ±λ.
+  bool hasWeightedHessian() const override { return true; }
+  void weightedHessian(double t, const CVecRef& x, const CVecRef& u, const CVecRef& p,
+                       const CVecRef& lambda, MatRef H) override;
 
  private:
   std::shared_ptr<const Model> model_;
   int left_, right_;
   Data data_;
   MatX Jl_, Jr_;
+  KinematicSecondDerivativeData kd_;
 };
 
 }  // namespace colloco

@@ -6,6 +6,8 @@
 //
 // Exact Jacobian from the analytic ABA derivatives:
 //   ∂ẋ/∂x = [0 I; ∂q̈/∂q  ∂q̈/∂v + M⁻¹ diag(∂τ_p/∂v)],   ∂ẋ/∂u = [0; M⁻¹ S].
+// Exact second derivatives from forwardDynamicsWeightedHessian, chained through τ = S u + τ_p(v)
+// (ActuatedTorqueChain).
 #pragma once
 
 #include <memory>
@@ -14,6 +16,8 @@
 
 #include "colloco/dynamics/data.hpp"
 #include "colloco/dynamics/derivatives.hpp"
+#include "colloco/dynamics/passive.hpp"
+#include "colloco/dynamics/second_derivatives.hpp"
 #include "colloco/model/model.hpp"
 #include "colloco/ocp/dynamics.hpp"
 
@@ -28,6 +32,13 @@ class JointSpaceDynamics : public Dynamics {
   void eval(double t, const CVecRef& x, const CVecRef& u, const CVecRef& p, VecRef xdot) override;
   void jacobian(double t, const CVecRef& x, const CVecRef& u, const CVecRef& p, VecRef xdot,
                 MatRef Jx, MatRef Ju, MatRef Jp) override;
+  /// Exact: Σ_k w_k ∂²ẋ_k/∂z² from forwardDynamicsWeightedHessian over (q, v, τ) at
+  /// τ = S u + τ_p(v), chained to z = [x; u] with the passive torques' curvature weighted by
+  /// λ = M⁻¹ w_v. The q rows of ẋ = [v; q̈] are linear.
+  bool hasWeightedHessian() const override { return true; }
+  void weightedHessian(double t, const CVecRef& x, const CVecRef& u, const CVecRef& p,
+                       const CVecRef& w, const Eigen::Ref<const Eigen::MatrixXd>& Jx,
+                       const Eigen::Ref<const Eigen::MatrixXd>& Ju, MatRef H) override;
 
   /// Joint names, then "<joint>_velocity".
   std::vector<std::string> stateNames() const;
@@ -43,6 +54,11 @@ class JointSpaceDynamics : public Dynamics {
   Data data_;
   DerivativeData ddata_;
   VecX tau_;  ///< nv, S u + τ_p(v)
+  // weightedHessian workspace
+  SecondDerivativeData d2_;
+  VecX wv_;                    ///< nv, the weights of q̈
+  MatX hz_;                    ///< 3 nv × 3 nv, Hessian over (q, v, τ)
+  ActuatedTorqueChain chain_;  ///< from (q, v, τ) to (x, u)
 };
 
 }  // namespace colloco::scenario
