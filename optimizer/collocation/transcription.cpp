@@ -84,12 +84,21 @@ struct HessianPhaseWork {
   Eigen::MatrixXd Hn, Hm, Hc, D, HD, Jxs, Jus, Jps;
   Eigen::VectorXd xs, us, fs, g0, g1, gBase, a, mu, Lx, Lu, Lp, dx, dp;
   Directions all, states, dynamics;  // of z = [x; u]: all, the states, the dynamics' own
+  // Exact duration column (HessianOption::Exact, see exactDuration): its entries with the
+  // phase's node variables (tCol, N s) and with T itself (tt); WT (nx x N) and costWT (N) are
+  // the T-derivatives of W and costW; gm (s), e (s), DtE (2 s) midpoint scratch
+  bool exactDuration = false;
+  std::vector<int> tSlots;  // slot of (T, f) for f = offset .. tIndex (the last: (T, T)), -1 fixed
+  Eigen::VectorXd tCol, costWT, gm, e, DtE, dd;
+  Eigen::MatrixXd WT;
+  double tt = 0.0;
 };
 
 // A Hessian column of the duration or of a parameter: (row, slot) pairs of its lower-triangle
 // entries (rows of non-dense variables, and dense rows at or below the diagonal).
 struct DenseColumn {
-  int index = 0;  // reduced
+  int index = 0;   // reduced
+  int phase = -1;  // the phase whose duration it is, -1 for a parameter
   std::vector<std::pair<int, int>> entries;
 };
 
@@ -418,6 +427,26 @@ void Transcription::Impl::buildHessian() {
     for (auto* list : {&phases[k].path, &phases[k].initial, &phases[k].final})
       for (ConstraintWork& cw : *list)
         cw.hessianDirections.set(cw.c->hessianDifferenceCoordinates(nx, nu), s);
+    // The duration column in closed form: T enters only through h = T Δτ (time-invariant
+    // dynamics, costs and constraints), and no free parameter shares the column's entries
+    const Phase& ph = prob.phases[k];
+    bool exactT =
+        hessian == HessianOption::Exact && fullToReduced[w.tIndex] >= 0 && !w.timeDependent;
+    for (int i = 0; i < np && exactT; ++i) exactT = fullToReduced[pOffset + i] < 0;
+    for (const auto* list : {&w.path, &w.initial, &w.final})
+      for (const ConstraintWork& cw : *list) exactT = exactT && !cw.usesT;
+    for (const auto& c : ph.lagrangeCosts) exactT = exactT && c->timeInvariant();
+    for (const auto& c : ph.mayerCosts) exactT = exactT && c->hasDurationHessian();
+    hw.exactDuration = exactT;
+    hw.tSlots.assign(w.tIndex - w.offset + 1, -1);
+    for (int f = w.offset; f <= w.tIndex; ++f) hw.tSlots[f - w.offset] = slotOf(w.tIndex, f);
+    hw.tCol.setZero(static_cast<Eigen::Index>(w.N) * s);
+    hw.costWT.setZero(w.N);
+    hw.WT.setZero(nx, w.N);
+    hw.gm.setZero(s);
+    hw.e.setZero(s);
+    hw.DtE.setZero(2 * s);
+    hw.dd.setZero(nx);
   }
   // dense columns: durations and parameters, from differences of the Lagrangian gradient
   std::vector<std::vector<int>> coupled(n);  // rows coupled to each dense column
@@ -430,6 +459,8 @@ void Transcription::Impl::buildHessian() {
     if (!dense[d]) continue;
     DenseColumn col;
     col.index = d;
+    for (size_t k = 0; k < phases.size(); ++k)
+      if (fullToReduced[phases[k].tIndex] == d) col.phase = static_cast<int>(k);
     for (int r : coupled[d]) {
       if (dense[r] && r < d) continue;  // taken from column r
       col.entries.emplace_back(r, reducedSlot(std::max(r, d), std::min(r, d)));
@@ -1188,26 +1219,55 @@ bool Transcription::hessianValues(const double* x, bool newX, double sigma, cons
     };
     hw.W.setZero();
     hw.costW.setZero();
+    // The duration column in closed form (hw.exactDuration). Every term of the phase's
+    // Lagrangian is h = T Δτ times a function of the grid values, or (Hermite-Simpson) of the
+    // midpoint y_m, whose x_m = (x_j + x_j+1)/2 + h/8 d (d = f_j - f_j+1) depends on h too. Per
+    // interval, with m(y) = -(2/3) lam' f(y) + sigma (2/3) sum L(y) and its gradient g = dm/dy:
+    //   d2/dh dz_j:  the node terms' gradients (through WT, costWT), D_j' (g + (h/8) m_yx d)
+    //                + (h/8) J_j' m_x (and for z_j+1 the same with -d, D_j+1),
+    //   d2/dh2:      2 m_x' d/8 + h (d/8)' m_xx (d/8),
+    // times Δτ (d/dT = Δτ d/dh); D = dy_m/dz as below, h m_yy = Hm, h m_x = hw.a.
+    const bool exactT = hw.exactDuration;
+    if (exactT) {
+      hw.tCol.setZero();
+      hw.WT.setZero();
+      hw.costWT.setZero();
+      hw.tt = 0.0;
+    }
     for (int j = 0; j + 1 < w.N; ++j) {
       const Eigen::Map<const Eigen::VectorXd> lam(lambda + w.defectRow + j * nx, nx);
-      const double h = Tk * (tau[j + 1] - tau[j]);
+      const double dtau = tau[j + 1] - tau[j], h = Tk * dtau;
       if (!hs) {
         hw.W.col(j) -= (h / 2) * lam;
         hw.W.col(j + 1) -= (h / 2) * lam;
         hw.costW[j] += sigma * h / 2;
         hw.costW[j + 1] += sigma * h / 2;
+        if (exactT) {
+          hw.WT.col(j) -= (dtau / 2) * lam;
+          hw.WT.col(j + 1) -= (dtau / 2) * lam;
+          hw.costWT[j] += sigma * dtau / 2;
+          hw.costWT[j + 1] += sigma * dtau / 2;
+        }
         continue;
       }
       // the midpoint terms -(2h/3) lam' f(y_m) + sigma (2h/3) sum L(y_m), y_m = [x_m; u_m]
       const double tm = Tk * 0.5 * (tau[j] + tau[j + 1]);
       hw.mu = (-2 * h / 3) * lam;
       hw.a.noalias() = w.Jxm[j].transpose() * hw.mu;  // gradient in x_m
+      if (exactT) {
+        hw.gm.head(nx).noalias() = w.Jxm[j].transpose() * ((-2.0 / 3) * lam);
+        hw.gm.tail(nu).noalias() = w.Jum[j].transpose() * ((-2.0 / 3) * lam);
+      }
       dynamicsHessian(tm, w.Xm.col(j), w.Um.col(j), hw.mu, w.Jxm[j], w.Jum[j], hw.Hm);
       if (costs) {
         for (auto& c : ph.lagrangeCosts) {
           double Lt = 0;
           c->gradient(tm, w.Xm.col(j), w.Um.col(j), p, hw.Lx, hw.Lu, hw.Lp, Lt);
           hw.a += (sigma * 2 * h / 3) * hw.Lx;
+          if (exactT) {
+            hw.gm.head(nx) += (sigma * 2.0 / 3) * hw.Lx;
+            hw.gm.tail(nu) += (sigma * 2.0 / 3) * hw.Lu;
+          }
         }
         addCostHessians(tm, w.Xm.col(j), w.Um.col(j), sigma * 2 * h / 3, hw.Hm);
       }
@@ -1226,6 +1286,21 @@ bool Transcription::hessianValues(const double* x, bool newX, double sigma, cons
       D.block(0, s + nx, nx, nu) = (-h / 8) * w.Ju[j + 1];
       D.block(nx, nx, nu, nu).diagonal().setConstant(0.5);
       D.block(nx, s + nx, nu, nu).diagonal().setConstant(0.5);
+      if (exactT) {
+        hw.WT.col(j) += (-dtau / 6) * lam + (dtau / 8) * hw.a;
+        hw.WT.col(j + 1) += (-dtau / 6) * lam - (dtau / 8) * hw.a;
+        hw.costWT[j] += sigma * dtau / 6;
+        hw.costWT[j + 1] += sigma * dtau / 6;
+        hw.dd = w.F.col(j) - w.F.col(j + 1);
+        hw.e = hw.gm;
+        hw.e.noalias() += (1.0 / 8) * (hw.Hm.leftCols(nx) * hw.dd);
+        hw.DtE.noalias() = D.transpose() * hw.e;
+        hw.tCol.segment(static_cast<Eigen::Index>(j) * s, 2 * s) += dtau * hw.DtE;
+        // h (d/8)' m_xx (d/8) = (d/8)' (e_x - g_x)
+        hw.tt +=
+            dtau * dtau *
+            (0.25 * hw.gm.head(nx).dot(hw.dd) + 0.125 * hw.dd.dot(hw.e.head(nx) - hw.gm.head(nx)));
+      }
       // usual case (f linear in u, no control terms in the midpoint costs): the u rows of D
       // meet only zeros of Hm, which is symmetric
       const int k = hw.Hm.bottomRows(nu).isZero(0.0) ? nx : s;
@@ -1281,13 +1356,45 @@ bool Transcription::hessianValues(const double* x, bool newX, double sigma, cons
         }
       ok = ok && hw.Hn.allFinite();
       scatterLower(hw.nodeSlots.data() + static_cast<size_t>(j) * s * s, hw.Hn, values);
+      if (exactT) {
+        // the node's share of the duration column: d/dT of W' f and costW L at the node
+        auto col = hw.tCol.segment(static_cast<Eigen::Index>(j) * s, s);
+        col.head(nx).noalias() += w.Jx[j].transpose() * hw.WT.col(j);
+        col.tail(nu).noalias() += w.Ju[j].transpose() * hw.WT.col(j);
+        if (costs && hw.costWT[j] != 0.0)
+          for (auto& c : ph.lagrangeCosts) {
+            double Lt = 0;
+            c->gradient(t, d.xSeg(w, j), d.uSeg(w, j), p, hw.Lx, hw.Lu, hw.Lp, Lt);
+            col.head(nx) += hw.costWT[j] * hw.Lx;
+            col.tail(nu) += hw.costWT[j] * hw.Lu;
+          }
+        if (j == w.N - 1 && sigma != 0.0)
+          for (auto& c : ph.mayerCosts) {
+            double HTT = 0.0;
+            c->durationHessian(Tk, d.xSeg(w, j), p, HTT, hw.dx);
+            hw.tt += sigma * HTT;
+            col.head(nx) += sigma * hw.dx;
+          }
+      }
+    }
+    if (exactT) {
+      ok = ok && hw.tCol.allFinite() && std::isfinite(hw.tt);
+      for (Eigen::Index f = 0; f < hw.tCol.size(); ++f)
+        if (hw.tSlots[f] >= 0) values[hw.tSlots[f]] += hw.tCol[f];
+      if (hw.tSlots.back() >= 0) values[hw.tSlots.back()] += hw.tt;
     }
   }
 
   // Columns of the durations and parameters: differences of the NLP's Lagrangian gradient. Done
   // last: the base point's gradient comes from the caches at x, and the perturbed evaluations
   // then overwrite them, so they are marked stale.
-  if (!d.denseColumns.empty()) {
+  // Exact mode takes the durations of hw.exactDuration phases from the closed form above.
+  auto differenced = [&](const DenseColumn& col) {
+    return col.phase < 0 || !d.hessPhases[col.phase].exactDuration;
+  };
+  bool anyDifferenced = false;
+  for (const DenseColumn& col : d.denseColumns) anyDifferenced = anyDifferenced || differenced(col);
+  if (anyDifferenced) {
     if (!central) {
       ok = gradient(x, false, d.lagB.data()) && ok;
       ok = jacobianValues(x, false, d.jacScratch.data()) && ok;
@@ -1297,6 +1404,7 @@ bool Transcription::hessianValues(const double* x, bool newX, double sigma, cons
     }
     d.xPert = Eigen::Map<const Eigen::VectorXd>(x, d.n);
     for (const DenseColumn& col : d.denseColumns) {
+      if (!differenced(col)) continue;
       const double v0 = x[col.index], e = differenceStep(v0, central);
       d.xPert[col.index] = v0 + e;
       ok = lagrangianGradient(d.lagA) && ok;

@@ -227,6 +227,153 @@ TEST(Hessian, ExactTrotFourGridPoints) {
   expectHessian(built.problem, CollocationScheme::HermiteSimpson, 0.01, HessianOption::Exact);
 }
 
+// phi = w T² x0(T): a Mayer term curved in T and coupling T with the final state. `wrongHTT`
+// makes its duration Hessian wrong (∂²phi/∂T² reported as 0), for the negative test.
+class CurvedTimeCost : public MayerCost {
+ public:
+  CurvedTimeCost(double weight, bool wrongHTT) : w_(weight), wrong_(wrongHTT) {}
+  double eval(double T, const CVecRef& xf, const CVecRef&) override { return w_ * T * T * xf[0]; }
+  double gradient(double T, const CVecRef& xf, const CVecRef&, double& dT, VecRef dx,
+                  VecRef dp) override {
+    dT = 2 * w_ * T * xf[0];
+    dx.setZero();
+    dx[0] = w_ * T * T;
+    dp.setZero();
+    return w_ * T * T * xf[0];
+  }
+  bool hessian(double, const CVecRef&, const CVecRef&, MatRef Hxx) override {
+    Hxx.setZero();
+    return true;
+  }
+  bool hasDurationHessian() const override { return true; }
+  void durationHessian(double T, const CVecRef& xf, const CVecRef&, double& HTT,
+                       VecRef HTx) override {
+    HTT = wrong_ ? 0.0 : 2 * w_ * xf[0];
+    HTx.setZero();
+    HTx[0] = 2 * w_ * T;
+  }
+
+ private:
+  double w_;
+  bool wrong_;
+};
+
+// A free-duration, time-invariant problem whose every term has exact second derivatives, so that
+// HessianOption::Exact takes the duration column in closed form: a damped pendulum driven by u
+// with a term curved in u (f1 = u − sin x0 − 0.2 x1 + 0.3 x1 u²), effort, a constant state
+// regulation, minimum time, a final-state cost and CurvedTimeCost.
+OptimalControlProblem freeTimePendulum(int grid, bool wrongMayer = false) {
+  auto dyn = std::make_shared<FunctionDynamics>(
+      2, 1, 0,
+      [](double, const CVecRef& x, const CVecRef& u, const CVecRef&, VecRef xdot) {
+        xdot[0] = x[1];
+        xdot[1] = u[0] - std::sin(x[0]) - 0.2 * x[1] + 0.3 * x[1] * u[0] * u[0];
+      },
+      [](double, const CVecRef& x, const CVecRef& u, const CVecRef&, MatRef Jx, MatRef Ju, MatRef) {
+        Jx << 0, 1, -std::cos(x[0]), -0.2 + 0.3 * u[0] * u[0];
+        Ju << 0, 1 + 0.6 * x[1] * u[0];
+      });
+  dyn->setWeightedHessian(
+      [](double, const CVecRef& x, const CVecRef& u, const CVecRef&, const CVecRef& w, MatRef H) {
+        H.setZero();  // z = [x0, x1, u]
+        H(0, 0) = w[1] * std::sin(x[0]);
+        H(1, 2) = H(2, 1) = w[1] * 0.6 * u[0];
+        H(2, 2) = w[1] * 0.6 * x[1];
+      });
+  Phase ph(dyn, "pendulum");
+  ph.freeDuration(0.5, 5.0, 2.0);
+  ph.gridPoints = grid;
+  ph.fixInitialState(0, 0.1);
+  ph.guessFinal = Eigen::Vector2d(1.0, 0.5);
+  ph.guessControl << 0.2;
+  ph.lagrangeCosts.push_back(
+      std::make_shared<ControlEffortCost>(Eigen::MatrixXd::Constant(1, 1, 0.4)));
+  ph.lagrangeCosts.push_back(std::make_shared<StateTrackingCost>(StateTrackingCost::constant(
+      Eigen::Vector2d(1.0, 0.5).asDiagonal().toDenseMatrix(), Eigen::Vector2d(0.3, -0.2))));
+  ph.mayerCosts.push_back(std::make_shared<MinimumTimeCost>(0.3));
+  ph.mayerCosts.push_back(
+      std::make_shared<FinalStateCost>(Eigen::Matrix2d::Identity(), Eigen::Vector2d(1, 0)));
+  ph.mayerCosts.push_back(std::make_shared<CurvedTimeCost>(0.7, wrongMayer));
+  OptimalControlProblem p;
+  p.addPhase(ph);
+  return p;
+}
+
+// The duration column in closed form (trapezoid and Hermite-Simpson): with nothing differenced
+// the exact Hessian matches central differences of the Lagrangian gradient to their own error
+// (~1e-10; the bound of expectHessian is 1e-6).
+TEST(Hessian, ExactDurationColumnHermiteSimpson) {
+  auto p = freeTimePendulum(6);
+  expectHessian(p, CollocationScheme::HermiteSimpson, 0.3, HessianOption::Exact);
+}
+TEST(Hessian, ExactDurationColumnTrapezoidal) {
+  auto p = freeTimePendulum(6);
+  expectHessian(p, CollocationScheme::Trapezoidal, 0.3, HessianOption::Exact);
+}
+
+// The closed form takes the Mayer terms' durationHessian as given: a wrong ∂²phi/∂T² is caught
+// (it is the T–T entry alone, of size 2 w x0 ~ 1).
+TEST(Hessian, ExactDurationColumnWithAWrongMayerHessianFails) {
+  for (auto scheme : {CollocationScheme::HermiteSimpson, CollocationScheme::Trapezoidal}) {
+    auto p = freeTimePendulum(6, true);
+    Transcription nlp(p, scheme, {}, HessianOption::Exact);
+    const auto x = randomPoint(nlp, 1, 0.3);
+    std::vector<double> lambda(nlp.numConstraints(), 0.5);
+    const HessianError e = compareHessian(nlp, x, 0.7, lambda);
+    EXPECT_GT(e.max, 1e-2);
+    EXPECT_EQ(e.row, nlp.reducedIndex(nlp.durationIndex(0)));
+    EXPECT_EQ(e.col, nlp.reducedIndex(nlp.durationIndex(0)));
+  }
+}
+
+// The time-optimal kick (free duration) on the trapezoid too.
+TEST(Hessian, ExactKickTrapezoidal) {
+  auto built = kickProblem(10);
+  expectHessian(built.problem, CollocationScheme::Trapezoidal, 0.05, HessianOption::Exact);
+}
+
+// a1_jump: a stance phase (point contacts) and a flight phase (the joint-space dynamics' exact
+// second derivatives), their contact, landing and clearance constraints.
+TEST(Hessian, ExactJumpWithAFlightPhase) {
+  const auto sc =
+      scenario::loadScenario(std::string(COLLOCO_SOURCE_DIR) + "/scenarios/a1_jump.yaml");
+  auto built = scenario::buildProblem(sc, 4);
+  for (const Phase& ph : built.problem.phases) ASSERT_TRUE(ph.dynamics->hasWeightedHessian());
+  expectHessian(built.problem, CollocationScheme::HermiteSimpson, 0.01, HessianOption::Exact);
+}
+
+// With every term's second derivatives exact, HessianOption::Exact differences nothing: the
+// values do not depend on the choice of forward or central differences (bit for bit), on the
+// trot (point contacts), the jump (stance and flight), the kick (free duration) and the pendulum
+// (free duration, costs). The everyTermProblem (time-dependent terms, a parameter) still has
+// differenced entries, and its values do depend on it.
+TEST(Hessian, ExactDifferencesNothing) {
+  auto load = [](const std::string& name) {
+    const auto sc =
+        scenario::loadScenario(std::string(COLLOCO_SOURCE_DIR) + "/scenarios/" + name + ".yaml");
+    return scenario::buildProblem(sc, 4);
+  };
+  auto trot = load("trot"), jump = load("a1_jump"), kick = kickProblem(10);
+  auto pendulum = freeTimePendulum(6);
+  auto every = test::everyTermProblem(6);
+  for (auto [prob, differenced] :
+       {std::pair{&trot.problem, false}, std::pair{&jump.problem, false},
+        std::pair{&kick.problem, false}, std::pair{&pendulum, false}, std::pair{&every, true}}) {
+    Transcription nlp(*prob, CollocationScheme::HermiteSimpson, {}, HessianOption::Exact);
+    const auto x = randomPoint(nlp, 3, 0.01);
+    std::vector<double> lambda(nlp.numConstraints());
+    std::mt19937 rng(4);
+    std::uniform_real_distribution<double> d(-1.0, 1.0);
+    for (auto& l : lambda) l = d(rng);
+    std::vector<double> forward(nlp.hessianNonZeros()), central(forward.size());
+    nlp.setCentralHessianDifferences(false);
+    ASSERT_TRUE(nlp.hessianValues(x.data(), true, 0.7, lambda.data(), true, forward.data()));
+    nlp.setCentralHessianDifferences(true);
+    ASSERT_TRUE(nlp.hessianValues(x.data(), true, 0.7, lambda.data(), true, central.data()));
+    EXPECT_EQ(forward == central, !differenced) << prob->phases[0].name;
+  }
+}
+
 TEST(Hessian, IpoptSecondOrderCheck) {
   auto every = test::everyTermProblem(6);
   Transcription t1(every, CollocationScheme::HermiteSimpson, {},
@@ -249,9 +396,19 @@ TEST(Hessian, IpoptSecondOrderCheck) {
 TEST(Hessian, EvaluationDoesNotAllocate) {
   auto p = test::everyTermProblem(6);
   auto kick = kickProblem(10);
-  for (auto [prob, option] : {std::pair{&p, HessianOption::JacobianDifferences},
-                              std::pair{&kick.problem, HessianOption::JacobianDifferences},
-                              std::pair{&kick.problem, HessianOption::Exact}}) {
+  auto pendulum = freeTimePendulum(6);
+  const auto trotScenario =
+      scenario::loadScenario(std::string(COLLOCO_SOURCE_DIR) + "/scenarios/trot.yaml");
+  auto trot = scenario::buildProblem(trotScenario, 4);
+  const auto jumpScenario =
+      scenario::loadScenario(std::string(COLLOCO_SOURCE_DIR) + "/scenarios/a1_jump.yaml");
+  auto jump = scenario::buildProblem(jumpScenario, 4);
+  for (auto [prob, option] :
+       {std::pair{&p, HessianOption::JacobianDifferences},
+        std::pair{&kick.problem, HessianOption::JacobianDifferences},
+        std::pair{&kick.problem, HessianOption::Exact}, std::pair{&pendulum, HessianOption::Exact},
+        std::pair{&trot.problem, HessianOption::Exact},
+        std::pair{&jump.problem, HessianOption::Exact}}) {
     Transcription nlp(*prob, CollocationScheme::HermiteSimpson, {}, option);
     std::vector<double> x(nlp.numVariables()), lambda(nlp.numConstraints(), 0.3),
         vals(nlp.hessianNonZeros());

@@ -23,6 +23,15 @@ class MayerCost {
   virtual bool hessian(double /*T*/, const CVecRef& /*xf*/, const CVecRef& /*p*/, MatRef /*Hxx*/) {
     return false;
   }
+  /// Whether durationHessian() is implemented: HessianOption::Exact then takes the duration's
+  /// Hessian column of a free-duration phase from it instead of differences.
+  virtual bool hasDurationHessian() const { return false; }
+  /// HTT = ∂²phi/∂T², HTx = ∂²phi/∂T∂xf (dim nx). Only called when hasDurationHessian().
+  virtual void durationHessian(double /*T*/, const CVecRef& /*xf*/, const CVecRef& /*p*/,
+                               double& HTT, VecRef HTx) {
+    HTT = 0.0;
+    HTx.setZero();
+  }
   virtual std::string name() const { return "mayer"; }
 };
 
@@ -42,6 +51,8 @@ class MinimumTimeCost : public MayerCost {
     Hxx.setZero();
     return true;
   }
+  /// Linear in T: zero.
+  bool hasDurationHessian() const override { return true; }
   std::string name() const override { return "minimum_time"; }
 
  private:
@@ -69,6 +80,8 @@ class FinalStateCost : public MayerCost {
     Hxx = Q_ + Q_.transpose();
     return true;
   }
+  /// Independent of T: zero.
+  bool hasDurationHessian() const override { return true; }
   std::string name() const override { return "final_state"; }
 
  private:
@@ -109,6 +122,10 @@ class LagrangeCost {
                        const CVecRef& /*p*/, MatRef /*H*/) {
     return false;
   }
+  /// True when L does not depend on t explicitly (Lt = 0 everywhere): HessianOption::Exact then
+  /// derives the duration's Hessian column of a free-duration phase from the gradient instead of
+  /// differences. Default false (t-dependence assumed).
+  virtual bool timeInvariant() const { return false; }
   virtual std::string name() const { return "lagrange"; }
 };
 
@@ -135,6 +152,7 @@ class ControlEffortCost : public LagrangeCost {
     H.bottomRightCorner(nu, nu) = W_ + W_.transpose();
     return true;
   }
+  bool timeInvariant() const override { return true; }
   std::string name() const override { return "control_effort"; }
 
  private:
@@ -144,7 +162,8 @@ class ControlEffortCost : public LagrangeCost {
 
 /// L = (x - r(t))' Q (x - r(t)): tracking of a reference r(t) (dim nx), Q: nx x nx symmetric.
 /// reference(t, r, rdot) fills r(t) and its time derivative (needed when T is free).
-/// A constant reference (state regulation) is `StateTrackingCost::constant(Q, r)`.
+/// A constant reference (state regulation) is `StateTrackingCost::constant(Q, r)`, which is
+/// time-invariant (timeInvariant()).
 class StateTrackingCost : public LagrangeCost {
  public:
   using ReferenceFn = std::function<void(double, VecRef, VecRef)>;
@@ -156,10 +175,12 @@ class StateTrackingCost : public LagrangeCost {
         e_(Q_.rows()),
         Qe_(Q_.rows()) {}
   static StateTrackingCost constant(Eigen::MatrixXd Q, Eigen::VectorXd r) {
-    return StateTrackingCost(std::move(Q), [r](double, VecRef out, VecRef outDot) {
+    StateTrackingCost c(std::move(Q), [r](double, VecRef out, VecRef outDot) {
       out = r;
       outDot.setZero();
     });
+    c.constant_ = true;
+    return c;
   }
   double eval(double t, const CVecRef& x, const CVecRef&, const CVecRef&) override {
     reference_(t, r_, rdot_);
@@ -184,12 +205,14 @@ class StateTrackingCost : public LagrangeCost {
     H.topLeftCorner(nx, nx) = Q_ + Q_.transpose();
     return true;
   }
+  bool timeInvariant() const override { return constant_; }
   std::string name() const override { return "state_tracking"; }
 
  private:
   Eigen::MatrixXd Q_;
   ReferenceFn reference_;
   Eigen::VectorXd r_, rdot_, e_, Qe_;
+  bool constant_ = false;  ///< made by constant(): r(t) does not change
 };
 
 /// Lagrange term from callables: value(t,x,u,p) and gradient(t,x,u,p,Lx,Lu,Lp,Lt) -> value.
