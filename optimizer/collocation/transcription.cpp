@@ -44,6 +44,9 @@ struct ConstraintWork {
   PointConstraint* c = nullptr;
   bool usesT = false;
   Directions hessianDirections;  // c->hessianDifferenceCoordinates(), set with the Hessian
+  // Exact: the constraint's Hessian is added to the dynamics' evaluation at its nodes
+  // (PointConstraint::linearInOutputsOf the phase's dynamics)
+  bool viaDynamics = false;
   Eigen::MatrixXd G;
   Eigen::VectorXd Gt;
   std::vector<Block> blocks;  // one per node it applies to
@@ -90,6 +93,7 @@ struct HessianPhaseWork {
   bool exactDuration = false;
   std::vector<int> tSlots;  // slot of (T, f) for f = offset .. tIndex (the last: (T, T)), -1 fixed
   Eigen::VectorXd tCol, costWT, gm, e, DtE, dd;
+  Eigen::VectorXd nu;  // weights of the dynamics' secondary outputs at a node (viaDynamics)
   Eigen::MatrixXd WT;
   double tt = 0.0;
 };
@@ -424,9 +428,14 @@ void Transcription::Impl::buildHessian() {
     hw.all.set(all, s);
     hw.states.set(states, s);
     hw.dynamics.set(prob.phases[k].dynamics->hessianDifferenceCoordinates(), s);
+    const Dynamics& dyn = *prob.phases[k].dynamics;
+    const bool outputs = hessian == HessianOption::Exact && dyn.hessianOutputs() > 0;
     for (auto* list : {&phases[k].path, &phases[k].initial, &phases[k].final})
-      for (ConstraintWork& cw : *list)
+      for (ConstraintWork& cw : *list) {
         cw.hessianDirections.set(cw.c->hessianDifferenceCoordinates(nx, nu), s);
+        cw.viaDynamics = outputs && cw.c->linearInOutputsOf(dyn);
+      }
+    hw.nu.setZero(outputs ? dyn.hessianOutputs() : 0);
     // The duration column in closed form: T enters only through h = T Δτ (time-invariant
     // dynamics, costs and constraints), and no free parameter shares the column's entries
     const Phase& ph = prob.phases[k];
@@ -1311,12 +1320,35 @@ bool Transcription::hessianValues(const double* x, bool newX, double sigma, cons
     }
     for (int j = 0; j < w.N; ++j) {
       const double t = Tk * tau[j];
-      dynamicsHessian(t, d.xSeg(w, j), d.uSeg(w, j), hw.W.col(j), w.Jx[j], w.Ju[j], hw.Hn);
+      // constraints linear in the dynamics' secondary outputs: their weights join the dynamics'
+      // evaluation
+      bool viaDynamics = false;
+      if (hw.nu.size() > 0) {
+        hw.nu.setZero();
+        auto gather = [&](std::vector<ConstraintWork>& list, int b) {
+          for (auto& cw : list) {
+            if (!cw.viaDynamics) continue;
+            const Block& blk = cw.blocks[b];
+            const Eigen::Map<const Eigen::VectorXd> lc(lambda + blk.row0, blk.rows);
+            cw.c->addOutputWeights(lc, hw.nu);
+          }
+        };
+        gather(w.path, j);
+        if (j == 0) gather(w.initial, 0);
+        if (j == w.N - 1) gather(w.final, 0);
+        viaDynamics = !hw.nu.isZero(0.0);
+      }
+      if (viaDynamics)
+        dyn.weightedHessianWithOutputs(t, d.xSeg(w, j), d.uSeg(w, j), p, hw.W.col(j), hw.nu,
+                                       w.Jx[j], w.Ju[j], hw.Hn);
+      else
+        dynamicsHessian(t, d.xSeg(w, j), d.uSeg(w, j), hw.W.col(j), w.Jx[j], w.Ju[j], hw.Hn);
       if (costs && hw.costW[j] != 0.0)
         addCostHessians(t, d.xSeg(w, j), d.uSeg(w, j), hw.costW[j], hw.Hn);
       // point constraints: differences of G' lam_c
       auto addConstraints = [&](std::vector<ConstraintWork>& list, int b) {
         for (auto& cw : list) {
+          if (cw.viaDynamics) continue;  // in hw.Hn with the dynamics
           const Block& blk = cw.blocks[b];
           const Eigen::Map<const Eigen::VectorXd> lc(lambda + blk.row0, blk.rows);
           if (lc.isZero(0.0)) continue;

@@ -88,6 +88,13 @@ void PointContactDynamics::weightedHessian(double, const CVecRef& x, const CVecR
   hess_.compute(*model_, data_, ddata_, cdata_, cddata_, x, u, wv_, nuZero_, H);
 }
 
+void PointContactDynamics::weightedHessianWithOutputs(
+    double, const CVecRef& x, const CVecRef& u, const CVecRef&, const CVecRef& w, const CVecRef& nu,
+    const Eigen::Ref<const Eigen::MatrixXd>&, const Eigen::Ref<const Eigen::MatrixXd>&, MatRef H) {
+  wv_ = w.segment(model_->nv, model_->nv);
+  hess_.compute(*model_, data_, ddata_, cdata_, cddata_, x, u, wv_, nu, H);
+}
+
 ContactEliminatedDynamics::Accelerations PointContactDynamics::accelerations(const CVecRef& q,
                                                                              const CVecRef& v,
                                                                              const VecX& tau,
@@ -170,15 +177,26 @@ void PointContactForceConstraint::jacobian(double, const CVecRef& x, const CVecR
   }
 }
 
-void PointContactForceConstraint::weightedHessian(double, const CVecRef& x, const CVecRef& u,
-                                                  const CVecRef&, const CVecRef& lambda, MatRef H) {
-  // ν = Cᵀ λ for the rows of eval(): g = [f_z; μ f_z − f_x; μ f_z + f_x; μ f_z − f_y; μ f_z + f_y]
+void PointContactForceConstraint::addOutputWeights(const CVecRef& lambda, VecRef nu) const {
+  // ν += Cᵀ λ for the rows of eval(): g = [f_z; μ f_z − f_x; μ f_z + f_x; μ f_z − f_y; μ f_z + f_y]
   for (size_t k = 0; k < frames_.size(); ++k) {
     const auto l = lambda.segment<5>(5 * static_cast<Eigen::Index>(k));
-    nu_[3 * k] = l[2] - l[1];
-    nu_[3 * k + 1] = l[4] - l[3];
-    nu_[3 * k + 2] = l[0] + mu_ * (l[1] + l[2] + l[3] + l[4]);
+    nu[3 * k] += l[2] - l[1];
+    nu[3 * k + 1] += l[4] - l[3];
+    nu[3 * k + 2] += l[0] + mu_ * (l[1] + l[2] + l[3] + l[4]);
   }
+}
+
+bool PointContactForceConstraint::linearInOutputsOf(const Dynamics& dynamics) const {
+  const auto* d = dynamic_cast<const PointContactDynamics*>(&dynamics);
+  return d && &d->model() == model_.get() && d->contactFrames() == cdata_.frames &&
+         d->rollingRadii() == cdata_.rolling;
+}
+
+void PointContactForceConstraint::weightedHessian(double, const CVecRef& x, const CVecRef& u,
+                                                  const CVecRef&, const CVecRef& lambda, MatRef H) {
+  nu_.setZero();
+  addOutputWeights(lambda, nu_);
   hess_.compute(*model_, data_, ddata_, cdata_, cddata_, x, u, wZero_, nu_, H);
 }
 

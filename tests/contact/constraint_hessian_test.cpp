@@ -287,5 +287,51 @@ TEST(ConstraintHessian, FlightDynamicsWithPassiveTorques) {
   EXPECT_GT(relativeError(Hw, R), 100 * kTolerance);
 }
 
+// The contact-force constraint shares the dynamics' Hessian evaluation only with the dynamics
+// of the same contacts: there its Hessian is the dynamics' secondary-output term with ν = Cᵀλ,
+// H(w, ν) = H_dynamics(w) + H_constraint(λ).
+TEST(ConstraintHessian, ContactForcesThroughTheDynamics) {
+  auto b = built("trot");
+  const auto sc = scenario::loadScenario(std::string(COLLOCO_SOURCE_DIR) + "/scenarios/trot.yaml");
+  std::mt19937 rng(13);
+  int checked = 0;
+  for (Phase& ph : b.problem.phases) {
+    auto* pd = dynamic_cast<PointContactDynamics*>(ph.dynamics.get());
+    ASSERT_NE(pd, nullptr);
+    for (auto& c : ph.pathConstraints) {
+      auto* fc = dynamic_cast<PointContactForceConstraint*>(c.get());
+      if (!fc) continue;
+      ++checked;
+      ASSERT_TRUE(fc->linearInOutputsOf(*pd));
+      // other contact sets, other rolling radii, other dynamics: not shared
+      std::vector<int> frames = pd->contactFrames();
+      std::vector<int> fewer(frames.begin(), frames.end() - 1);
+      EXPECT_FALSE(fc->linearInOutputsOf(PointContactDynamics(sc.model, fewer)));
+      EXPECT_FALSE(fc->linearInOutputsOf(
+          PointContactDynamics(sc.model, frames, std::vector<double>(frames.size(), 0.5))));
+      EXPECT_FALSE(fc->linearInOutputsOf(scenario::JointSpaceDynamics(sc.model)));
+      const int nx = ph.nx(), nu = ph.nu(), nz = nx + nu;
+      ASSERT_EQ(pd->hessianOutputs(), 3 * static_cast<int>(frames.size()));
+      const Point pt = randomPoint(ph, rng);
+      const VectorXd w = randomWeights(nx, rng), lambda = randomWeights(fc->size(), rng);
+      VectorXd nuw = VectorXd::Zero(pd->hessianOutputs());
+      fc->addOutputWeights(lambda, nuw);
+      MatrixXd Jx(nx, nx), Ju(nx, nu), Jp(nx, 0), Hd(nz, nz), Hc(nz, nz), Hs(nz, nz);
+      VectorXd xdot(nx);
+      pd->jacobian(0.0, pt.x, pt.u, pt.p, xdot, Jx, Ju, Jp);
+      pd->weightedHessian(0.0, pt.x, pt.u, pt.p, w, Jx, Ju, Hd);
+      fc->weightedHessian(0.0, pt.x, pt.u, pt.p, lambda, Hc);
+      pd->weightedHessianWithOutputs(0.0, pt.x, pt.u, pt.p, w, nuw, Jx, Ju, Hs);
+      const MatrixXd sum = Hd + Hc;
+      EXPECT_LT(relativeError(Hs, sum), 1e-12);
+      EXPECT_GT(relativeError(Hd, sum), 100 * kTolerance);  // the forces' part matters
+      test::AllocationGuard guard;
+      pd->weightedHessianWithOutputs(0.0, pt.x, pt.u, pt.p, w, nuw, Jx, Ju, Hs);
+      EXPECT_EQ(guard.count(), 0u);
+    }
+  }
+  EXPECT_GE(checked, 2);
+}
+
 }  // namespace
 }  // namespace colloco

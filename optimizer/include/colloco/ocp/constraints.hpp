@@ -44,6 +44,15 @@ class PointConstraint {
     H.setZero();
   }
 
+  /// Whether g = C y(t, x, u, p) + g0 with y the secondary outputs of `dynamics`
+  /// (Dynamics::hessianOutputs, e.g. its contact forces), C and g0 constant: HessianOption::Exact
+  /// then adds Σ_r λ_r ∂²g_r/∂z² = Σ_i (Cᵀλ)_i ∂²y_i/∂z² to the dynamics' Hessian evaluation at
+  /// the same point (Dynamics::weightedHessianWithOutputs) instead of calling weightedHessian().
+  virtual bool linearInOutputsOf(const Dynamics& /*dynamics*/) const { return false; }
+  /// nu += Cᵀ lambda (nu: dim of the dynamics' hessianOutputs(), lambda: dim size()). Only called
+  /// when linearInOutputsOf() holds for the phase's dynamics.
+  virtual void addOutputWeights(const CVecRef& /*lambda*/, VecRef /*nu*/) const {}
+
   Eigen::VectorXd lower, upper;  ///< dim size()
 
  protected:

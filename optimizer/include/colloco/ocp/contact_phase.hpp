@@ -42,6 +42,7 @@ class ContactEliminatedDynamics : public Dynamics {
   void jacobian(double t, const CVecRef& x, const CVecRef& u, const CVecRef& p, VecRef xdot,
                 MatRef Jx, MatRef Ju, MatRef Jp) final;
   const std::vector<int>& actuatedJoints() const { return actuated_; }
+  const Model& model() const { return *model_; }
   /// q̈ is linear in the torques (the contact forces too): the q and v columns give every
   /// entry, the u–u block vanishes.
   std::vector<int> hessianDifferenceCoordinates() const override {
@@ -117,6 +118,16 @@ class PointContactDynamics : public ContactEliminatedDynamics {
   void weightedHessian(double t, const CVecRef& x, const CVecRef& u, const CVecRef& p,
                        const CVecRef& w, const Eigen::Ref<const Eigen::MatrixXd>& Jx,
                        const Eigen::Ref<const Eigen::MatrixXd>& Ju, MatRef H) override;
+  /// The contact forces (3 per contact frame, world axes) are secondary outputs: their weighted
+  /// second derivatives come from the same contactDynamicsWeightedHessian evaluation.
+  int hessianOutputs() const override { return 3 * static_cast<int>(cdata_.frames.size()); }
+  void weightedHessianWithOutputs(double t, const CVecRef& x, const CVecRef& u, const CVecRef& p,
+                                  const CVecRef& w, const CVecRef& nu,
+                                  const Eigen::Ref<const Eigen::MatrixXd>& Jx,
+                                  const Eigen::Ref<const Eigen::MatrixXd>& Ju, MatRef H) override;
+  /// The contact frames and rolling radii (0: a fixed point) of the contact model.
+  const std::vector<int>& contactFrames() const { return cdata_.frames; }
+  const std::vector<double>& rollingRadii() const { return cdata_.rolling; }
 
  private:
   Accelerations accelerations(const CVecRef& q, const CVecRef& v, const VecX& tau,
@@ -152,6 +163,11 @@ class PointContactForceConstraint : public PointConstraint {
   bool hasWeightedHessian() const override { return true; }
   void weightedHessian(double t, const CVecRef& x, const CVecRef& u, const CVecRef& p,
                        const CVecRef& lambda, MatRef H) override;
+  /// True for a PointContactDynamics of the same model, contact frames and rolling radii: the
+  /// rows are C f of its contact forces.
+  bool linearInOutputsOf(const Dynamics& dynamics) const override;
+  /// nu (dim 3k) += Cᵀ lambda.
+  void addOutputWeights(const CVecRef& lambda, VecRef nu) const override;
 
   /// Forces of the last evaluation, 3 per contact frame (world axes).
   const VecX& forces() const { return cdata_.force; }

@@ -68,6 +68,21 @@ class Dynamics {
     H.setZero();
   }
 
+  /// Number of secondary outputs y(t, x, u, p) of the dynamics (e.g. a contact-eliminated
+  /// dynamics' contact forces) whose weighted second derivatives weightedHessianWithOutputs()
+  /// adds within the same evaluation; 0: none. Point constraints linear in them
+  /// (PointConstraint::linearInOutputsOf) then share the dynamics' Hessian evaluation.
+  virtual int hessianOutputs() const { return 0; }
+  /// H = Σ_k w_k ∂²f_k/∂z² + Σ_i ν_i ∂²y_i/∂z², z = [x; u]: as weightedHessian() plus the
+  /// outputs' second derivatives weighted by nu (dim hessianOutputs()). Only called when
+  /// hessianOutputs() > 0 and hasWeightedHessian(); must not allocate.
+  virtual void weightedHessianWithOutputs(double t, const CVecRef& x, const CVecRef& u,
+                                          const CVecRef& p, const CVecRef& w, const CVecRef& /*nu*/,
+                                          const Eigen::Ref<const Eigen::MatrixXd>& Jx,
+                                          const Eigen::Ref<const Eigen::MatrixXd>& Ju, MatRef H) {
+    weightedHessian(t, x, u, p, w, Jx, Ju, H);
+  }
+
   /// true if f depends on t explicitly; then timeDerivative must be overridden.
   virtual bool timeDependent() const { return false; }
   /// ft = df/dt: dim nx. Only called if timeDependent().
