@@ -43,13 +43,16 @@ enum class CollocationScheme { HermiteSimpson, Trapezoidal };
 ///  - Exact: as JacobianDifferences, but each node's Hessian of the dynamics is
 ///    Dynamics::weightedHessian(), the exact second derivatives (every phase's dynamics must
 ///    provide them: the constructor throws otherwise), and each point constraint's is
-///    PointConstraint::weightedHessian() where it has one. The duration column of a phase is
-///    exact too (from the Jacobians and node Hessians at hand: the defects and cost terms are h
-///    times functions of the nodes and, for Hermite-Simpson, of the midpoint, whose state
-///    depends on h) when the phase is time-invariant (dynamics, its constraints, Lagrange costs
-///    LagrangeCost::timeInvariant()), its Mayer costs have durationHessian(), and no parameter is
-///    free. Costs without an analytic Hessian, point constraints without weightedHessian(), the
-///    other duration columns and the parameter columns are still differenced as above.
+///    PointConstraint::weightedHessian() where it has one (or, for a constraint linear in the
+///    dynamics' secondary outputs, PointConstraint::linearInOutputsOf, part of the dynamics'
+///    evaluation at the same grid point: Dynamics::weightedHessianWithOutputs). The duration column
+///    of a phase is exact too (from the Jacobians and node Hessians at hand: the defects and cost
+///    terms are h times functions of the nodes and, for Hermite-Simpson, of the midpoint, whose
+///    state depends on h) when the phase is time-invariant (dynamics, its constraints, Lagrange
+///    costs LagrangeCost::timeInvariant()), its Mayer costs have durationHessian(), and no
+///    parameter is free. Costs without an analytic Hessian, point constraints without
+///    weightedHessian(), the other duration columns and the parameter columns are still differenced
+///    as above.
 enum class HessianOption { LimitedMemory, JacobianDifferences, Exact };
 
 /// A normalised grid per phase: increasing, from 0 to 1, >= 2 points.
