@@ -1,6 +1,7 @@
 #include "colloco/dynamics/passive.hpp"
 
 #include <cmath>
+#include <utility>
 
 namespace colloco {
 
@@ -48,6 +49,33 @@ void addPassiveTorqueChainRule(const Model& model, const Eigen::Ref<const VecX>&
     if (!passive(model, i)) continue;
     dy_dv.col(i) += derivative(model, i, v[i]) * dy_dtau.col(i);
   }
+}
+
+ActuatedTorqueChain::ActuatedTorqueChain(const Model& model, std::vector<int> actuatedJoints)
+    : actuated(std::move(actuatedJoints)), passive(VecX::Zero(model.nv)) {}
+
+void ActuatedTorqueChain::apply(const Model& model, const Eigen::Ref<const VecX>& v,
+                                const Eigen::Ref<const MatX>& Hz,
+                                const Eigen::Ref<const VecX>& lambda, Eigen::Ref<MatX> H) {
+  const int nv = model.nv, nu = static_cast<int>(actuated.size());
+  passiveTorqueDerivative(model, v, passive);
+  auto out = H.topLeftCorner(2 * nv + nu, 2 * nv + nu);
+  out.setZero();
+  // T = [I 0 0; 0 I 0; 0 D S] (D = diag(∂τ_p/∂v)) and Hz's v–τ and τ–τ blocks zero:
+  //   H_qq = Hz_qq, H_qv = Hz_qv + Hz_qτ D, H_vv = Hz_vv, H_qu = Hz_qτ S, H_vu = H_uu = 0
+  out.topLeftCorner(nv, nv) = Hz.topLeftCorner(nv, nv);
+  out.block(0, nv, nv, nv) = Hz.block(0, nv, nv, nv);
+  for (int i = 0; i < nv; ++i)
+    if (passive[i] != 0.0)
+      out.block(0, nv + i, nv, 1) += passive[i] * Hz.block(0, 2 * nv + i, nv, 1);
+  out.block(nv, 0, nv, nv) = out.block(0, nv, nv, nv).transpose();
+  out.block(nv, nv, nv, nv) = Hz.block(nv, nv, nv, nv);
+  for (int c = 0; c < nu; ++c) {
+    out.block(0, 2 * nv + c, nv, 1) = Hz.block(0, 2 * nv + actuated[c], nv, 1);
+    out.block(2 * nv + c, 0, 1, nv) = out.block(0, 2 * nv + c, nv, 1).transpose();
+  }
+  // the passive torques' own curvature, weighted by λ = ∂φ/∂τ
+  addPassiveTorqueCurvature(model, v, lambda, out.block(nv, nv, nv, nv));
 }
 
 }  // namespace colloco

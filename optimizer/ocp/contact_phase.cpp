@@ -46,57 +46,53 @@ void ContactEliminatedDynamics::jacobian(double, const CVecRef& x, const CVecRef
 }
 
 // ---------------------------------------------------------------------------------------------
+PointContactHessian::PointContactHessian(const Model& model, const ContactData& cdata,
+                                         std::vector<int> actuated)
+    : d2_(model),
+      c2_(model, cdata),
+      tau_(VecX::Zero(model.nv)),
+      hz_(MatX::Zero(3 * model.nv, 3 * model.nv)),
+      chain_(model, std::move(actuated)) {}
+
+void PointContactHessian::compute(const Model& model, Data& data, DerivativeData& ddata,
+                                  ContactData& cdata, ContactDerivativeData& cddata,
+                                  const CVecRef& x, const CVecRef& u, const CVecRef& w,
+                                  const CVecRef& nu, MatRef H) {
+  const int nv = model.nv;
+  const auto q = x.head(nv), v = x.segment(nv, nv);
+  tau_.setZero();
+  for (size_t c = 0; c < chain_.actuated.size(); ++c) tau_[chain_.actuated[c]] = u[c];
+  addPassiveTorques(model, v, tau_);
+  contactDynamicsWeightedHessian(model, data, ddata, cdata, cddata, d2_, c2_, q, v, tau_, w, nu,
+                                 hz_);
+  // c2_.lambda is the adjoint ∂(wᵀ q̈ + νᵀ f)/∂τ
+  chain_.apply(model, v, hz_, c2_.lambda, H);
+}
+
+// ---------------------------------------------------------------------------------------------
 PointContactDynamics::PointContactDynamics(std::shared_ptr<const Model> model,
                                            std::vector<int> contactFrames,
                                            std::vector<double> rollingRadii)
     : ContactEliminatedDynamics(std::move(model)),
       cdata_(*model_, std::move(contactFrames), std::move(rollingRadii)),
       cddata_(*model_, cdata_),
-      d2_(*model_),
-      c2_(*model_, cdata_),
-      tauH_(VecX::Zero(model_->nv)),
+      hess_(*model_, cdata_, actuated_),
       wv_(VecX::Zero(model_->nv)),
-      nuZero_(VecX::Zero(3 * static_cast<Eigen::Index>(cdata_.frames.size()))),
-      passive_(VecX::Zero(model_->nv)),
-      hz_(MatX::Zero(3 * model_->nv, 3 * model_->nv)) {}
-
-void contactHessianToStateControl(const Model& model, const std::vector<int>& actuated,
-                                  const Eigen::Ref<const VecX>& v, const Eigen::Ref<const MatX>& Hz,
-                                  const Eigen::Ref<const VecX>& lambda, Eigen::Ref<VecX> dtaup_dv,
-                                  MatRef H) {
-  const int nv = model.nv, nu = static_cast<int>(actuated.size());
-  passiveTorqueDerivative(model, v, dtaup_dv);
-  H.setZero();
-  H.topLeftCorner(nv, nv) = Hz.topLeftCorner(nv, nv);
-  H.block(0, nv, nv, nv) = Hz.block(0, nv, nv, nv);
-  for (int i = 0; i < nv; ++i)
-    if (dtaup_dv[i] != 0.0)
-      H.block(0, nv + i, nv, 1) += dtaup_dv[i] * Hz.block(0, 2 * nv + i, nv, 1);
-  H.block(nv, 0, nv, nv) = H.block(0, nv, nv, nv).transpose();
-  H.block(nv, nv, nv, nv) = Hz.block(nv, nv, nv, nv);
-  for (int c = 0; c < nu; ++c) {
-    H.block(0, 2 * nv + c, nv, 1) = Hz.block(0, 2 * nv + actuated[c], nv, 1);
-    H.block(2 * nv + c, 0, 1, nv) = H.block(0, 2 * nv + c, nv, 1).transpose();
-  }
-  // the passive torques' curvature, weighted by λ = ∂F/∂τ
-  addPassiveTorqueCurvature(model, v, lambda, H.block(nv, nv, nv, nv));
-}
+      nuZero_(VecX::Zero(3 * static_cast<Eigen::Index>(cdata_.frames.size()))) {}
 
 void PointContactDynamics::weightedHessian(double, const CVecRef& x, const CVecRef& u,
                                            const CVecRef&, const CVecRef& w,
                                            const Eigen::Ref<const Eigen::MatrixXd>&,
                                            const Eigen::Ref<const Eigen::MatrixXd>&, MatRef H) {
-  const int nv = model_->nv;
-  const int nz = 2 * nv + static_cast<int>(actuated_.size());
-  const auto q = x.head(nv), v = x.segment(nv, nv);
-  tauH_.setZero();
-  for (size_t c = 0; c < actuated_.size(); ++c) tauH_[actuated_[c]] = u[c];
-  addPassiveTorques(*model_, v, tauH_);
-  wv_ = w.segment(nv, nv);
-  contactDynamicsWeightedHessian(*model_, data_, ddata_, cdata_, cddata_, d2_, c2_, q, v, tauH_,
-                                 wv_, nuZero_, hz_);
-  contactHessianToStateControl(*model_, actuated_, v, hz_, c2_.lambda, passive_,
-                               H.topLeftCorner(nz, nz));
+  wv_ = w.segment(model_->nv, model_->nv);  // the q rows of ẋ = [v; q̈] are linear
+  hess_.compute(*model_, data_, ddata_, cdata_, cddata_, x, u, wv_, nuZero_, H);
+}
+
+void PointContactDynamics::weightedHessianWithOutputs(
+    double, const CVecRef& x, const CVecRef& u, const CVecRef&, const CVecRef& w, const CVecRef& nu,
+    const Eigen::Ref<const Eigen::MatrixXd>&, const Eigen::Ref<const Eigen::MatrixXd>&, MatRef H) {
+  wv_ = w.segment(model_->nv, model_->nv);
+  hess_.compute(*model_, data_, ddata_, cdata_, cddata_, x, u, wv_, nu, H);
 }
 
 ContactEliminatedDynamics::Accelerations PointContactDynamics::accelerations(const CVecRef& q,
@@ -125,7 +121,10 @@ PointContactForceConstraint::PointContactForceConstraint(std::shared_ptr<const M
       ddata_(*model_),
       cdata_(*model_, std::move(contactFrames), std::move(rollingRadii)),
       cddata_(*model_, cdata_),
-      tau_(VecX::Zero(model_->nv)) {
+      tau_(VecX::Zero(model_->nv)),
+      hess_(*model_, cdata_, actuated_),
+      wZero_(VecX::Zero(model_->nv)),
+      nu_(VecX::Zero(3 * static_cast<Eigen::Index>(frames_.size()))) {
   lower = Eigen::VectorXd::Zero(size());
   upper = Eigen::VectorXd::Constant(size(), std::numeric_limits<double>::infinity());
 }
@@ -178,6 +177,29 @@ void PointContactForceConstraint::jacobian(double, const CVecRef& x, const CVecR
   }
 }
 
+void PointContactForceConstraint::addOutputWeights(const CVecRef& lambda, VecRef nu) const {
+  // ν += Cᵀ λ for the rows of eval(): g = [f_z; μ f_z − f_x; μ f_z + f_x; μ f_z − f_y; μ f_z + f_y]
+  for (size_t k = 0; k < frames_.size(); ++k) {
+    const auto l = lambda.segment<5>(5 * static_cast<Eigen::Index>(k));
+    nu[3 * k] += l[2] - l[1];
+    nu[3 * k + 1] += l[4] - l[3];
+    nu[3 * k + 2] += l[0] + mu_ * (l[1] + l[2] + l[3] + l[4]);
+  }
+}
+
+bool PointContactForceConstraint::linearInOutputsOf(const Dynamics& dynamics) const {
+  const auto* d = dynamic_cast<const PointContactDynamics*>(&dynamics);
+  return d && &d->model() == model_.get() && d->contactFrames() == cdata_.frames &&
+         d->rollingRadii() == cdata_.rolling;
+}
+
+void PointContactForceConstraint::weightedHessian(double, const CVecRef& x, const CVecRef& u,
+                                                  const CVecRef&, const CVecRef& lambda, MatRef H) {
+  nu_.setZero();
+  addOutputWeights(lambda, nu_);
+  hess_.compute(*model_, data_, ddata_, cdata_, cddata_, x, u, wZero_, nu_, H);
+}
+
 // ---------------------------------------------------------------------------------------------
 FrameHeightConstraint::FrameHeightConstraint(std::shared_ptr<const Model> model,
                                              std::vector<int> frames, double z0, double height,
@@ -189,7 +211,8 @@ FrameHeightConstraint::FrameHeightConstraint(std::shared_ptr<const Model> model,
       margin_(margin),
       duration_(duration),
       data_(*model_),
-      Jp_(MatX::Zero(3, model_->nv)) {
+      Jp_(MatX::Zero(3, model_->nv)),
+      kd_(*model_) {
   lower = Eigen::VectorXd::Zero(size());
   upper = Eigen::VectorXd::Constant(size(), std::numeric_limits<double>::infinity());
 }
@@ -224,6 +247,16 @@ void FrameHeightConstraint::jacobian(double t, const CVecRef& x, const CVecRef&,
   }
 }
 
+void FrameHeightConstraint::weightedHessian(double, const CVecRef& x, const CVecRef&,
+                                            const CVecRef&, const CVecRef& lambda, MatRef H) {
+  const int nv = model_->nv;
+  forwardKinematics(*model_, data_, x.head(nv));
+  H.setZero();
+  for (size_t k = 0; k < frames_.size(); ++k)
+    addFramePoseHessian(*model_, data_, kd_, frames_[k], lambda[k] * Vec3::UnitZ(), Mat3::Zero(),
+                        H.topLeftCorner(nv, nv));
+}
+
 // ---------------------------------------------------------------------------------------------
 FrameVelocityConstraint::FrameVelocityConstraint(std::shared_ptr<const Model> model,
                                                  std::vector<int> frames,
@@ -235,7 +268,8 @@ FrameVelocityConstraint::FrameVelocityConstraint(std::shared_ptr<const Model> mo
       ddata_(*model_),
       dvdq_(MatX::Zero(6, model_->nv)),
       dvdv_(MatX::Zero(6, model_->nv)),
-      zero_(VecX::Zero(model_->nv)) {
+      zero_(VecX::Zero(model_->nv)),
+      kd_(*model_) {
   if (rolling_.empty()) rolling_.assign(frames_.size(), 0.0);
   if (rolling_.size() != frames_.size())
     throw std::invalid_argument("frame velocity: one rolling radius per frame expected");
@@ -268,6 +302,20 @@ void FrameVelocityConstraint::jacobian(double, const CVecRef& x, const CVecRef&,
       rollingRows(dvdq_, rolling_[k], Gx.block(3 * k, 0, 3, nv));
       rollingRows(dvdv_, rolling_[k], Gx.block(3 * k, nv, 3, nv));
     }
+  }
+}
+
+void FrameVelocityConstraint::weightedHessian(double, const CVecRef& x, const CVecRef&,
+                                              const CVecRef&, const CVecRef& lambda, MatRef H) {
+  const int nv = model_->nv;
+  forwardKinematics(*model_, data_, x.head(nv));
+  H.setZero();
+  for (size_t k = 0; k < frames_.size(); ++k) {
+    const Vec3 wLin = lambda.segment<3>(3 * static_cast<Eigen::Index>(k));
+    // λ · (r e_z × ω) = ω · (r λ × e_z)
+    const Vec3 wAng = rolling_[k] * wLin.cross(Vec3::UnitZ());
+    addFrameVelocityHessian(*model_, data_, kd_, frames_[k], x.segment(nv, nv), wAng, wLin,
+                            H.topLeftCorner(2 * nv, 2 * nv));
   }
 }
 

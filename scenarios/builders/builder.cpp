@@ -515,7 +515,8 @@ BuiltProblem buildProblem(const Scenario& sc, int gridOverride) {
                              "dynamics, which phase '" +
                              ph.name +
                              "' does not have (they exist for muscle-driven models without "
-                             "contacts and for phases with point or flat contacts); use "
+                             "contacts, for phases with point or flat contacts and for flight "
+                             "phases); use "
                              "jacobian_differences or limited_memory");
   }
   try {

@@ -19,6 +19,8 @@
 #include "colloco/dynamics/contact_second_derivatives.hpp"
 #include "colloco/dynamics/data.hpp"
 #include "colloco/dynamics/derivatives.hpp"
+#include "colloco/dynamics/kinematic_second_derivatives.hpp"
+#include "colloco/dynamics/passive.hpp"
 #include "colloco/dynamics/second_derivatives.hpp"
 #include "colloco/model/model.hpp"
 #include "colloco/model/names.hpp"
@@ -40,6 +42,7 @@ class ContactEliminatedDynamics : public Dynamics {
   void jacobian(double t, const CVecRef& x, const CVecRef& u, const CVecRef& p, VecRef xdot,
                 MatRef Jx, MatRef Ju, MatRef Jp) final;
   const std::vector<int>& actuatedJoints() const { return actuated_; }
+  const Model& model() const { return *model_; }
   /// q̈ is linear in the torques (the contact forces too): the q and v columns give every
   /// entry, the u–u block vanishes.
   std::vector<int> hessianDifferenceCoordinates() const override {
@@ -71,19 +74,30 @@ class ContactEliminatedDynamics : public Dynamics {
   VecX tau_;  ///< nv, S u
 };
 
-/// The Hessian over (x, u) = (q, v, u) of a scalar F(q, v, τ) of a contact-eliminated dynamics
-/// (a weighted sum of q̈ and of the contact forces), evaluated at τ = S u + τ_p(v) (S: selection
-/// of the actuated joints `actuated`, τ_p the passive torques of passive.hpp), from its Hessian
-/// Hz over z = (q, v, τ) (3 nv × 3 nv, blocks q, v, τ; its v–τ and τ–τ blocks must vanish, as
-/// they do for q̈ and f, which are linear in τ with q-dependent coefficients) and its gradient
-/// lambda = ∂F/∂τ (dim nv; ContactSecondDerivativeData::lambda):
-///   H_qq = Hz_qq,  H_qv = Hz_qτ D + Hz_qv,  H_vv = Hz_vv + diag(λ_i ∂²τ_p,i/∂v_i²),
-///   H_qu = Hz_qτ S,  H_vu = 0,  H_uu = 0,   D = diag(∂τ_p/∂v),
-/// into H ((2 nv + nu) square, both triangles). v: dim nv; dtaup_dv: nv scratch. No allocation.
-void contactHessianToStateControl(const Model& model, const std::vector<int>& actuated,
-                                  const Eigen::Ref<const VecX>& v, const Eigen::Ref<const MatX>& Hz,
-                                  const Eigen::Ref<const VecX>& lambda, Eigen::Ref<VecX> dtaup_dv,
-                                  MatRef H);
+/// Exact Hessian over z = [x; u] = [q; v; u] of the scalar wᵀ q̈ + νᵀ f of the point-contact
+/// dynamics (contactDynamics) at τ = S u + τ_p(v): contactDynamicsWeightedHessian over (q, v, τ)
+/// chained through ∂τ/∂(v, u) = [diag(∂τ_p/∂v), S], plus the passive torques' own curvature
+/// λ_i ∂²τ_p,i/∂v_i² with λ = ∂(wᵀ q̈ + νᵀ f)/∂τ (the adjoint). Shared by the dynamics (weights on
+/// q̈) and the contact-force constraint (weights on f). Workspace for one model and contact set.
+class PointContactHessian {
+ public:
+  PointContactHessian(const Model& model, const ContactData& cdata, std::vector<int> actuated);
+  /// H: (2 nv + nu) square, both triangles written. x: dim 2 nv, u: dim nu (the torques of the
+  /// joints `actuated` given at construction, in that order), w: dim nv (weights of q̈), nu: dim 3k
+  /// (weights of the contact forces, world axes, in the order of cdata.frames). data, ddata, cdata,
+  /// cddata: the caller's dynamics workspace (overwritten: they hold q̈, f and their derivatives at
+  /// this state afterwards). Does not allocate.
+  void compute(const Model& model, Data& data, DerivativeData& ddata, ContactData& cdata,
+               ContactDerivativeData& cddata, const CVecRef& x, const CVecRef& u, const CVecRef& w,
+               const CVecRef& nu, MatRef H);
+
+ private:
+  SecondDerivativeData d2_;
+  ContactSecondDerivativeData c2_;
+  VecX tau_;                   ///< nv
+  MatX hz_;                    ///< 3 nv × 3 nv, Hessian over (q, v, τ)
+  ActuatedTorqueChain chain_;  ///< from (q, v, τ) to (x, u)
+};
 
 /// ẋ = [v; q̈] under holonomic point contacts at the origins of the frames `contactFrames` (may
 /// be empty: no contact, the free-floating dynamics), or, where rollingRadii[k] > 0, spheres of
@@ -104,6 +118,16 @@ class PointContactDynamics : public ContactEliminatedDynamics {
   void weightedHessian(double t, const CVecRef& x, const CVecRef& u, const CVecRef& p,
                        const CVecRef& w, const Eigen::Ref<const Eigen::MatrixXd>& Jx,
                        const Eigen::Ref<const Eigen::MatrixXd>& Ju, MatRef H) override;
+  /// The contact forces (3 per contact frame, world axes) are secondary outputs: their weighted
+  /// second derivatives come from the same contactDynamicsWeightedHessian evaluation.
+  int hessianOutputs() const override { return 3 * static_cast<int>(cdata_.frames.size()); }
+  void weightedHessianWithOutputs(double t, const CVecRef& x, const CVecRef& u, const CVecRef& p,
+                                  const CVecRef& w, const CVecRef& nu,
+                                  const Eigen::Ref<const Eigen::MatrixXd>& Jx,
+                                  const Eigen::Ref<const Eigen::MatrixXd>& Ju, MatRef H) override;
+  /// The contact frames and rolling radii (0: a fixed point) of the contact model.
+  const std::vector<int>& contactFrames() const { return cdata_.frames; }
+  const std::vector<double>& rollingRadii() const { return cdata_.rolling; }
 
  private:
   Accelerations accelerations(const CVecRef& q, const CVecRef& v, const VecX& tau,
@@ -112,10 +136,8 @@ class PointContactDynamics : public ContactEliminatedDynamics {
   ContactData cdata_;
   ContactDerivativeData cddata_;
   // weightedHessian workspace
-  SecondDerivativeData d2_;
-  ContactSecondDerivativeData c2_;
-  VecX tauH_, wv_, nuZero_, passive_;  ///< nv, nv, 3k, nv
-  MatX hz_;                            ///< 3 nv × 3 nv, Hessian over (q, v, τ)
+  PointContactHessian hess_;
+  VecX wv_, nuZero_;  ///< nv, 3k
 };
 
 /// Unilateral normal force and linearized friction pyramid, per contact frame k (5 rows each):
@@ -136,6 +158,16 @@ class PointContactForceConstraint : public PointConstraint {
   std::vector<int> hessianDifferenceCoordinates(int nx, int) const override {
     return coordinateRange(0, nx);
   }
+  /// Exact: g = C f with C constant, so Σ λ_r ∂²g_r/∂z² is the Hessian of νᵀ f, ν = Cᵀ λ
+  /// (PointContactHessian with zero weights on q̈).
+  bool hasWeightedHessian() const override { return true; }
+  void weightedHessian(double t, const CVecRef& x, const CVecRef& u, const CVecRef& p,
+                       const CVecRef& lambda, MatRef H) override;
+  /// True for a PointContactDynamics of the same model, contact frames and rolling radii: the
+  /// rows are C f of its contact forces.
+  bool linearInOutputsOf(const Dynamics& dynamics) const override;
+  /// nu (dim 3k) += Cᵀ lambda.
+  void addOutputWeights(const CVecRef& lambda, VecRef nu) const override;
 
   /// Forces of the last evaluation, 3 per contact frame (world axes).
   const VecX& forces() const { return cdata_.force; }
@@ -149,6 +181,9 @@ class PointContactForceConstraint : public PointConstraint {
   ContactData cdata_;
   ContactDerivativeData cddata_;
   VecX tau_;
+  // weightedHessian workspace
+  PointContactHessian hess_;
+  VecX wZero_, nu_;  ///< nv zeros, 3k force weights
 };
 
 /// Heights of frame origins above a time profile, one row per frame k of `frames`:
@@ -171,6 +206,10 @@ class FrameHeightConstraint : public PointConstraint {
   std::vector<int> hessianDifferenceCoordinates(int nx, int) const override {
     return coordinateRange(0, nx / 2);
   }
+  /// Exact: Σ_k λ_k ∂²z_k/∂q² (addFramePoseHessian); h(t) does not depend on x.
+  bool hasWeightedHessian() const override { return true; }
+  void weightedHessian(double t, const CVecRef& x, const CVecRef& u, const CVecRef& p,
+                       const CVecRef& lambda, MatRef H) override;
   /// h(t) [m].
   double profile(double t) const;
 
@@ -180,6 +219,7 @@ class FrameHeightConstraint : public PointConstraint {
   double z0_, height_, margin_, duration_;
   Data data_;
   MatX Jp_;  ///< 3 × nv
+  KinematicSecondDerivativeData kd_;
 };
 
 /// World linear velocity of frame origins, 3 rows per frame k of `frames`: g = J_p,k(q) v [m/s]
@@ -199,6 +239,11 @@ class FrameVelocityConstraint : public PointConstraint {
   std::vector<int> hessianDifferenceCoordinates(int nx, int) const override {
     return coordinateRange(0, nx / 2);
   }
+  /// Exact: addFrameVelocityHessian per frame, with the angular weights r (λ_k × e_z) of the
+  /// rolling term.
+  bool hasWeightedHessian() const override { return true; }
+  void weightedHessian(double t, const CVecRef& x, const CVecRef& u, const CVecRef& p,
+                       const CVecRef& lambda, MatRef H) override;
 
  private:
   std::shared_ptr<const Model> model_;
@@ -208,6 +253,7 @@ class FrameVelocityConstraint : public PointConstraint {
   DerivativeData ddata_;
   MatX dvdq_, dvdv_;  ///< 6 × nv
   VecX zero_;
+  KinematicSecondDerivativeData kd_;
 };
 
 }  // namespace colloco

@@ -27,6 +27,7 @@
 #include "colloco/dynamics/contact_second_derivatives.hpp"
 #include "colloco/dynamics/data.hpp"
 #include "colloco/dynamics/derivatives.hpp"
+#include "colloco/dynamics/kinematic_second_derivatives.hpp"
 #include "colloco/dynamics/second_derivatives.hpp"
 #include "colloco/dynamics/spatial.hpp"
 #include "colloco/model/model.hpp"
@@ -121,7 +122,7 @@ class FlatContactDynamics : public ContactEliminatedDynamics {
 
   /// Exact: flatContactWeightedHessian at τ = S u + τ_p(v), chained through
   /// ∂τ/∂(v, u) = [diag(∂τ_p/∂v), S], plus the passive torques' own curvature
-  /// λ_i ∂²τ_p,i/∂v_i² (λ = (∂q̈/∂τ)ᵀ w_v) (contactHessianToStateControl). The v rows of
+  /// λ_i ∂²τ_p,i/∂v_i² (λ = (∂q̈/∂τ)ᵀ w_v) (ActuatedTorqueChain). The v rows of
   /// ẋ = [v; q̈] are linear.
   bool hasWeightedHessian() const override { return true; }
   void weightedHessian(double t, const CVecRef& x, const CVecRef& u, const CVecRef& p,
@@ -136,8 +137,9 @@ class FlatContactDynamics : public ContactEliminatedDynamics {
   // weightedHessian workspace
   SecondDerivativeData d2_;
   ContactSecondDerivativeData c2_;
-  VecX tauH_, wv_, nuZero_, passive_;  ///< nv, nv, 6k, nv
-  MatX hz_;                            ///< 3 nv × 3 nv, Hessian over (q, v, τ)
+  VecX tauH_, wv_, nuZero_;    ///< nv, nv, 6k
+  MatX hz_;                    ///< 3 nv × 3 nv, Hessian over (q, v, τ)
+  ActuatedTorqueChain chain_;  ///< from (q, v, τ) to (x, u)
 };
 
 /// Patch dimensions and friction for the wrench constraint. The member defaults are only
@@ -206,10 +208,11 @@ class FlatContactWrenchConstraint : public PointConstraint {
   // weightedHessian workspace
   SecondDerivativeData d2_;
   ContactSecondDerivativeData c2_;
-  VecX nu_, zero_, passive_;                        ///< 6k, nv, nv
+  VecX nu_, zero_;                                  ///< 6k, nv
   MatX hz_;                                         ///< 3 nv × 3 nv, Hessian over (q, v, τ)
   MatX cross_;                                      ///< nv × 3 nv: (∂b/∂q)ᵀ ∂n/∂z
   Eigen::Matrix<double, 3, Eigen::Dynamic> db_dq_;  ///< 3 × nv: ∂b/∂q
+  ActuatedTorqueChain chain_;                       ///< from (q, v, τ) to (x, u)
 };
 
 /// A frame flat on the ground plane z = 0: g = [z_s; R_s(2,0); R_s(2,1)] (world height of the
@@ -227,12 +230,18 @@ class FlatOnGroundConstraint : public PointConstraint {
   std::vector<int> hessianDifferenceCoordinates(int nx, int) const override {
     return coordinateRange(0, nx / 2);
   }
+  /// Exact: addFramePoseHessian with the weights λ_0 on the origin's z and λ_1, λ_2 on the z
+  /// components of the frame's x and y axes.
+  bool hasWeightedHessian() const override { return true; }
+  void weightedHessian(double t, const CVecRef& x, const CVecRef& u, const CVecRef& p,
+                       const CVecRef& lambda, MatRef H) override;
 
  private:
   std::shared_ptr<const Model> model_;
   int frame_;
   Data data_;
   MatX J_;  ///< 6 × nv
+  KinematicSecondDerivativeData kd_;
 };
 
 /// A frame's world-aligned spatial velocity g = [ω; ṗ] (6 rows: angular [rad/s], then the
@@ -250,6 +259,10 @@ class FrameSpatialVelocityConstraint : public PointConstraint {
   std::vector<int> hessianDifferenceCoordinates(int nx, int) const override {
     return coordinateRange(0, nx / 2);
   }
+  /// Exact: addFrameVelocityHessian with the weights λ_0..2 on ω and λ_3..5 on ṗ.
+  bool hasWeightedHessian() const override { return true; }
+  void weightedHessian(double t, const CVecRef& x, const CVecRef& u, const CVecRef& p,
+                       const CVecRef& lambda, MatRef H) override;
 
  private:
   std::shared_ptr<const Model> model_;
@@ -258,6 +271,7 @@ class FrameSpatialVelocityConstraint : public PointConstraint {
   DerivativeData ddata_;
   MatX dvdq_, dvdv_;
   VecX zero_;
+  KinematicSecondDerivativeData kd_;
 };
 
 /// Lateral separation of two frames g = y_left − y_right (world y of the two frame origins [m]),
@@ -276,12 +290,17 @@ class LateralSeparationConstraint : public PointConstraint {
   std::vector<int> hessianDifferenceCoordinates(int nx, int) const override {
     return coordinateRange(0, nx / 2);
   }
+  /// Exact: addFramePoseHessian of the two origins' y, weighted ±λ.
+  bool hasWeightedHessian() const override { return true; }
+  void weightedHessian(double t, const CVecRef& x, const CVecRef& u, const CVecRef& p,
+                       const CVecRef& lambda, MatRef H) override;
 
  private:
   std::shared_ptr<const Model> model_;
   int left_, right_;
   Data data_;
   MatX Jl_, Jr_;
+  KinematicSecondDerivativeData kd_;
 };
 
 }  // namespace colloco
