@@ -47,6 +47,8 @@ guess:
   pose: {FL_thigh_joint: 0.8, FR_thigh_joint: 0.8, RL_thigh_joint: 0.8, RR_thigh_joint: 0.8,
          FL_calf_joint: -1.5, FR_calf_joint: -1.5, RL_calf_joint: -1.5, RR_calf_joint: -1.5}
 solver:
+  hessian: exact   # the exact second derivatives: the fastest of the three Hessians here
+                   # (colloco bench gaits --scenario scenarios/a1_jump.yaml --hessian ...)
   ipopt:
     tol: 1e-3
     constr_viol_tol: 1e-5

@@ -46,6 +46,8 @@ guess:
   base_height: 0.24
   sway: 0.01
 solver:
+  hessian: exact   # the exact second derivatives: the fastest of the three Hessians here
+                   # (colloco bench gaits --scenario scenarios/humanoid_walk_double_support.yaml --hessian ...)
   ipopt:
     tol: 1e-4
     constr_viol_tol: 1e-6
