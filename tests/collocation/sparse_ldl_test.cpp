@@ -65,26 +65,29 @@ int denseNegativeEigenvalues(const Eigen::MatrixXd& A) {
   return static_cast<int>((es.eigenvalues().array() < 0.0).count());
 }
 
+// Factorizes k and checks the inertia (Sylvester: the signs of D are the inertia of A) and the
+// backward error of a solve, relative to |A| |x| + |b|. A static (unpivoted) order bounds that
+// error by the growth |L| |D| |L'| / |A|, which for KKT matrices grows with |J|^2 / lambda_min(H)
+// and the conditioning of J rather than staying at machine precision; over the 40 trials of the
+// first test below it reached 3.1e-12. Bound 1e-11 (Ipopt refines its solutions iteratively).
+void expectSolvesWithItsInertia(const Triplets& k, int trial) {
+  SparseLdl ldl;
+  ldl.analyze(k.n, static_cast<int>(k.rows.size()), k.rows.data(), k.cols.data());
+  const Eigen::MatrixXd A = k.dense();
+  ASSERT_EQ(ldl.factorize(k.values.data()), SparseLdl::Status::Ok) << "trial " << trial;
+  EXPECT_EQ(ldl.negativeEigenvalues(), denseNegativeEigenvalues(A)) << "trial " << trial;
+  Eigen::VectorXd b = Eigen::VectorXd::Random(k.n), x = b;
+  ldl.solve(x.data());
+  const double scale = (A.cwiseAbs() * x.cwiseAbs() + b.cwiseAbs()).maxCoeff();
+  EXPECT_LT((A * x - b).cwiseAbs().maxCoeff() / scale, 1e-11) << "trial " << trial;
+}
+
 TEST(SparseLdl, SolvesRandomKktSystemsAndCountsTheirInertia) {
   std::mt19937 rng(7);
   for (int trial = 0; trial < 40; ++trial) {
     const int nx = 5 + trial, m = 2 + trial / 2;
     const bool indefinite = trial % 2 == 1;
-    Triplets k = randomKkt(rng, nx, m, indefinite ? 0.2 : 0.0, indefinite);
-    SparseLdl ldl;
-    ldl.analyze(k.n, static_cast<int>(k.rows.size()), k.rows.data(), k.cols.data());
-    const Eigen::MatrixXd A = k.dense();
-    ASSERT_EQ(ldl.factorize(k.values.data()), SparseLdl::Status::Ok) << "trial " << trial;
-    // Sylvester: the signs of D are the inertia of A
-    EXPECT_EQ(ldl.negativeEigenvalues(), denseNegativeEigenvalues(A)) << "trial " << trial;
-    Eigen::VectorXd b = Eigen::VectorXd::Random(k.n), x = b;
-    ldl.solve(x.data());
-    // Backward error relative to |A| |x| + |b|. A static (unpivoted) order bounds it by the
-    // growth |L| |D| |L'| / |A|, which for KKT matrices grows with |J|^2 / lambda_min(H) and the
-    // conditioning of J rather than staying at machine precision; over these 40 trials it
-    // reached 3.1e-12. Bound 1e-11 (Ipopt refines its solutions iteratively).
-    const double scale = (A.cwiseAbs() * x.cwiseAbs() + b.cwiseAbs()).maxCoeff();
-    EXPECT_LT((A * x - b).cwiseAbs().maxCoeff() / scale, 1e-11) << "trial " << trial;
+    expectSolvesWithItsInertia(randomKkt(rng, nx, m, indefinite ? 0.2 : 0.0, indefinite), trial);
   }
 }
 
@@ -96,17 +99,8 @@ TEST(SparseLdl, SolvesKktSystemsWithADiagonalHessian) {
   for (int trial = 0; trial < 20; ++trial) {
     const int nx = 20 + 3 * trial, m = 5 + trial;
     const bool indefinite = trial % 2 == 1;
-    Triplets k = randomKkt(rng, nx, m, indefinite ? 0.2 : 0.0, indefinite, 0.0, false);
-    SparseLdl ldl;
-    ldl.analyze(k.n, static_cast<int>(k.rows.size()), k.rows.data(), k.cols.data());
-    const Eigen::MatrixXd A = k.dense();
-    ASSERT_EQ(ldl.factorize(k.values.data()), SparseLdl::Status::Ok) << "trial " << trial;
-    EXPECT_EQ(ldl.negativeEigenvalues(), denseNegativeEigenvalues(A)) << "trial " << trial;
-    Eigen::VectorXd b = Eigen::VectorXd::Random(k.n), x = b;
-    ldl.solve(x.data());
-    // the backward-error bound of the test above, for the same reason
-    const double scale = (A.cwiseAbs() * x.cwiseAbs() + b.cwiseAbs()).maxCoeff();
-    EXPECT_LT((A * x - b).cwiseAbs().maxCoeff() / scale, 1e-11) << "trial " << trial;
+    expectSolvesWithItsInertia(
+        randomKkt(rng, nx, m, indefinite ? 0.2 : 0.0, indefinite, 0.0, false), trial);
   }
 }
 

@@ -47,20 +47,13 @@ Point randomPoint(const Phase& ph, std::mt19937& rng) {
 }
 
 // Σ_r λ_r ∂²g_r/∂z² by central differences of the analytic Jacobian: H.col(c) =
-// (Gᵀλ(z + e_c) − Gᵀλ(z − e_c)) / 2e, step e = 1e-5 (1 + |z_c|). Truncation ~e² |g'''| and
-// round-off ~1e-16 |G| / e, both ~1e-10 relative to the entries' scale.
-MatrixXd differencedHessian(PointConstraint& c, const Point& pt, const VectorXd& lambda) {
+// Central differences of a gradient g(x, u) (dim nx + nu): column c is
+// (g(z + e_c) − g(z − e_c)) / 2e, step e = 1e-5 (1 + |z_c|). Truncation ~e² |g''| and round-off
+// ~1e-16 |g| / e, both ~1e-10 relative to the entries' scale.
+template <class Grad>
+MatrixXd centralDifferences(const Point& pt, Grad&& grad) {
   const int nx = static_cast<int>(pt.x.size()), nu = static_cast<int>(pt.u.size());
-  const int ng = c.size();
-  MatrixXd Gx(ng, nx), Gu(ng, nu), Gp(ng, 0), H(nx + nu, nx + nu);
-  VectorXd Gt(ng);
-  auto grad = [&](const VectorXd& x, const VectorXd& u) {
-    c.jacobian(0.0, x, u, pt.p, Gx, Gu, Gp, Gt);
-    VectorXd g(nx + nu);
-    g.head(nx) = Gx.transpose() * lambda;
-    g.tail(nu) = Gu.transpose() * lambda;
-    return g;
-  };
+  MatrixXd H(nx + nu, nx + nu);
   for (int k = 0; k < nx + nu; ++k) {
     VectorXd x = pt.x, u = pt.u;
     double& v = k < nx ? x[k] : u[k - nx];
@@ -74,28 +67,33 @@ MatrixXd differencedHessian(PointConstraint& c, const Point& pt, const VectorXd&
   return H;
 }
 
+// The Hessian of λᵀg from differences of Gᵀλ (the constraint's jacobian()).
+MatrixXd differencedHessian(PointConstraint& c, const Point& pt, const VectorXd& lambda) {
+  const int nx = static_cast<int>(pt.x.size()), nu = static_cast<int>(pt.u.size());
+  const int ng = c.size();
+  MatrixXd Gx(ng, nx), Gu(ng, nu), Gp(ng, 0);
+  VectorXd Gt(ng);
+  return centralDifferences(pt, [&](const VectorXd& x, const VectorXd& u) {
+    c.jacobian(0.0, x, u, pt.p, Gx, Gu, Gp, Gt);
+    VectorXd g(nx + nu);
+    g.head(nx) = Gx.transpose() * lambda;
+    g.tail(nu) = Gu.transpose() * lambda;
+    return g;
+  });
+}
+
+// The Hessian of wᵀf from differences of fᵀw's gradient (the dynamics' jacobian()).
 MatrixXd differencedDynamicsHessian(Dynamics& f, const Point& pt, const VectorXd& w) {
   const int nx = static_cast<int>(pt.x.size()), nu = static_cast<int>(pt.u.size());
-  MatrixXd Jx(nx, nx), Ju(nx, nu), Jp(nx, 0), H(nx + nu, nx + nu);
+  MatrixXd Jx(nx, nx), Ju(nx, nu), Jp(nx, 0);
   VectorXd xdot(nx);
-  auto grad = [&](const VectorXd& x, const VectorXd& u) {
+  return centralDifferences(pt, [&](const VectorXd& x, const VectorXd& u) {
     f.jacobian(0.0, x, u, pt.p, xdot, Jx, Ju, Jp);
     VectorXd g(nx + nu);
     g.head(nx) = Jx.transpose() * w;
     g.tail(nu) = Ju.transpose() * w;
     return g;
-  };
-  for (int k = 0; k < nx + nu; ++k) {
-    VectorXd x = pt.x, u = pt.u;
-    double& v = k < nx ? x[k] : u[k - nx];
-    const double v0 = v, e = 1e-5 * (1.0 + std::abs(v0));
-    v = v0 + e;
-    const VectorXd g1 = grad(x, u);
-    v = v0 - e;
-    const VectorXd g0 = grad(x, u);
-    H.col(k) = (g1 - g0) / (2 * e);
-  }
-  return H;
+  });
 }
 
 // max |H − R| / (1 + max |R|): the central differences' error (~1e-10 relative, see above) is a
