@@ -32,6 +32,7 @@
 #include "colloco/ocp/contact_phase.hpp"
 #include "colloco/ocp/flat_contact.hpp"
 #include "support/alloc_counter.hpp"
+#include "support/jacobian_check.hpp"
 #include "support/mujoco_reference.hpp"
 #include "support/random_state.hpp"
 #include "support/random_tree.hpp"
@@ -44,18 +45,7 @@ constexpr double kTolerance = 1e-6;
 constexpr double kSymmetryTolerance = 1e-9;
 
 MatX centralDifference(const std::function<VecX(const VecX&)>& g, const VecX& x) {
-  const double h = kStep;
-  const VecX g0 = g(x);
-  MatX J(g0.size(), x.size());
-  for (int j = 0; j < x.size(); ++j) {
-    auto at = [&](double t) {
-      VecX y = x;
-      y[j] += t;
-      return g(y);
-    };
-    J.col(j) = (8.0 * (at(h) - at(-h)) - (at(2 * h) - at(-2 * h))) / (12 * h);
-  }
-  return J;
+  return test::fourthOrderDifference(g, x, kStep);
 }
 
 double asymmetry(const MatX& H) {
@@ -299,18 +289,9 @@ void checkDynamicsHessian(FlatSetup s, std::mt19937& rng, const std::string& wha
   const VecX u = test::randomVector(rng, nu, -2, 2);
   const VecX w = test::randomVector(rng, nx, -1, 1);
   const VecX p = VecX::Zero(0);
+  const MatX ref = test::dynamicsHessianByDifferences(dyn, 0.0, x, u, p, w, kStep);
   MatX Jx(nx, nx), Ju(nx, nu), Jp(nx, 0);
   VecX xdot(nx);
-  auto gradient = [&](const VecX& z) {
-    dyn.jacobian(0.0, z.head(nx), z.tail(nu), p, xdot, Jx, Ju, Jp);
-    VecX g(nx + nu);
-    g.head(nx) = Jx.transpose() * w;
-    g.tail(nu) = Ju.transpose() * w;
-    return g;
-  };
-  VecX z(nx + nu);
-  z << x, u;
-  const MatX ref = centralDifference(gradient, z);
   dyn.jacobian(0.0, x, u, p, xdot, Jx, Ju, Jp);
   MatX H(nx + nu, nx + nu);
   {

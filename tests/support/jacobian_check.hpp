@@ -31,6 +31,29 @@ Eigen::MatrixXd fourthOrderDifference(F&& f, const Eigen::VectorXd& x, double h)
   return J;
 }
 
+/// The Hessian of wᵀ f(t, x, u, p) over z = [x; u] by fourthOrderDifference (step h) of its exact
+/// gradient [Jxᵀ w; Juᵀ w] from dyn.jacobian(): (nx + nu) square. x: dim nx, u: dim nu, p: dim
+/// np, w: dim nx.
+inline Eigen::MatrixXd dynamicsHessianByDifferences(Dynamics& dyn, double t,
+                                                    const Eigen::VectorXd& x,
+                                                    const Eigen::VectorXd& u,
+                                                    const Eigen::VectorXd& p,
+                                                    const Eigen::VectorXd& w, double h) {
+  const int nx = dyn.nx(), nu = dyn.nu();
+  Eigen::MatrixXd Jx(nx, nx), Ju(nx, nu), Jp(nx, dyn.np());
+  Eigen::VectorXd xdot(nx), z(nx + nu);
+  z << x, u;
+  return fourthOrderDifference(
+      [&](const Eigen::VectorXd& y) {
+        dyn.jacobian(t, y.head(nx), y.tail(nu), p, xdot, Jx, Ju, Jp);
+        Eigen::VectorXd g(nx + nu);
+        g.head(nx) = Jx.transpose() * w;
+        g.tail(nu) = Ju.transpose() * w;
+        return g;
+      },
+      z, h);
+}
+
 /// Central differences of a PointConstraint with respect to x and u (and t when it is
 /// time-dependent); returns the max error of the analytic Jacobian relative to 1 + |numeric|.
 /// x: dim nx, u: dim nu, no parameters.
