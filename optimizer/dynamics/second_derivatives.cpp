@@ -27,8 +27,9 @@ SecondDerivativeData::SecondDerivativeData(const Model& model) {
   for (auto* s : {&Y, &D, &F}) s->assign(n, Mat6::Zero());
   B.assign(n, Mat63::Zero());
   lambda = VecX::Zero(n);
-  K = MatX::Zero(n, 3 * n);
-  Pt = MatX::Zero(n, n);
+  K = RowMatX::Zero(n, 3 * n);
+  relatedRows.assign(n, nullptr);
+  relatedCoefficients.assign(n, 0.0);
 }
 
 namespace {
@@ -88,6 +89,16 @@ inline void worldInertia(const Inertia& Ib, const SE3& oMi, Mat6& Y) {
   Y.topRightCorner<3, 3>() = m * cx;
   Y.bottomLeftCorner<3, 3>() = -m * cx;
   Y.bottomRightCorner<3, 3>() = m * Mat3::Identity();
+}
+
+// out[c] = Σ_k coefficients[k] rows[k][c] for c in [c0, c0 + W), accumulated in registers.
+template <int W>
+inline void weightedRowSum(double* out, const double* const* rows, const double* coefficients,
+                           int m, int c0) {
+  using Chunk = Eigen::Array<double, W, 1>;
+  Chunk acc = Chunk::Zero();
+  for (int k = 0; k < m; ++k) acc += coefficients[k] * Eigen::Map<const Chunk>(rows[k] + c0);
+  Eigen::Map<Chunk>(out + c0) = acc;
 }
 
 // Calls f(j) for every coordinate j related to c: c's ancestors, c and the bodies of its subtree.
@@ -305,41 +316,48 @@ void forwardDynamicsWeightedHessian(const Model& model, Data& data, DerivativeDa
   abaDerivatives(model, data, ddata, q, v, tau, fext);
   d2data.lambda.noalias() = ddata.dqdd_dtau * w;  // M⁻¹ w (M⁻¹ symmetric)
   rneaWeightedHessian(model, data, d2data, q, v, data.qdd, d2data.lambda, fext);
-  // K = C a_z with C = phi_qa and a_z = M⁻¹ [−∂τ/∂q, −∂τ/∂v, I], as P [−∂τ/∂q, −∂τ/∂v, I] with
-  // P = C M⁻¹. C, ∂τ/∂q and ∂τ/∂v vanish between bodies on different branches, so that each
-  // column of Pᵀ = M⁻¹ Cᵀ and of P ∂τ/∂x is a sum of columns of M⁻¹ (resp. P) over the
-  // coordinates related to it (ancestors, itself, its subtree).
-  const MatX& Minv = ddata.dqdd_dtau;
-  MatX& Pt = d2data.Pt;
-  MatX& K = d2data.K;
-  for (int c = 0; c < n; ++c) {
-    double* __restrict out = Pt.col(c).data();
-    for (int r = 0; r < n; ++r) out[r] = 0.0;
-    forRelated(model, c, [&](int j) {
-      const double s = d2data.phi_aq(j, c);
-      const double* __restrict m = Minv.col(j).data();
-      for (int r = 0; r < n; ++r) out[r] += s * m[r];
+  // K = C a_z with C = phi_qa and a_z = M⁻¹ [−∂τ/∂q, −∂τ/∂v, I], row by row: C vanishes between
+  // bodies on different branches, so row i of K is the sum of the rows j of a_z over the
+  // coordinates related to i (ancestors, itself, its subtree) weighted with C_ij = phi_aq(j, i).
+  // abaDerivatives leaves a_z in ddata.rhs, row-major with the q and v columns interleaved, so
+  // that every row is one contiguous 3 nv stretch; eight columns at a time stay in registers.
+  const RowMatX& Z = ddata.rhs;
+  RowMatX& K = d2data.K;
+  const int width = 3 * n;
+  const double** rows = d2data.relatedRows.data();
+  double* coefficients = d2data.relatedCoefficients.data();
+  for (int i = 0; i < n; ++i) {
+    int m = 0;
+    forRelated(model, i, [&](int j) {
+      rows[m] = Z.row(j).data();
+      coefficients[m] = d2data.phi_aq(j, i);
+      ++m;
     });
+    double* out = K.row(i).data();
+    int c = 0;
+    for (; c + 8 <= width; c += 8) weightedRowSum<8>(out, rows, coefficients, m, c);
+    if (c + 4 <= width) {
+      weightedRowSum<4>(out, rows, coefficients, m, c);
+      c += 4;
+    }
+    if (c + 2 <= width) {
+      weightedRowSum<2>(out, rows, coefficients, m, c);
+      c += 2;
+    }
+    if (c < width) weightedRowSum<1>(out, rows, coefficients, m, c);
   }
-  K.rightCols(n) = Pt.transpose();  // P
+  // K's columns 2c, 2c + 1 are C ∂q̈/∂q_c and C ∂q̈/∂v_c, column 2 nv + c is (C M⁻¹) e_c
   for (int c = 0; c < n; ++c) {
-    double* __restrict kq = K.col(c).data();
-    double* __restrict kv = K.col(n + c).data();
-    for (int r = 0; r < n; ++r) kq[r] = kv[r] = 0.0;
-    forRelated(model, c, [&](int j) {
-      const double sq = ddata.dtau_dq(j, c), sv = ddata.dtau_dv(j, c);
-      const double* __restrict pj = K.col(2 * n + j).data();
-      for (int r = 0; r < n; ++r) {
-        kq[r] -= sq * pj[r];
-        kv[r] -= sv * pj[r];
-      }
-    });
+    for (int r = 0; r < n; ++r) {
+      H(r, c) = -(d2data.phi_qq(r, c) + K(r, 2 * c) + K(c, 2 * r));
+      const double qv = -(d2data.phi_vq(c, r) + K(r, 2 * c + 1));
+      H(r, n + c) = qv;
+      H(n + c, r) = qv;
+      const double qt = -K(r, 2 * n + c);
+      H(r, 2 * n + c) = qt;
+      H(2 * n + c, r) = qt;
+    }
   }
-  H.topLeftCorner(n, n) = -(d2data.phi_qq + K.leftCols(n) + K.leftCols(n).transpose());
-  H.block(0, n, n, n) = -(d2data.phi_qv + K.middleCols(n, n));
-  H.block(n, 0, n, n) = H.block(0, n, n, n).transpose();
-  H.block(0, 2 * n, n, n) = -K.rightCols(n);
-  H.block(2 * n, 0, n, n) = -K.rightCols(n).transpose();
   H.block(n, n, n, n) = -d2data.phi_vv;
   H.block(n, 2 * n, n, n).setZero();
   H.block(2 * n, n, n, 2 * n).setZero();

@@ -63,7 +63,10 @@ struct DerivativeData {
   MatX dqdd_dv;    ///< ∂q̈/∂v, nv × nv
   MatX dqdd_dtau;  ///< ∂q̈/∂τ = M⁻¹, nv × nv (symmetric)
 
-  RowMatX rhs;  ///< scratch, nv × 3 nv: right-hand sides of M X = B, solved row-wise
+  /// nv × 3 nv: right-hand sides of M X = B, solved row-wise in place. After abaDerivatives it
+  /// holds M⁻¹ [−∂τ/∂q, −∂τ/∂v, I] with the first two blocks' columns interleaved (column 2c is
+  /// ∂q̈/∂q_c, 2c + 1 is ∂q̈/∂v_c, 2 nv + c is M⁻¹ e_c); forwardDynamicsWeightedHessian reads it.
+  RowMatX rhs;
   std::vector<int> ancestorRows;      ///< scratch for the solve, dim nv
   VecX ancestorCoefficients;          ///< scratch for the solve, dim nv
   std::vector<Vec3> momentumSubtree;  ///< scratch: linear momentum of subtree i, world

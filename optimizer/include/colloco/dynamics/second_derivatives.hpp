@@ -73,8 +73,11 @@ struct SecondDerivativeData {
 
   // forwardDynamicsWeightedHessian workspace.
   VecX lambda;  ///< M⁻¹ w, dim nv
-  MatX K;       ///< phi_qa · [∂q̈/∂q, ∂q̈/∂v, M⁻¹], nv × 3 nv
-  MatX Pt;      ///< (phi_qa M⁻¹)ᵀ, nv × nv
+  /// phi_qa · [∂q̈/∂q, ∂q̈/∂v, M⁻¹], nv × 3 nv, the columns of ∂q̈/∂q_c and ∂q̈/∂v_c interleaved
+  /// (columns 2c, 2c + 1; those of M⁻¹ from 2 nv on)
+  RowMatX K;
+  std::vector<const double*> relatedRows;   ///< scratch: rows of K's right factor, dim nv
+  std::vector<double> relatedCoefficients;  ///< scratch: their weights from phi_qa, dim nv
 };
 
 /// Hessian of the weighted inverse dynamics φ(q, v, a) = λᵀ rnea(q, v, a, fext) with λ held
