@@ -108,7 +108,16 @@ inline void forRelated(const Model& model, int c, Fn&& f) {
   for (int j = c; j < model.subtreeEnd[c]; ++j) f(j);
 }
 
-}  // namespace
+// The 6×6 matrix of a world inertia (mass m, centre of mass c, Ic about it, in world axes) about
+// the world origin: [Ic − m [c]x², m [c]x; −m [c]x, m 1].
+inline void worldInertia(const Inertia& I, Mat6& Y) {
+  const double m = I.mass;
+  const Mat3 cx = skew(I.com);
+  Y.topLeftCorner<3, 3>() = I.inertiaCom - m * cx * cx;
+  Y.topRightCorner<3, 3>() = m * cx;
+  Y.bottomLeftCorner<3, 3>() = -m * cx;
+  Y.bottomRightCorner<3, 3>() = m * Mat3::Identity();
+}
 
 // The nominal sweeps, in the world frame (every quantity a world-frame spatial vector about the
 // world origin): the Newton–Euler recursion with the λ-velocities u (forward), then the adjoint
@@ -143,16 +152,24 @@ inline void forRelated(const Model& model, int c, Fn&& f) {
 //   A = Y_j δu + fa_j, U = Y_j α + B_j δv + fu_j, V = F_j δu + D_j δv + fv_j   (q_j),
 // carried up unchanged but for v̄'s velocity-product terms, which add (v_λ(j) − v_λ(i)) ×* A by
 // body i; for v_j they are 0, 0 and Qv_j.
-void rneaWeightedHessian(const Model& model, Data& data, SecondDerivativeData& d,
-                         const Eigen::Ref<const VecX>& q, const Eigen::Ref<const VecX>& qd,
-                         const Eigen::Ref<const VecX>& qdd, const Eigen::Ref<const VecX>& lambda,
-                         const std::vector<Vec6>* fext) {
+//
+// kin: nullptr, or the DerivativeData of velocityPasses and accelerationPasses (abaDerivatives)
+// at the same q, qd and qdd, whose placements (data.oMi), axes oS, world inertias oI and subtree
+// composites oYcrb (= Y_i) and oBcrb (= B_i, left column blocks) are then used as they are.
+void weightedHessianSweeps(const Model& model, Data& data, SecondDerivativeData& d,
+                           const Eigen::Ref<const VecX>& q, const Eigen::Ref<const VecX>& qd,
+                           const Eigen::Ref<const VecX>& qdd, const Eigen::Ref<const VecX>& lambda,
+                           const std::vector<Vec6>* fext, const DerivativeData* kin) {
   const int n = model.nbodies;
   const Vec6 a0 = detail::gravityOffset(model);
-  detail::sinCosAll(q, data.sinq, data.cosq);
+  if (!kin) detail::sinCosAll(q, data.sinq, data.cosq);
   for (int i = 0; i < n; ++i) {
     Vec6& S = d.S[i];
-    detail::placeBodyTrig(model, data, i, q[i], data.sinq[i], data.cosq[i], S);
+    if (kin) {
+      S = kin->oS[i];
+    } else {
+      detail::placeBodyTrig(model, data, i, q[i], data.sinq[i], data.cosq[i], S);
+    }
     const int p = model.parent[i];
     const Vec6 sqd = S * qd[i];
     if (p >= 0) {
@@ -178,7 +195,11 @@ void rneaWeightedHessian(const Model& model, Data& data, SecondDerivativeData& d
       d.D[i].setZero();
       d.F[i].setZero();
     } else {
-      worldInertia(model.inertia[i], data.oMi[i], Y);
+      if (kin) {
+        worldInertia(kin->oI[i], Y);
+      } else {
+        worldInertia(model.inertia[i], data.oMi[i], Y);
+      }
       Mat64 in, out;
       in << d.v[i], d.a[i], d.u[i], detail::motionCross(d.u[i], d.v[i]);
       out.noalias() = Y * in;
@@ -192,7 +213,8 @@ void rneaWeightedHessian(const Model& model, Data& data, SecondDerivativeData& d
       const Mat6 hf = forceCrossMatrix(d.h[i]);
       Mat6 X;
       inertiaTimesCross(Y, d.v[i], X);
-      d.B[i] = (-X - X.transpose() + hf).leftCols<3>();  // the right column blocks vanish
+      // the right column blocks vanish; kin holds the subtree sums already
+      if (!kin) d.B[i] = (-X - X.transpose() + hf).leftCols<3>();
       d.F[i] = -X - hf;
       inertiaTimesCross(Y, d.u[i], X);
       d.D[i] = X + X.transpose();
@@ -203,6 +225,10 @@ void rneaWeightedHessian(const Model& model, Data& data, SecondDerivativeData& d
   for (int i = n - 1; i >= 0; --i) {
     const Vec6& S = d.S[i];
     const Vec6 sqd = S * qd[i];
+    if (kin) {
+      d.Y[i] = kin->oYcrb[i];
+      d.B[i] = kin->oBcrb[i].leftCols<3>();
+    }
     const Mat6& Y = d.Y[i];
     Vec6& ab = d.abar[i];
     Vec6& vb = d.vbar[i];
@@ -252,8 +278,10 @@ void rneaWeightedHessian(const Model& model, Data& data, SecondDerivativeData& d
       d.abar[p] += ab;
       d.vbar[p] += vb;
       d.ubar[p] += ub;
-      d.Y[p] += Y;
-      d.B[p] += B;
+      if (!kin) {
+        d.Y[p] += Y;
+        d.B[p] += B;
+      }
       d.D[p] += D;
       d.F[p] += F;
     }
@@ -304,6 +332,15 @@ void rneaWeightedHessian(const Model& model, Data& data, SecondDerivativeData& d
   d.phi_qa = d.phi_aq.transpose();
 }
 
+}  // namespace
+
+void rneaWeightedHessian(const Model& model, Data& data, SecondDerivativeData& d,
+                         const Eigen::Ref<const VecX>& q, const Eigen::Ref<const VecX>& qd,
+                         const Eigen::Ref<const VecX>& qdd, const Eigen::Ref<const VecX>& lambda,
+                         const std::vector<Vec6>* fext) {
+  weightedHessianSweeps(model, data, d, q, qd, qdd, lambda, fext, nullptr);
+}
+
 void forwardDynamicsWeightedHessian(const Model& model, Data& data, DerivativeData& ddata,
                                     SecondDerivativeData& d2data, const Eigen::Ref<const VecX>& q,
                                     const Eigen::Ref<const VecX>& v,
@@ -315,7 +352,8 @@ void forwardDynamicsWeightedHessian(const Model& model, Data& data, DerivativeDa
     throw std::invalid_argument("forwardDynamicsWeightedHessian: H must be 3 nv x 3 nv");
   abaDerivatives(model, data, ddata, q, v, tau, fext);
   d2data.lambda.noalias() = ddata.dqdd_dtau * w;  // M⁻¹ w (M⁻¹ symmetric)
-  rneaWeightedHessian(model, data, d2data, q, v, data.qdd, d2data.lambda, fext);
+  // abaDerivatives left the placements, axes, inertias and composites at (q, v, q̈)
+  weightedHessianSweeps(model, data, d2data, q, v, data.qdd, d2data.lambda, fext, &ddata);
   // K = C a_z with C = phi_qa and a_z = M⁻¹ [−∂τ/∂q, −∂τ/∂v, I], row by row: C vanishes between
   // bodies on different branches, so row i of K is the sum of the rows j of a_z over the
   // coordinates related to i (ancestors, itself, its subtree) weighted with C_ij = phi_aq(j, i).
