@@ -26,6 +26,14 @@ SecondDerivativeData::SecondDerivativeData(const Model& model) {
     s->assign(n, Vec6::Zero());
   for (auto* s : {&Y, &D, &F}) s->assign(n, Mat6::Zero());
   B.assign(n, Mat63::Zero());
+  // coordinates 0 … t−1 prismatic, each the only child of the one before, the first the root of
+  // the whole model: together they translate every body rigidly
+  for (int k = 0; k < n; ++k) {
+    const bool translatesAll = model.jointType[k] == JointType::Prismatic &&
+                               model.parent[k] == k - 1 && model.subtreeEnd[k] == n;
+    if (!translatesAll) break;
+    rootTranslations = k + 1;
+  }
   lambda = VecX::Zero(n);
   K = RowMatX::Zero(n, 3 * n);
   relatedRows.assign(n, nullptr);
@@ -286,8 +294,19 @@ void weightedHessianSweeps(const Model& model, Data& data, SecondDerivativeData&
       d.F[p] += F;
     }
   }
-  // the columns j: entries (i, j) for i in the subtree of j, then for the ancestors of j
-  for (int j = 0; j < n; ++j) {
+  // the columns j: entries (i, j) for i in the subtree of j, then for the ancestors of j. The
+  // leading translations t of the whole model (j < t; their ancestors are such too) move nothing
+  // φ depends on: of their columns only φ_vv's is computed, φ_qq's, φ_vq's and φ_aq's are zero.
+  const int t = d.rootTranslations;
+  for (int j = 0; j < t; ++j) {
+    const Vec6& Sj = d.S[j];
+    for (int i = j; i < n; ++i) d.phi_vv(i, j) = d.Qv[i].dot(Sj);
+    for (int i = 0; i < j; ++i) d.phi_vv(i, j) = d.S[i].dot(d.Qv[j]);
+    d.phi_qq.col(j).setZero();
+    d.phi_vq.col(j).setZero();
+    d.phi_aq.col(j).setZero();
+  }
+  for (int j = t; j < n; ++j) {
     const Vec6& Sj = d.S[j];
     const Vec6& vl = d.vp[j];
     const Vec6 du = detail::motionCross(d.up[j], Sj);
@@ -322,7 +341,7 @@ void weightedHessianSweeps(const Model& model, Data& data, SecondDerivativeData&
     V += detail::forceCross(vl, A);
     for (int i = model.parent[j]; i >= 0; i = model.parent[i]) {
       const Vec6& Si = d.S[i];
-      d.phi_qq(i, j) = -(A.dot(d.sa[i]) + V.dot(d.sv[i]) + U.dot(d.su[i]));
+      d.phi_qq(i, j) = i < t ? 0.0 : -(A.dot(d.sa[i]) + V.dot(d.sv[i]) + U.dot(d.su[i]));
       d.phi_vq(i, j) = Si.dot(V) + 2.0 * d.vxS[i].dot(A);
       d.phi_aq(i, j) = Si.dot(A);
       d.phi_vv(i, j) = Si.dot(Vv);
@@ -364,7 +383,10 @@ void forwardDynamicsWeightedHessian(const Model& model, Data& data, DerivativeDa
   const int width = 3 * n;
   const double** rows = d2data.relatedRows.data();
   double* coefficients = d2data.relatedCoefficients.data();
-  for (int i = 0; i < n; ++i) {
+  // C's rows of the leading translations vanish (φ does not depend on them), and so do K's
+  const int t = d2data.rootTranslations;
+  K.topRows(t).setZero();
+  for (int i = t; i < n; ++i) {
     int m = 0;
     forRelated(model, i, [&](int j) {
       rows[m] = Z.row(j).data();
@@ -387,7 +409,8 @@ void forwardDynamicsWeightedHessian(const Model& model, Data& data, DerivativeDa
   // K's columns 2c, 2c + 1 are C ∂q̈/∂q_c and C ∂q̈/∂v_c, column 2 nv + c is (C M⁻¹) e_c
   for (int c = 0; c < n; ++c) {
     for (int r = 0; r < n; ++r) {
-      H(r, c) = -(d2data.phi_qq(r, c) + K(r, 2 * c) + K(c, 2 * r));
+      // the leading translations' q rows and columns vanish (q̈ does not depend on them)
+      H(r, c) = r < t || c < t ? 0.0 : -(d2data.phi_qq(r, c) + K(r, 2 * c) + K(c, 2 * r));
       const double qv = -(d2data.phi_vq(c, r) + K(r, 2 * c + 1));
       H(r, n + c) = qv;
       H(n + c, r) = qv;

@@ -19,6 +19,7 @@
 #include <cmath>
 #include <functional>
 #include <random>
+#include <string>
 
 #include "colloco/dynamics/crba.hpp"
 #include "colloco/dynamics/derivatives.hpp"
@@ -212,6 +213,85 @@ TEST(SecondDerivativesChecks, PerturbedEntryOrChangedModelFails) {
   ASSERT_LT(test::relativeError(d2.phi_qq, gq_q), kInverseTolerance);
   rneaWeightedHessian(heavier, hData, hd2, q, v, a, w);
   EXPECT_GT(test::relativeError(hd2.phi_qq, gq_q), kInverseTolerance);
+}
+
+std::string massiveLink(const std::string& name, double mass, const std::string& com) {
+  return "<link name=\"" + name + "\"><inertial><origin xyz=\"" + com +
+         "\" rpy=\"0.4 -0.2 0.9\"/><mass value=\"" + std::to_string(mass) +
+         "\"/><inertia ixx=\"0.02\" iyy=\"0.03\" izz=\"0.015\" ixy=\"0\" ixz=\"0\" "
+         "iyz=\"0\"/></inertial></link>";
+}
+
+std::string joint(const std::string& name, const std::string& type, const std::string& parent,
+                  const std::string& child, const std::string& xyz, const std::string& axis) {
+  return "<joint name=\"" + name + "\" type=\"" + type + "\"><parent link=\"" + parent +
+         "\"/><child link=\"" + child + "\"/><origin xyz=\"" + xyz +
+         "\" rpy=\"0.3 -0.5 0.7\"/><axis xyz=\"" + axis +
+         "\"/><limit lower=\"-3\" upper=\"3\" effort=\"10\" velocity=\"10\"/></joint>";
+}
+
+// Fixed base: a massless rail on a prismatic joint (along a rotated axis) carrying a revolute
+// arm with a prismatic tip, so that the rail translates the whole model and the tip does not.
+std::string railUrdf() {
+  return "<robot name=\"rail\"><link name=\"base\"/><link name=\"rail\"/>" +
+         massiveLink("arm", 0.8, "0.1 0 -0.2") + massiveLink("tip", 0.3, "0 0.05 -0.1") +
+         joint("j_rail", "prismatic", "base", "rail", "0.1 -0.2 0.3", "0.6 0 0.8") +
+         joint("j_arm", "revolute", "rail", "arm", "0 0.1 0", "0 1 0") +
+         joint("j_tip", "prismatic", "arm", "tip", "0 0 -0.4", "1 0 0") + "</robot>";
+}
+
+// The leading translations of the whole model (a floating base's x, y, z; a fixed base's rail)
+// are set to exact zeros: the result equals the general computation (rootTranslations = 0) to
+// round-off, and the differences of the first derivatives. The general path gives the same
+// entries only to round-off, and a prismatic joint that moves part of the model (the rail's tip)
+// has non-zero entries and is not counted.
+TEST(SecondDerivativesChecks, WholeModelTranslationsAreZeroAsInTheGeneralComputation) {
+  std::mt19937 rng(41);
+  const Model floating = randomModel(rng, 5);
+  const Model rail = loadUrdfString(railUrdf(), {false});
+  ASSERT_EQ(rail.nv, 3);
+  for (const Model* model : {&floating, &rail}) {
+    const int n = model->nv;
+    const int t = model == &rail ? 1 : 3;
+    Data data(*model);
+    DerivativeData ddata(*model);
+    SecondDerivativeData d2(*model), general(*model);
+    EXPECT_EQ(d2.rootTranslations, t);
+    general.rootTranslations = 0;
+    const VecX q = test::randomVector(rng, n, -2, 2);
+    const VecX v = test::randomVector(rng, n, -2, 2);
+    const VecX tau = test::randomVector(rng, n, -5, 5);
+    const VecX w = test::randomVector(rng, n, -1, 1);
+    const std::vector<Vec6> fext = randomForces(rng, model->nbodies);
+    MatX H(3 * n, 3 * n), Hg(3 * n, 3 * n);
+    forwardDynamicsWeightedHessian(*model, data, ddata, d2, q, v, tau, w, H, &fext);
+    forwardDynamicsWeightedHessian(*model, data, ddata, general, q, v, tau, w, Hg, &fext);
+    const double scale = std::max(1.0, Hg.cwiseAbs().maxCoeff());
+    EXPECT_EQ(H.leftCols(t).cwiseAbs().maxCoeff(), 0.0);
+    EXPECT_EQ(H.topRows(t).cwiseAbs().maxCoeff(), 0.0);
+    EXPECT_LT(Hg.leftCols(t).cwiseAbs().maxCoeff(), 1e-12 * scale);
+    EXPECT_LT(test::relativeError(H, Hg), 1e-12);
+    EXPECT_LT(test::relativeError(H, forwardReference(*model, q, v, tau, w, &fext)),
+              kForwardTolerance);
+    // the inverse-dynamics blocks alone; the v–v block is computed as before
+    rneaWeightedHessian(*model, data, d2, q, v, tau, w, &fext);
+    rneaWeightedHessian(*model, data, general, q, v, tau, w, &fext);
+    EXPECT_EQ(d2.phi_qq.leftCols(t).cwiseAbs().maxCoeff(), 0.0);
+    EXPECT_EQ(d2.phi_qq.topRows(t).cwiseAbs().maxCoeff(), 0.0);
+    EXPECT_EQ(d2.phi_qv.topRows(t).cwiseAbs().maxCoeff(), 0.0);
+    EXPECT_EQ(d2.phi_qa.topRows(t).cwiseAbs().maxCoeff(), 0.0);
+    EXPECT_LT(test::relativeError(d2.phi_qq, general.phi_qq), 1e-12);
+    EXPECT_LT(test::relativeError(d2.phi_qv, general.phi_qv), 1e-12);
+    EXPECT_LT(test::relativeError(d2.phi_qa, general.phi_qa), 1e-12);
+    EXPECT_EQ(test::relativeError(d2.phi_vv, general.phi_vv), 0.0);
+    if (model == &rail) {
+      // the tip's q row and column are not zero: it moves the tip alone
+      EXPECT_GT(H.col(2).head(n).cwiseAbs().maxCoeff(), 1e-6);
+      EXPECT_GT(d2.phi_qa.row(2).cwiseAbs().maxCoeff(), 1e-6);
+    }
+  }
+  // a revolute root joint: nothing translates the whole model
+  EXPECT_EQ(SecondDerivativeData(randomModel(rng, 2)).rootTranslations, 0);
 }
 
 TEST(SecondDerivativesChecks, WrongSizeIsRejected) {

@@ -71,6 +71,15 @@ struct SecondDerivativeData {
   RowMatX W;
   MatX phi_vq, phi_aq;  ///< phi_qvᵀ and phi_qaᵀ, as the columns j fill them
 
+  /// Number t of leading coordinates that translate the whole model rigidly (a floating base's
+  /// x, y, z): joints 0 … t−1 are prismatic, each the only child of the one before, joint 0 the
+  /// root of every body. Under uniform gravity, with fext fixed in the body frames, τ and q̈ do not
+  /// depend on q_0 … q_{t−1}, so their rows and columns of φ_qq, their rows of φ_qv and φ_qa,
+  /// and their q rows and columns of the forward-dynamics Hessian are exactly zero; those are set
+  /// to zero instead of computed. Set by the constructor; setting it to 0 computes them like the
+  /// others (then zero to round-off).
+  int rootTranslations = 0;
+
   // forwardDynamicsWeightedHessian workspace.
   VecX lambda;  ///< M⁻¹ w, dim nv
   /// phi_qa · [∂q̈/∂q, ∂q̈/∂v, M⁻¹], nv × 3 nv, the columns of ∂q̈/∂q_c and ∂q̈/∂v_c interleaved
