@@ -406,19 +406,22 @@ void forwardDynamicsWeightedHessian(const Model& model, Data& data, DerivativeDa
     }
     if (c < width) weightedRowSum<1>(out, rows, coefficients, m, c);
   }
-  // K's columns 2c, 2c + 1 are C ∂q̈/∂q_c and C ∂q̈/∂v_c, column 2 nv + c is (C M⁻¹) e_c
+  // K's columns 2c, 2c + 1 are C ∂q̈/∂q_c and C ∂q̈/∂v_c, column 2 nv + c is (C M⁻¹) e_c. H's
+  // first n columns from K's rows (contiguous), the q–v and q–τ blocks as their transposes.
   for (int c = 0; c < n; ++c) {
+    double* h = H.col(c).data();
+    const double* kc = K.row(c).data();
+    const double* qq = d2data.phi_qq.col(c).data();
+    const double* vq = d2data.phi_vq.col(c).data();
     for (int r = 0; r < n; ++r) {
       // the leading translations' q rows and columns vanish (q̈ does not depend on them)
-      H(r, c) = r < t || c < t ? 0.0 : -(d2data.phi_qq(r, c) + K(r, 2 * c) + K(c, 2 * r));
-      const double qv = -(d2data.phi_vq(c, r) + K(r, 2 * c + 1));
-      H(r, n + c) = qv;
-      H(n + c, r) = qv;
-      const double qt = -K(r, 2 * n + c);
-      H(r, 2 * n + c) = qt;
-      H(2 * n + c, r) = qt;
+      h[r] = r < t || c < t ? 0.0 : -(qq[r] + K(r, 2 * c) + kc[2 * r]);
+      h[n + r] = -(vq[r] + kc[2 * r + 1]);
+      h[2 * n + r] = -kc[2 * n + r];
     }
   }
+  H.block(0, n, n, n) = H.block(n, 0, n, n).transpose();
+  H.block(0, 2 * n, n, n) = H.block(2 * n, 0, n, n).transpose();
   H.block(n, n, n, n) = -d2data.phi_vv;
   H.block(n, 2 * n, n, n).setZero();
   H.block(2 * n, n, n, 2 * n).setZero();
