@@ -242,7 +242,7 @@ void contactEliminatedWeightedHessian(const Model& model, Data& data, const Deri
   // the contact terms, contact by contact (world kinematics at q from the first derivatives)
   for (int c = 0; c < k; ++c) addContactTerms(model, data, ddata, c2, c, v, force);
   // λᵀ ID (no external forces: the contact forces are in the terms above)
-  rneaWeightedHessian(model, data, d2data, q, v, c2.qdd, c2.lambda, nullptr);
+  rneaWeightedHessian(model, data, ddata, d2data, q, v, c2.qdd, c2.lambda, nullptr);
   c2.psi_qq += d2data.phi_qq;
   c2.psi_qv += d2data.phi_qv;
   c2.psi_vv += d2data.phi_vv;

@@ -161,9 +161,9 @@ inline void worldInertia(const Inertia& I, Mat6& Y) {
 // carried up unchanged but for v̄'s velocity-product terms, which add (v_λ(j) − v_λ(i)) ×* A by
 // body i; for v_j they are 0, 0 and Qv_j.
 //
-// kin: nullptr, or the DerivativeData of velocityPasses and accelerationPasses (abaDerivatives)
-// at the same q, qd and qdd, whose placements (data.oMi), axes oS, world inertias oI and subtree
-// composites oYcrb (= Y_i) and oBcrb (= B_i, left column blocks) are then used as they are.
+// kin: nullptr, or the DerivativeData of a first-derivative call (velocityPasses) at the same q
+// and qd, whose placements (data.oMi), axes oS, world inertias oI and subtree composites oYcrb
+// (= Y_i) and oBcrb (= B_i, left column blocks) are then used as they are.
 void weightedHessianSweeps(const Model& model, Data& data, SecondDerivativeData& d,
                            const Eigen::Ref<const VecX>& q, const Eigen::Ref<const VecX>& qd,
                            const Eigen::Ref<const VecX>& qdd, const Eigen::Ref<const VecX>& lambda,
@@ -358,6 +358,13 @@ void rneaWeightedHessian(const Model& model, Data& data, SecondDerivativeData& d
                          const Eigen::Ref<const VecX>& qdd, const Eigen::Ref<const VecX>& lambda,
                          const std::vector<Vec6>* fext) {
   weightedHessianSweeps(model, data, d, q, qd, qdd, lambda, fext, nullptr);
+}
+
+void rneaWeightedHessian(const Model& model, Data& data, const DerivativeData& ddata,
+                         SecondDerivativeData& d, const Eigen::Ref<const VecX>& q,
+                         const Eigen::Ref<const VecX>& qd, const Eigen::Ref<const VecX>& qdd,
+                         const Eigen::Ref<const VecX>& lambda, const std::vector<Vec6>* fext) {
+  weightedHessianSweeps(model, data, d, q, qd, qdd, lambda, fext, &ddata);
 }
 
 void forwardDynamicsWeightedHessian(const Model& model, Data& data, DerivativeData& ddata,

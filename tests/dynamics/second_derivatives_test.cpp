@@ -20,6 +20,7 @@
 #include <functional>
 #include <random>
 #include <string>
+#include <utility>
 
 #include "colloco/dynamics/crba.hpp"
 #include "colloco/dynamics/derivatives.hpp"
@@ -294,6 +295,45 @@ TEST(SecondDerivativesChecks, WholeModelTranslationsAreZeroAsInTheGeneralComputa
   EXPECT_EQ(SecondDerivativeData(randomModel(rng, 2)).rootTranslations, 0);
 }
 
+double blocksError(const SecondDerivativeData& a, const SecondDerivativeData& b) {
+  double e = 0.0;
+  for (const auto& [x, y] : {std::pair{&a.phi_qq, &b.phi_qq},
+                             {&a.phi_qv, &b.phi_qv},
+                             {&a.phi_vv, &b.phi_vv},
+                             {&a.phi_qa, &b.phi_qa}})
+    e = std::max(e, test::relativeError(*x, *y));
+  e = std::max(e, test::relativeError(a.phi_q, b.phi_q));
+  e = std::max(e, test::relativeError(a.phi_v, b.phi_v));
+  return std::max(e, test::relativeError(a.phi_a, b.phi_a));
+}
+
+// rneaWeightedHessian with the kinematics of rneaDerivatives at the same q and v (another a and
+// other external forces) gives the blocks and gradient of the plain call to round-off, fixed and
+// floating; with kinematics at another v it does not.
+TEST(SecondDerivativesChecks, FirstDerivativeKinematicsGiveTheSameHessian) {
+  std::mt19937 rng(19);
+  for (int index : {0, 3, 5, 7}) {
+    const Model model = randomModel(rng, index);
+    const int n = model.nv;
+    ASSERT_GE(n, 3) << "tree " << index;  // with one coordinate B_i multiplies only S × S = 0
+    Data data(model);
+    DerivativeData ddata(model);
+    SecondDerivativeData plain(model), reused(model);
+    const VecX q = test::randomVector(rng, n, -2, 2);
+    const VecX v = test::randomVector(rng, n, -2, 2);
+    const VecX a = test::randomVector(rng, n, -2, 2);
+    const VecX lambda = test::randomVector(rng, n, -1, 1);
+    const std::vector<Vec6> fext = randomForces(rng, model.nbodies);
+    rneaWeightedHessian(model, data, plain, q, v, a, lambda, &fext);
+    rneaDerivatives(model, data, ddata, q, v, test::randomVector(rng, n, -2, 2));
+    rneaWeightedHessian(model, data, ddata, reused, q, v, a, lambda, &fext);
+    EXPECT_LT(blocksError(reused, plain), 1e-12) << "tree " << index;
+    rneaDerivatives(model, data, ddata, q, VecX(v + test::randomVector(rng, n, -1, 1)), a);
+    rneaWeightedHessian(model, data, ddata, reused, q, v, a, lambda, &fext);
+    EXPECT_GT(blocksError(reused, plain), 1e-6) << "tree " << index;
+  }
+}
+
 TEST(SecondDerivativesChecks, WrongSizeIsRejected) {
   std::mt19937 rng(3);
   const Model model = randomModel(rng, 2);
@@ -323,6 +363,8 @@ TEST(SecondDerivativesAllocation, CallsDoNotAllocate) {
   test::AllocationGuard guard;
   rneaWeightedHessian(model, data, d2, q, v, tau, w);
   rneaWeightedHessian(model, data, d2, q, v, tau, w, &fext);
+  rneaDerivatives(model, data, ddata, q, v, tau);
+  rneaWeightedHessian(model, data, ddata, d2, q, v, tau, w, &fext);
   forwardDynamicsWeightedHessian(model, data, ddata, d2, q, v, tau, w, H);
   forwardDynamicsWeightedHessian(model, data, ddata, d2, q, v, tau, w, H, &fext);
   EXPECT_EQ(guard.count(), 0u);

@@ -103,8 +103,9 @@ struct ContactSecondDerivativeData {
 /// The shared core of the contact Hessians: H (3 nv × 3 nv, both triangles) from a solved and
 /// differentiated contact-eliminated dynamics, with c2.lambda, c2.mu (the adjoint for the
 /// weights, see the header comment) and c2.qdd = q̈ already set. Needs the world-frame
-/// kinematics of ddata (oS) and data.oMi at q of the first-derivative call; calls
-/// rneaWeightedHessian (d2data) at a = q̈, λ. force: the contact forces (dim m, the stacked
+/// kinematics of ddata (oS, oI, oYcrb, oBcrb) and data.oMi at q, v of the first-derivative call
+/// (rneaDerivatives or contactDynamicsDerivatives); calls rneaWeightedHessian (d2data) with them
+/// at a = q̈, λ. force: the contact forces (dim m, the stacked
 /// rows of c2); dqdd_*: nv × nv and df_*: m × nv, the first derivatives of q̈ and f in q, v, τ.
 void contactEliminatedWeightedHessian(const Model& model, Data& data, const DerivativeData& ddata,
                                       SecondDerivativeData& d2data, ContactSecondDerivativeData& c2,

@@ -99,6 +99,17 @@ void rneaWeightedHessian(const Model& model, Data& data, SecondDerivativeData& d
                          const Eigen::Ref<const VecX>& a, const Eigen::Ref<const VecX>& lambda,
                          const std::vector<Vec6>* fext = nullptr);
 
+/// rneaWeightedHessian with the kinematics of a first-derivative call: ddata and data as left by
+/// rneaDerivatives, abaDerivatives or contactDynamicsDerivatives at the same q and v (any a and
+/// fext), whose placements data.oMi, world axes ddata.oS, world inertias ddata.oI and subtree
+/// composites ddata.oYcrb, oBcrb are read instead of recomputed. Same results to round-off; at
+/// another q or v the results are wrong.
+void rneaWeightedHessian(const Model& model, Data& data, const DerivativeData& ddata,
+                         SecondDerivativeData& d2data, const Eigen::Ref<const VecX>& q,
+                         const Eigen::Ref<const VecX>& v, const Eigen::Ref<const VecX>& a,
+                         const Eigen::Ref<const VecX>& lambda,
+                         const std::vector<Vec6>* fext = nullptr);
+
 /// Weighted Hessian of forward dynamics H = Σ_k w_k ∂²q̈_k/∂z∂z over z = (q, v, τ), into H
 /// (3 nv × 3 nv, symmetric to round-off, blocks ordered q, v, τ; the v–τ and τ–τ blocks are
 /// zero). q̈ = aba(q, v, τ, fext), fext as in rneaWeightedHessian. Calls abaDerivatives (so data
