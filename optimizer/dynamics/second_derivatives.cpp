@@ -26,9 +26,18 @@ SecondDerivativeData::SecondDerivativeData(const Model& model) {
     s->assign(n, Vec6::Zero());
   for (auto* s : {&Y, &D, &F}) s->assign(n, Mat6::Zero());
   B.assign(n, Mat63::Zero());
+  // coordinates 0 … t−1 prismatic, each the only child of the one before, the first the root of
+  // the whole model: together they translate every body rigidly
+  for (int k = 0; k < n; ++k) {
+    const bool translatesAll = model.jointType[k] == JointType::Prismatic &&
+                               model.parent[k] == k - 1 && model.subtreeEnd[k] == n;
+    if (!translatesAll) break;
+    rootTranslations = k + 1;
+  }
   lambda = VecX::Zero(n);
-  K = MatX::Zero(n, 3 * n);
-  Pt = MatX::Zero(n, n);
+  K = RowMatX::Zero(n, 3 * n);
+  relatedRows.assign(n, nullptr);
+  relatedCoefficients.assign(n, 0.0);
 }
 
 namespace {
@@ -90,6 +99,16 @@ inline void worldInertia(const Inertia& Ib, const SE3& oMi, Mat6& Y) {
   Y.bottomRightCorner<3, 3>() = m * Mat3::Identity();
 }
 
+// out[c] = Σ_k coefficients[k] rows[k][c] for c in [c0, c0 + W), accumulated in registers.
+template <int W>
+inline void weightedRowSum(double* out, const double* const* rows, const double* coefficients,
+                           int m, int c0) {
+  using Chunk = Eigen::Array<double, W, 1>;
+  Chunk acc = Chunk::Zero();
+  for (int k = 0; k < m; ++k) acc += coefficients[k] * Eigen::Map<const Chunk>(rows[k] + c0);
+  Eigen::Map<Chunk>(out + c0) = acc;
+}
+
 // Calls f(j) for every coordinate j related to c: c's ancestors, c and the bodies of its subtree.
 template <class Fn>
 inline void forRelated(const Model& model, int c, Fn&& f) {
@@ -97,7 +116,16 @@ inline void forRelated(const Model& model, int c, Fn&& f) {
   for (int j = c; j < model.subtreeEnd[c]; ++j) f(j);
 }
 
-}  // namespace
+// The 6×6 matrix of a world inertia (mass m, centre of mass c, Ic about it, in world axes) about
+// the world origin: [Ic − m [c]x², m [c]x; −m [c]x, m 1].
+inline void worldInertia(const Inertia& I, Mat6& Y) {
+  const double m = I.mass;
+  const Mat3 cx = skew(I.com);
+  Y.topLeftCorner<3, 3>() = I.inertiaCom - m * cx * cx;
+  Y.topRightCorner<3, 3>() = m * cx;
+  Y.bottomLeftCorner<3, 3>() = -m * cx;
+  Y.bottomRightCorner<3, 3>() = m * Mat3::Identity();
+}
 
 // The nominal sweeps, in the world frame (every quantity a world-frame spatial vector about the
 // world origin): the Newton–Euler recursion with the λ-velocities u (forward), then the adjoint
@@ -132,16 +160,24 @@ inline void forRelated(const Model& model, int c, Fn&& f) {
 //   A = Y_j δu + fa_j, U = Y_j α + B_j δv + fu_j, V = F_j δu + D_j δv + fv_j   (q_j),
 // carried up unchanged but for v̄'s velocity-product terms, which add (v_λ(j) − v_λ(i)) ×* A by
 // body i; for v_j they are 0, 0 and Qv_j.
-void rneaWeightedHessian(const Model& model, Data& data, SecondDerivativeData& d,
-                         const Eigen::Ref<const VecX>& q, const Eigen::Ref<const VecX>& qd,
-                         const Eigen::Ref<const VecX>& qdd, const Eigen::Ref<const VecX>& lambda,
-                         const std::vector<Vec6>* fext) {
+//
+// kin: nullptr, or the DerivativeData of a first-derivative call (velocityPasses) at the same q
+// and qd, whose placements (data.oMi), axes oS, world inertias oI and subtree composites oYcrb
+// (= Y_i) and oBcrb (= B_i, left column blocks) are then used as they are.
+void weightedHessianSweeps(const Model& model, Data& data, SecondDerivativeData& d,
+                           const Eigen::Ref<const VecX>& q, const Eigen::Ref<const VecX>& qd,
+                           const Eigen::Ref<const VecX>& qdd, const Eigen::Ref<const VecX>& lambda,
+                           const std::vector<Vec6>* fext, const DerivativeData* kin) {
   const int n = model.nbodies;
   const Vec6 a0 = detail::gravityOffset(model);
-  detail::sinCosAll(q, data.sinq, data.cosq);
+  if (!kin) detail::sinCosAll(q, data.sinq, data.cosq);
   for (int i = 0; i < n; ++i) {
     Vec6& S = d.S[i];
-    detail::placeBodyTrig(model, data, i, q[i], data.sinq[i], data.cosq[i], S);
+    if (kin) {
+      S = kin->oS[i];
+    } else {
+      detail::placeBodyTrig(model, data, i, q[i], data.sinq[i], data.cosq[i], S);
+    }
     const int p = model.parent[i];
     const Vec6 sqd = S * qd[i];
     if (p >= 0) {
@@ -167,7 +203,11 @@ void rneaWeightedHessian(const Model& model, Data& data, SecondDerivativeData& d
       d.D[i].setZero();
       d.F[i].setZero();
     } else {
-      worldInertia(model.inertia[i], data.oMi[i], Y);
+      if (kin) {
+        worldInertia(kin->oI[i], Y);
+      } else {
+        worldInertia(model.inertia[i], data.oMi[i], Y);
+      }
       Mat64 in, out;
       in << d.v[i], d.a[i], d.u[i], detail::motionCross(d.u[i], d.v[i]);
       out.noalias() = Y * in;
@@ -181,7 +221,8 @@ void rneaWeightedHessian(const Model& model, Data& data, SecondDerivativeData& d
       const Mat6 hf = forceCrossMatrix(d.h[i]);
       Mat6 X;
       inertiaTimesCross(Y, d.v[i], X);
-      d.B[i] = (-X - X.transpose() + hf).leftCols<3>();  // the right column blocks vanish
+      // the right column blocks vanish; kin holds the subtree sums already
+      if (!kin) d.B[i] = (-X - X.transpose() + hf).leftCols<3>();
       d.F[i] = -X - hf;
       inertiaTimesCross(Y, d.u[i], X);
       d.D[i] = X + X.transpose();
@@ -192,6 +233,10 @@ void rneaWeightedHessian(const Model& model, Data& data, SecondDerivativeData& d
   for (int i = n - 1; i >= 0; --i) {
     const Vec6& S = d.S[i];
     const Vec6 sqd = S * qd[i];
+    if (kin) {
+      d.Y[i] = kin->oYcrb[i];
+      d.B[i] = kin->oBcrb[i].leftCols<3>();
+    }
     const Mat6& Y = d.Y[i];
     Vec6& ab = d.abar[i];
     Vec6& vb = d.vbar[i];
@@ -241,14 +286,27 @@ void rneaWeightedHessian(const Model& model, Data& data, SecondDerivativeData& d
       d.abar[p] += ab;
       d.vbar[p] += vb;
       d.ubar[p] += ub;
-      d.Y[p] += Y;
-      d.B[p] += B;
+      if (!kin) {
+        d.Y[p] += Y;
+        d.B[p] += B;
+      }
       d.D[p] += D;
       d.F[p] += F;
     }
   }
-  // the columns j: entries (i, j) for i in the subtree of j, then for the ancestors of j
-  for (int j = 0; j < n; ++j) {
+  // the columns j: entries (i, j) for i in the subtree of j, then for the ancestors of j. The
+  // leading translations t of the whole model (j < t; their ancestors are such too) move nothing
+  // φ depends on: of their columns only φ_vv's is computed, φ_qq's, φ_vq's and φ_aq's are zero.
+  const int t = d.rootTranslations;
+  for (int j = 0; j < t; ++j) {
+    const Vec6& Sj = d.S[j];
+    for (int i = j; i < n; ++i) d.phi_vv(i, j) = d.Qv[i].dot(Sj);
+    for (int i = 0; i < j; ++i) d.phi_vv(i, j) = d.S[i].dot(d.Qv[j]);
+    d.phi_qq.col(j).setZero();
+    d.phi_vq.col(j).setZero();
+    d.phi_aq.col(j).setZero();
+  }
+  for (int j = t; j < n; ++j) {
     const Vec6& Sj = d.S[j];
     const Vec6& vl = d.vp[j];
     const Vec6 du = detail::motionCross(d.up[j], Sj);
@@ -283,7 +341,7 @@ void rneaWeightedHessian(const Model& model, Data& data, SecondDerivativeData& d
     V += detail::forceCross(vl, A);
     for (int i = model.parent[j]; i >= 0; i = model.parent[i]) {
       const Vec6& Si = d.S[i];
-      d.phi_qq(i, j) = -(A.dot(d.sa[i]) + V.dot(d.sv[i]) + U.dot(d.su[i]));
+      d.phi_qq(i, j) = i < t ? 0.0 : -(A.dot(d.sa[i]) + V.dot(d.sv[i]) + U.dot(d.su[i]));
       d.phi_vq(i, j) = Si.dot(V) + 2.0 * d.vxS[i].dot(A);
       d.phi_aq(i, j) = Si.dot(A);
       d.phi_vv(i, j) = Si.dot(Vv);
@@ -291,6 +349,22 @@ void rneaWeightedHessian(const Model& model, Data& data, SecondDerivativeData& d
   }
   d.phi_qv = d.phi_vq.transpose();
   d.phi_qa = d.phi_aq.transpose();
+}
+
+}  // namespace
+
+void rneaWeightedHessian(const Model& model, Data& data, SecondDerivativeData& d,
+                         const Eigen::Ref<const VecX>& q, const Eigen::Ref<const VecX>& qd,
+                         const Eigen::Ref<const VecX>& qdd, const Eigen::Ref<const VecX>& lambda,
+                         const std::vector<Vec6>* fext) {
+  weightedHessianSweeps(model, data, d, q, qd, qdd, lambda, fext, nullptr);
+}
+
+void rneaWeightedHessian(const Model& model, Data& data, const DerivativeData& ddata,
+                         SecondDerivativeData& d, const Eigen::Ref<const VecX>& q,
+                         const Eigen::Ref<const VecX>& qd, const Eigen::Ref<const VecX>& qdd,
+                         const Eigen::Ref<const VecX>& lambda, const std::vector<Vec6>* fext) {
+  weightedHessianSweeps(model, data, d, q, qd, qdd, lambda, fext, &ddata);
 }
 
 void forwardDynamicsWeightedHessian(const Model& model, Data& data, DerivativeData& ddata,
@@ -304,42 +378,57 @@ void forwardDynamicsWeightedHessian(const Model& model, Data& data, DerivativeDa
     throw std::invalid_argument("forwardDynamicsWeightedHessian: H must be 3 nv x 3 nv");
   abaDerivatives(model, data, ddata, q, v, tau, fext);
   d2data.lambda.noalias() = ddata.dqdd_dtau * w;  // M⁻¹ w (M⁻¹ symmetric)
-  rneaWeightedHessian(model, data, d2data, q, v, data.qdd, d2data.lambda, fext);
-  // K = C a_z with C = phi_qa and a_z = M⁻¹ [−∂τ/∂q, −∂τ/∂v, I], as P [−∂τ/∂q, −∂τ/∂v, I] with
-  // P = C M⁻¹. C, ∂τ/∂q and ∂τ/∂v vanish between bodies on different branches, so that each
-  // column of Pᵀ = M⁻¹ Cᵀ and of P ∂τ/∂x is a sum of columns of M⁻¹ (resp. P) over the
-  // coordinates related to it (ancestors, itself, its subtree).
-  const MatX& Minv = ddata.dqdd_dtau;
-  MatX& Pt = d2data.Pt;
-  MatX& K = d2data.K;
-  for (int c = 0; c < n; ++c) {
-    double* __restrict out = Pt.col(c).data();
-    for (int r = 0; r < n; ++r) out[r] = 0.0;
-    forRelated(model, c, [&](int j) {
-      const double s = d2data.phi_aq(j, c);
-      const double* __restrict m = Minv.col(j).data();
-      for (int r = 0; r < n; ++r) out[r] += s * m[r];
+  // abaDerivatives left the placements, axes, inertias and composites at (q, v, q̈)
+  weightedHessianSweeps(model, data, d2data, q, v, data.qdd, d2data.lambda, fext, &ddata);
+  // K = C a_z with C = phi_qa and a_z = M⁻¹ [−∂τ/∂q, −∂τ/∂v, I], row by row: C vanishes between
+  // bodies on different branches, so row i of K is the sum of the rows j of a_z over the
+  // coordinates related to i (ancestors, itself, its subtree) weighted with C_ij = phi_aq(j, i).
+  // abaDerivatives leaves a_z in ddata.rhs, row-major with the q and v columns interleaved, so
+  // that every row is one contiguous 3 nv stretch; eight columns at a time stay in registers.
+  const RowMatX& Z = ddata.rhs;
+  RowMatX& K = d2data.K;
+  const int width = 3 * n;
+  const double** rows = d2data.relatedRows.data();
+  double* coefficients = d2data.relatedCoefficients.data();
+  // C's rows of the leading translations vanish (φ does not depend on them), and so do K's
+  const int t = d2data.rootTranslations;
+  K.topRows(t).setZero();
+  for (int i = t; i < n; ++i) {
+    int m = 0;
+    forRelated(model, i, [&](int j) {
+      rows[m] = Z.row(j).data();
+      coefficients[m] = d2data.phi_aq(j, i);
+      ++m;
     });
+    double* out = K.row(i).data();
+    int c = 0;
+    for (; c + 8 <= width; c += 8) weightedRowSum<8>(out, rows, coefficients, m, c);
+    if (c + 4 <= width) {
+      weightedRowSum<4>(out, rows, coefficients, m, c);
+      c += 4;
+    }
+    if (c + 2 <= width) {
+      weightedRowSum<2>(out, rows, coefficients, m, c);
+      c += 2;
+    }
+    if (c < width) weightedRowSum<1>(out, rows, coefficients, m, c);
   }
-  K.rightCols(n) = Pt.transpose();  // P
+  // K's columns 2c, 2c + 1 are C ∂q̈/∂q_c and C ∂q̈/∂v_c, column 2 nv + c is (C M⁻¹) e_c. H's
+  // first n columns from K's rows (contiguous), the q–v and q–τ blocks as their transposes.
   for (int c = 0; c < n; ++c) {
-    double* __restrict kq = K.col(c).data();
-    double* __restrict kv = K.col(n + c).data();
-    for (int r = 0; r < n; ++r) kq[r] = kv[r] = 0.0;
-    forRelated(model, c, [&](int j) {
-      const double sq = ddata.dtau_dq(j, c), sv = ddata.dtau_dv(j, c);
-      const double* __restrict pj = K.col(2 * n + j).data();
-      for (int r = 0; r < n; ++r) {
-        kq[r] -= sq * pj[r];
-        kv[r] -= sv * pj[r];
-      }
-    });
+    double* h = H.col(c).data();
+    const double* kc = K.row(c).data();
+    const double* qq = d2data.phi_qq.col(c).data();
+    const double* vq = d2data.phi_vq.col(c).data();
+    for (int r = 0; r < n; ++r) {
+      // the leading translations' q rows and columns vanish (q̈ does not depend on them)
+      h[r] = r < t || c < t ? 0.0 : -(qq[r] + K(r, 2 * c) + kc[2 * r]);
+      h[n + r] = -(vq[r] + kc[2 * r + 1]);
+      h[2 * n + r] = -kc[2 * n + r];
+    }
   }
-  H.topLeftCorner(n, n) = -(d2data.phi_qq + K.leftCols(n) + K.leftCols(n).transpose());
-  H.block(0, n, n, n) = -(d2data.phi_qv + K.middleCols(n, n));
-  H.block(n, 0, n, n) = H.block(0, n, n, n).transpose();
-  H.block(0, 2 * n, n, n) = -K.rightCols(n);
-  H.block(2 * n, 0, n, n) = -K.rightCols(n).transpose();
+  H.block(0, n, n, n) = H.block(n, 0, n, n).transpose();
+  H.block(0, 2 * n, n, n) = H.block(2 * n, 0, n, n).transpose();
   H.block(n, n, n, n) = -d2data.phi_vv;
   H.block(n, 2 * n, n, n).setZero();
   H.block(2 * n, n, n, 2 * n).setZero();

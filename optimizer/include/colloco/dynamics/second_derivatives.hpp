@@ -71,10 +71,22 @@ struct SecondDerivativeData {
   RowMatX W;
   MatX phi_vq, phi_aq;  ///< phi_qvᵀ and phi_qaᵀ, as the columns j fill them
 
+  /// Number t of leading coordinates that translate the whole model rigidly (a floating base's
+  /// x, y, z): joints 0 … t−1 are prismatic, each the only child of the one before, joint 0 the
+  /// root of every body. Under uniform gravity, with fext fixed in the body frames, τ and q̈ do not
+  /// depend on q_0 … q_{t−1}, so their rows and columns of φ_qq, their rows of φ_qv and φ_qa,
+  /// and their q rows and columns of the forward-dynamics Hessian are exactly zero; those are set
+  /// to zero instead of computed. Set by the constructor; setting it to 0 computes them like the
+  /// others (then zero to round-off).
+  int rootTranslations = 0;
+
   // forwardDynamicsWeightedHessian workspace.
   VecX lambda;  ///< M⁻¹ w, dim nv
-  MatX K;       ///< phi_qa · [∂q̈/∂q, ∂q̈/∂v, M⁻¹], nv × 3 nv
-  MatX Pt;      ///< (phi_qa M⁻¹)ᵀ, nv × nv
+  /// phi_qa · [∂q̈/∂q, ∂q̈/∂v, M⁻¹], nv × 3 nv, the columns of ∂q̈/∂q_c and ∂q̈/∂v_c interleaved
+  /// (columns 2c, 2c + 1; those of M⁻¹ from 2 nv on)
+  RowMatX K;
+  std::vector<const double*> relatedRows;   ///< scratch: rows of K's right factor, dim nv
+  std::vector<double> relatedCoefficients;  ///< scratch: their weights from phi_qa, dim nv
 };
 
 /// Hessian of the weighted inverse dynamics φ(q, v, a) = λᵀ rnea(q, v, a, fext) with λ held
@@ -85,6 +97,17 @@ struct SecondDerivativeData {
 void rneaWeightedHessian(const Model& model, Data& data, SecondDerivativeData& d2data,
                          const Eigen::Ref<const VecX>& q, const Eigen::Ref<const VecX>& v,
                          const Eigen::Ref<const VecX>& a, const Eigen::Ref<const VecX>& lambda,
+                         const std::vector<Vec6>* fext = nullptr);
+
+/// rneaWeightedHessian with the kinematics of a first-derivative call: ddata and data as left by
+/// rneaDerivatives, abaDerivatives or contactDynamicsDerivatives at the same q and v (any a and
+/// fext), whose placements data.oMi, world axes ddata.oS, world inertias ddata.oI and subtree
+/// composites ddata.oYcrb, oBcrb are read instead of recomputed. Same results to round-off; at
+/// another q or v the results are wrong.
+void rneaWeightedHessian(const Model& model, Data& data, const DerivativeData& ddata,
+                         SecondDerivativeData& d2data, const Eigen::Ref<const VecX>& q,
+                         const Eigen::Ref<const VecX>& v, const Eigen::Ref<const VecX>& a,
+                         const Eigen::Ref<const VecX>& lambda,
                          const std::vector<Vec6>* fext = nullptr);
 
 /// Weighted Hessian of forward dynamics H = Σ_k w_k ∂²q̈_k/∂z∂z over z = (q, v, τ), into H
