@@ -78,8 +78,6 @@ guess:
   pose: {left_hip_pitch: -0.3, right_hip_pitch: -0.3, left_knee: 0.6, right_knee: 0.6,
          left_ankle_pitch: -0.3, right_ankle_pitch: -0.3, left_hip_roll: 0.0, right_hip_roll: 0.0}
 solver:
-  hessian: exact   # the exact second derivatives: the fastest of the three Hessians here
-                   # (colloco bench gaits --scenario scenarios/biped_walk.yaml --hessian ...)
   ipopt:
     tol: 1e-6
     constr_viol_tol: 1e-6
