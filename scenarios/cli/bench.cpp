@@ -287,6 +287,18 @@ class DynamicsReference {
   Eigen::MatrixXd Jx_, Ju_, Jp_;
 };
 
+const char* hessianName(HessianOption h) {
+  switch (h) {
+    case HessianOption::LimitedMemory:
+      return "limited_memory";
+    case HessianOption::JacobianDifferences:
+      return "jacobian_differences";
+    case HessianOption::Exact:
+      break;
+  }
+  return "exact";
+}
+
 nlohmann::json benchKick(const std::string& scenarioFile, int repeats, bool shooting,
                          bool finiteDifferences) {
   const scenario::Scenario sc = scenario::loadScenario(scenarioFile);
@@ -304,9 +316,7 @@ nlohmann::json benchKick(const std::string& scenarioFile, int repeats, bool shoo
         bestOf(repeats, [&] { return solveCollocation(built.problem, built.collocation); });
     out["collocation_" + std::to_string(grid)] =
         solveJson(r.report, trajectoryDuration(r.trajectory));
-    out["collocation_" + std::to_string(grid)]["hessian"] =
-        built.collocation.hessian == HessianOption::JacobianDifferences ? "jacobian_differences"
-                                                                        : "limited_memory";
+    out["collocation_" + std::to_string(grid)]["hessian"] = hessianName(built.collocation.hessian);
   }
   for (int grid : {10, 60}) {
     if (!finiteDifferences) break;
@@ -315,12 +325,16 @@ nlohmann::json benchKick(const std::string& scenarioFile, int repeats, bool shoo
     for (auto& phase : fd.problem.phases) {
       phase.dynamics = std::make_shared<FiniteDifferenceDynamics>(phase.dynamics);
     }
+    // differenced dynamics have no second derivatives: where the scenario asks for the exact
+    // Hessian, these solves difference their (finite-difference) Jacobians instead
+    if (fd.collocation.hessian == HessianOption::Exact)
+      fd.collocation.hessian = HessianOption::JacobianDifferences;
     const CollocationResult rf =
         bestOf(repeats, [&] { return solveCollocation(fd.problem, fd.collocation); });
     out["collocation_" + std::to_string(grid) + "_finite_differences"] =
         solveJson(rf.report, trajectoryDuration(rf.trajectory));
     out["collocation_" + std::to_string(grid) + "_finite_differences"]["hessian"] =
-        out["collocation_" + std::to_string(grid)]["hessian"];
+        hessianName(fd.collocation.hessian);
   }
   if (finiteDifferences) {
     out["finite_differences_over_exact_10"] =
@@ -617,7 +631,8 @@ void addBenchCommand(CLI::App& app, int& exitCode) {
       "gaits", "the shipped trot and walk by collocation with each Hessian, in the same run");
   static std::vector<std::string> gaitScenarios = {"scenarios/trot.yaml",
                                                    "scenarios/humanoid_walk.yaml"};
-  static std::vector<std::string> gaitHessians = {"limited_memory", "jacobian_differences"};
+  static std::vector<std::string> gaitHessians = {"limited_memory", "jacobian_differences",
+                                                  "exact"};
   static int gaitRepeats = 3;
   static bool gaitJson = false;
   gaits->add_option("--scenario", gaitScenarios, "gait scenario files (repeat the option)");

@@ -114,7 +114,7 @@ TEST(BenchGaits, SolvesEachGaitWithEachHessian) {
   ASSERT_EQ(r.exitCode, 0) << r.out << r.err;
   const nlohmann::json j = nlohmann::json::parse(r.out);
   EXPECT_EQ(j["build_type"], buildType);
-  const std::vector<std::string> hessians = {"limited_memory", "jacobian_differences"};
+  const std::vector<std::string> hessians = {"limited_memory", "jacobian_differences", "exact"};
   EXPECT_EQ(j["hessians"].get<std::vector<std::string>>(), hessians);
   ASSERT_EQ(j["gaits"].size(), 2u) << j.dump(2);
   const double before = j["reference"]["before_us"].get<double>();
@@ -139,11 +139,48 @@ TEST(BenchGaits, SolvesEachGaitWithEachHessian) {
     EXPECT_NEAR(g["limited_memory_over_jacobian_differences"].get<double>() *
                     g["jacobian_differences_over_limited_memory"].get<double>(),
                 1.0, 1e-12);
+    EXPECT_NEAR(g["exact_over_limited_memory"].get<double>(),
+                g["exact"]["wall_s"].get<double>() / g["limited_memory"]["wall_s"].get<double>(),
+                1e-12);
     // the same problem, whichever Hessian: local optima whose objectives are within 15 %
-    EXPECT_NEAR(g["limited_memory"]["objective"].get<double>(),
-                g["jacobian_differences"]["objective"].get<double>(),
-                0.15 * std::abs(g["limited_memory"]["objective"].get<double>()))
-        << gait;
+    for (const char* h : {"jacobian_differences", "exact"})
+      EXPECT_NEAR(g["limited_memory"]["objective"].get<double>(), g[h]["objective"].get<double>(),
+                  0.15 * std::abs(g["limited_memory"]["objective"].get<double>()))
+          << gait << " " << h;
+  }
+}
+
+// `colloco bench kick --json` (without the shooting baseline): the kick at 10 and 60 points with
+// the scenario's exact Hessian, and with finite-difference Jacobians of the dynamics, which have
+// no second derivatives and so difference their Jacobians for the Hessian; every solve optimal,
+// each Hessian named, the same t_f from both derivatives, and the ratios the wall times'.
+TEST(BenchKick, SolvesWithExactAndWithFiniteDifferenceDerivatives) {
+  const std::string buildType = COLLOCO_BUILD_TYPE;
+  const auto r =
+      test::runCommand(std::string("cd ") + COLLOCO_SOURCE_DIR + " && " + test::collocoBinary() +
+                       " bench kick --no-shooting --repeats 1 --json");
+  if (buildType == "Debug" || buildType.empty()) {
+    EXPECT_EQ(r.exitCode, 2) << r.out << r.err;
+    return;
+  }
+  ASSERT_EQ(r.exitCode, 0) << r.out << r.err;
+  const nlohmann::json j = nlohmann::json::parse(r.out);
+  for (const char* grid : {"10", "60"}) {
+    const auto& exact = j[std::string("collocation_") + grid];
+    const auto& fd = j[std::string("collocation_") + grid + "_finite_differences"];
+    EXPECT_EQ(exact["status"], "optimal") << grid;
+    EXPECT_EQ(fd["status"], "optimal") << grid;
+    EXPECT_EQ(exact["hessian"], "exact") << grid;
+    EXPECT_EQ(fd["hessian"], "jacobian_differences") << grid;
+    // the kick's t_f (about 0.228 s) from either derivative: the forward differences' errors
+    // (~1e-8 relative in the Jacobian) move the converged t_f by 2e-6 relative at 60 points;
+    // bound 1e-5 (a solve of another problem or to another optimum differs by far more)
+    EXPECT_NEAR(exact["t_f"].get<double>(), fd["t_f"].get<double>(),
+                1e-5 * exact["t_f"].get<double>())
+        << grid;
+    EXPECT_NEAR(j[std::string("finite_differences_over_exact_") + grid].get<double>(),
+                fd["wall_s"].get<double>() / exact["wall_s"].get<double>(), 1e-12)
+        << grid;
   }
 }
 
