@@ -28,9 +28,9 @@ guess:
 # (backward error), so the iterative refinement Ipopt does by default on every step and the
 # second-order corrections of rejected steps are skipped. Measured in one run of
 # `colloco bench gaits --scenario scenarios/kick.yaml --hessian ...` (20 points): exact 33
-# iterations, 17.9 ms; jacobian_differences (differences of the exact Jacobian) 38, 22.4 ms;
-# limited_memory 45, 37.9 ms. At 10 / 60 points (`colloco bench kick`): exact 35 / 29 iterations,
-# 10.2 / 43.3 ms; jacobian_differences 29 / 30, 9.2 / 50.7 ms.
+# iterations, 15.5 ms; jacobian_differences (differences of the exact Jacobian) 38, 22.3 ms;
+# limited_memory 45, 34 ms. At 10 / 60 points (`colloco bench kick`): exact 35 / 29 iterations,
+# 9.0 / 37.6 ms.
 solver:
   hessian: exact
   ipopt: {alpha_for_y: min-dual-infeas, min_refinement_steps: 0, max_soc: 0}
