@@ -10,43 +10,31 @@
 #include "colloco/dynamics/rnea.hpp"
 #include "colloco/model/model.hpp"
 #include "support/random_tree.hpp"
+#include "support/urdf_parts.hpp"
 
 namespace colloco {
 namespace {
 
-std::string massiveLink(const std::string& name, double mass, const std::string& com) {
-  return "<link name=\"" + name + "\"><inertial><origin xyz=\"" + com +
-         "\" rpy=\"0.4 -0.2 0.9\"/><mass value=\"" + std::to_string(mass) +
-         "\"/><inertia ixx=\"0.02\" iyy=\"0.03\" izz=\"0.015\" ixy=\"0\" ixz=\"0\" "
-         "iyz=\"0\"/></inertial></link>";
-}
-
-std::string joint(const std::string& name, const std::string& type, const std::string& parent,
-                  const std::string& child, const std::string& xyz, const std::string& rpy,
-                  const std::string& axis) {
-  return "<joint name=\"" + name + "\" type=\"" + type + "\"><parent link=\"" + parent +
-         "\"/><child link=\"" + child + "\"/><origin xyz=\"" + xyz + "\" rpy=\"" + rpy +
-         "\"/><axis xyz=\"" + axis +
-         "\"/><limit lower=\"-3\" upper=\"3\" effort=\"10\" velocity=\"10\"/></joint>";
-}
-
 // A tree below `top`: body (massive) with two branches, one ending in a prismatic joint.
 std::string branches(const std::string& top) {
-  return massiveLink("body", 1.3, "0.05 -0.02 0.1") + massiveLink("left", 0.4, "0 0 -0.2") +
-         massiveLink("right", 0.3, "0.1 0 -0.15") + massiveLink("tip", 0.05, "0 0.01 -0.05") +
-         joint("j_body", "revolute", top, "body", "0.02 0.03 -0.1", "0.2 0.1 -0.3",
-               "0.36 0.48 0.8") +
-         joint("j_left", "revolute", "body", "left", "0 0.1 0", "0 0 0", "0 1 0") +
-         joint("j_right", "revolute", "body", "right", "0 -0.1 0", "0.5 0 0.2", "1 0 0") +
-         joint("j_tip", "prismatic", "right", "tip", "0 0 -0.3", "0 0 0", "0 0 1");
+  return test::massiveLink("body", 1.3, "0.05 -0.02 0.1") +
+         test::massiveLink("left", 0.4, "0 0 -0.2") +
+         test::massiveLink("right", 0.3, "0.1 0 -0.15") +
+         test::massiveLink("tip", 0.05, "0 0.01 -0.05") +
+         test::urdfJoint("j_body", "revolute", top, "body", "0.02 0.03 -0.1", "0.2 0.1 -0.3",
+                         "0.36 0.48 0.8") +
+         test::urdfJoint("j_left", "revolute", "body", "left", "0 0.1 0", "0 0 0", "0 1 0") +
+         test::urdfJoint("j_right", "revolute", "body", "right", "0 -0.1 0", "0.5 0 0.2", "1 0 0") +
+         test::urdfJoint("j_tip", "prismatic", "right", "tip", "0 0 -0.3", "0 0 0", "0 0 1");
 }
 
 // Fixed base: a prismatic joint along a rotated non-principal axis and a revolute joint about −z,
 // both moving massless links, above the tree.
 std::string masslessChainUrdf() {
   return "<robot name=\"chain\"><link name=\"base\"/><link name=\"rail\"/><link name=\"turn\"/>" +
-         joint("j_rail", "prismatic", "base", "rail", "0.1 -0.2 0.3", "0.3 -0.5 0.7", "0.6 0 0.8") +
-         joint("j_turn", "revolute", "rail", "turn", "0 0.1 0", "0 0 0", "0 0 -1") +
+         test::urdfJoint("j_rail", "prismatic", "base", "rail", "0.1 -0.2 0.3", "0.3 -0.5 0.7",
+                         "0.6 0 0.8") +
+         test::urdfJoint("j_turn", "revolute", "rail", "turn", "0 0.1 0", "0 0 0", "0 0 -1") +
          branches("turn") + "</robot>";
 }
 
@@ -59,10 +47,11 @@ std::string masslessHubUrdf() {
 // A massless body with two massive children: no root chain below it.
 std::string masslessForkUrdf() {
   return "<robot name=\"fork\"><link name=\"base\"/><link name=\"fork\"/>" +
-         massiveLink("a", 0.7, "0 0 -0.1") + massiveLink("b", 0.5, "0.1 0 0") +
-         joint("j_fork", "revolute", "base", "fork", "0 0 0.5", "0 0 0", "0 1 0") +
-         joint("j_a", "revolute", "fork", "a", "0.1 0 0", "0.3 0 0", "0 0.6 0.8") +
-         joint("j_b", "prismatic", "fork", "b", "-0.1 0 0", "0 0 0", "1 0 0") + "</robot>";
+         test::massiveLink("a", 0.7, "0 0 -0.1") + test::massiveLink("b", 0.5, "0.1 0 0") +
+         test::urdfJoint("j_fork", "revolute", "base", "fork", "0 0 0.5", "0 0 0", "0 1 0") +
+         test::urdfJoint("j_a", "revolute", "fork", "a", "0.1 0 0", "0.3 0 0", "0 0.6 0.8") +
+         test::urdfJoint("j_b", "prismatic", "fork", "b", "-0.1 0 0", "0 0 0", "1 0 0") +
+         "</robot>";
 }
 
 // M e_k = rnea(q, 0, e_k) − rnea(q, 0, 0), plus the armature on the diagonal.

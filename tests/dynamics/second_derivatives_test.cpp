@@ -29,6 +29,7 @@
 #include "support/jacobian_check.hpp"
 #include "support/mujoco_reference.hpp"
 #include "support/random_tree.hpp"
+#include "support/urdf_parts.hpp"
 
 namespace colloco {
 namespace {
@@ -216,29 +217,17 @@ TEST(SecondDerivativesChecks, PerturbedEntryOrChangedModelFails) {
   EXPECT_GT(test::relativeError(hd2.phi_qq, gq_q), kInverseTolerance);
 }
 
-std::string massiveLink(const std::string& name, double mass, const std::string& com) {
-  return "<link name=\"" + name + "\"><inertial><origin xyz=\"" + com +
-         "\" rpy=\"0.4 -0.2 0.9\"/><mass value=\"" + std::to_string(mass) +
-         "\"/><inertia ixx=\"0.02\" iyy=\"0.03\" izz=\"0.015\" ixy=\"0\" ixz=\"0\" "
-         "iyz=\"0\"/></inertial></link>";
-}
-
-std::string joint(const std::string& name, const std::string& type, const std::string& parent,
-                  const std::string& child, const std::string& xyz, const std::string& axis) {
-  return "<joint name=\"" + name + "\" type=\"" + type + "\"><parent link=\"" + parent +
-         "\"/><child link=\"" + child + "\"/><origin xyz=\"" + xyz +
-         "\" rpy=\"0.3 -0.5 0.7\"/><axis xyz=\"" + axis +
-         "\"/><limit lower=\"-3\" upper=\"3\" effort=\"10\" velocity=\"10\"/></joint>";
-}
-
 // Fixed base: a massless rail on a prismatic joint (along a rotated axis) carrying a revolute
 // arm with a prismatic tip, so that the rail translates the whole model and the tip does not.
 std::string railUrdf() {
   return "<robot name=\"rail\"><link name=\"base\"/><link name=\"rail\"/>" +
-         massiveLink("arm", 0.8, "0.1 0 -0.2") + massiveLink("tip", 0.3, "0 0.05 -0.1") +
-         joint("j_rail", "prismatic", "base", "rail", "0.1 -0.2 0.3", "0.6 0 0.8") +
-         joint("j_arm", "revolute", "rail", "arm", "0 0.1 0", "0 1 0") +
-         joint("j_tip", "prismatic", "arm", "tip", "0 0 -0.4", "1 0 0") + "</robot>";
+         test::massiveLink("arm", 0.8, "0.1 0 -0.2") +
+         test::massiveLink("tip", 0.3, "0 0.05 -0.1") +
+         test::urdfJoint("j_rail", "prismatic", "base", "rail", "0.1 -0.2 0.3", "0.3 -0.5 0.7",
+                         "0.6 0 0.8") +
+         test::urdfJoint("j_arm", "revolute", "rail", "arm", "0 0.1 0", "0.3 -0.5 0.7", "0 1 0") +
+         test::urdfJoint("j_tip", "prismatic", "arm", "tip", "0 0 -0.4", "0.3 -0.5 0.7", "1 0 0") +
+         "</robot>";
 }
 
 // The leading translations of the whole model (a floating base's x, y, z; a fixed base's rail)
