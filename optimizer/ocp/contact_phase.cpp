@@ -80,18 +80,17 @@ PointContactDynamics::PointContactDynamics(std::shared_ptr<const Model> model,
       wv_(VecX::Zero(model_->nv)),
       nuZero_(VecX::Zero(3 * static_cast<Eigen::Index>(cdata_.frames.size()))) {}
 
-void PointContactDynamics::weightedHessian(double, const CVecRef& x, const CVecRef& u,
-                                           const CVecRef&, const CVecRef& w,
-                                           const Eigen::Ref<const Eigen::MatrixXd>&,
-                                           const Eigen::Ref<const Eigen::MatrixXd>&, MatRef H) {
-  wv_ = w.segment(model_->nv, model_->nv);  // the q rows of ẋ = [v; q̈] are linear
-  hess_.compute(*model_, data_, ddata_, cdata_, cddata_, x, u, wv_, nuZero_, H);
+void PointContactDynamics::weightedHessian(double t, const CVecRef& x, const CVecRef& u,
+                                           const CVecRef& p, const CVecRef& w,
+                                           const Eigen::Ref<const Eigen::MatrixXd>& Jx,
+                                           const Eigen::Ref<const Eigen::MatrixXd>& Ju, MatRef H) {
+  weightedHessianWithOutputs(t, x, u, p, w, nuZero_, Jx, Ju, H);  // no weights on the forces
 }
 
 void PointContactDynamics::weightedHessianWithOutputs(
     double, const CVecRef& x, const CVecRef& u, const CVecRef&, const CVecRef& w, const CVecRef& nu,
     const Eigen::Ref<const Eigen::MatrixXd>&, const Eigen::Ref<const Eigen::MatrixXd>&, MatRef H) {
-  wv_ = w.segment(model_->nv, model_->nv);
+  wv_ = w.segment(model_->nv, model_->nv);  // the q rows of ẋ = [v; q̈] are linear
   hess_.compute(*model_, data_, ddata_, cdata_, cddata_, x, u, wv_, nu, H);
 }
 
